@@ -35,9 +35,10 @@ class Tolerance:
     Attributes
     ----------
     zero_row : float
-        A constraint row whose Euclidean norm is at most ``zero_row`` times the largest row norm
-        of its system (or at most ``zero_row`` in absolute value when every row is that small) is
-        treated as the zero row ``0 . x >= b_i``.
+        A constraint row whose Euclidean norm is at most ``zero_row`` (absolute) is the zero row
+        ``0 . x >= b_i``. A row is a direction: however small, a nonzero row is a constraint
+        (badly scaled rows are rescaled, not dropped), so only rows that are zero or underflow
+        are removed.
     rank : float
         Relative singular-value cutoff of the rank-revealing step: a singular value ``s`` of the
         row-normalised system counts as zero when ``s <= rank * s_max``.
@@ -52,17 +53,18 @@ class Tolerance:
         of it is HiGHS' dual feasibility tolerance.
     ray : float
         The box LP ``max a*.x, A x >= 0, -1 <= x <= 1`` proves a ray only when its optimum exceeds
-        ``ray`` (the optimum is 0 exactly when the cone holds no direction with ``a*.u > 0``).
+        ``ray`` (the optimum is 0 exactly when the cone holds no direction with ``a*.u > 0``),
+        and only once the normalised candidate passes the direction check.
     positive : float
         Smallest entry accepted as strictly positive in a Stiemke certificate ``z`` scaled to
         ``max(z) = 1``; also the margin by which a Farkas certificate must prove emptiness.
     """
 
-    zero_row: float = 1e-12
+    zero_row: float = 1e-200
     rank: float = 1e-9
     feasibility: float = 1e-7
     dual: float = 1e-7
-    ray: float = 1e-6
+    ray: float = 1e-9
     positive: float = 1e-9
 
     def __post_init__(self) -> None:

@@ -64,9 +64,7 @@ def _vec(v: FloatArray | None, n: int) -> FloatArray:
 
 def _nonzero_rows(A: FloatArray, tol: Tolerance) -> NDArray[np.bool_]:
     """The rows that are not zero under the rule of :func:`assemblyplan.lp.system.normalise`."""
-    norms = np.sqrt(np.einsum("ij,ij->i", A, A))
-    big = float(norms.max()) if len(norms) else 0.0
-    return norms > (tol.zero_row * big if big > 1.0 else tol.zero_row)
+    return np.sqrt(np.einsum("ij,ij->i", A, A)) > tol.zero_row
 
 
 def check_point_unit(
@@ -149,15 +147,18 @@ def check_bounded_unit(
         full = full_column_rank(np.vstack([A, A_eq]), tol)
     if not full:
         return False
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
+    resid = z @ A
+    size = float(np.abs(z).sum())
+    if len(w):
+        resid += w @ A_eq
+        size += float(np.abs(w).sum())
+    if not np.isfinite(size):  # catches nan and inf in z and w
         return False
     if len(z):
         top = float(z.max())
         if top <= 0 or float(z.min()) < tol.positive * top:
             return False
-    s = float(np.abs(z).sum() + np.abs(w).sum())
-    resid = A.T @ z + A_eq.T @ w
-    return bool(np.abs(resid).max(initial=0.0) <= tol.dual * max(s, 1.0))
+    return bool(float(np.abs(resid).max(initial=0.0)) <= tol.dual * max(size, 1.0))
 
 
 def check_point(

@@ -95,13 +95,26 @@ class HighsBackend:
         core = getattr(getattr(highspy, "_core", None), "_Highs", None) or highspy.Highs
         self._h: Any = core()
         self._h.setOptionValue("output_flag", False)
-        self._inf = float(highspy.kHighsInf)
+        self._error = highspy.HighsStatus.kError
+        self._bounds: dict[int, tuple[FloatArray, FloatArray, NDArray[np.int32]]] = {}
         self._options: dict[str, Any] = {}
         self._set("threads", 1)
+        # Callers pass unit rows: HiGHS' own scaling only costs time (measured 5-25% faster).
+        self._set("simplex_scale_strategy", 0)
         self._set("primal_feasibility_tolerance", tol.feasibility / 10)
         self._set("dual_feasibility_tolerance", tol.dual / 10)
         self.calls = 0
         """Number of LP runs made by this backend."""
+
+    def _free(self, k: int) -> tuple[FloatArray, FloatArray, NDArray[np.int32]]:
+        """Cached (-inf, +inf, zero integrality) arrays of length ``k`` (never written to)."""
+        got = self._bounds.get(k)
+        if got is None:
+            got = (np.full(k, -np.inf), np.full(k, np.inf), np.zeros(k, dtype=np.int32))
+            for arr in got:
+                arr.setflags(write=False)
+            self._bounds[k] = got
+        return got
 
     def _set(self, name: str, value: Any) -> None:
         if self._options.get(name) != value:
@@ -148,34 +161,32 @@ class HighsBackend:
         RawSolution
         """
         n, d = A.shape
-        inf = self._inf
-        rows, cols = np.nonzero(A)
-        start = np.searchsorted(rows, np.arange(n + 1)).astype(np.int32)
-        lo = np.maximum(row_lower, -inf)
-        up = np.full(n, inf) if row_upper is None else np.minimum(row_upper, inf)
-        cl = np.full(d, -inf) if col_lower is None else np.maximum(col_lower, -inf)
-        cu = np.full(d, inf) if col_upper is None else np.minimum(col_upper, inf)
+        mask = A != 0
+        start = np.zeros(n + 1, dtype=np.int32)
+        np.cumsum(mask.sum(axis=1), out=start[1:])
+        cols = np.nonzero(mask)[1].astype(np.int32)
+        free = self._free(d)
         self._set("solver", solver)
         self._set("presolve", "on" if presolve else "off")
         h = self._h
         st = h.passModel(
             d,
             n,
-            len(rows),
+            len(cols),
             2,  # MatrixFormat.kRowwise
             -1 if maximize else 1,
             0.0,
-            np.ascontiguousarray(c, dtype=np.float64),
-            cl.astype(np.float64),
-            cu.astype(np.float64),
-            lo.astype(np.float64),
-            up.astype(np.float64),
+            _f64(c),
+            free[0] if col_lower is None else _f64(col_lower),
+            free[1] if col_upper is None else _f64(col_upper),
+            _f64(row_lower),
+            self._free(n)[1] if row_upper is None else _f64(row_upper),
             start,
-            cols.astype(np.int32),
-            np.ascontiguousarray(A[rows, cols], dtype=np.float64),
-            np.zeros(d, dtype=np.int32),
+            cols,
+            A[mask],
+            free[2],
         )
-        if st == self._highspy.HighsStatus.kError:
+        if st == self._error:
             raise SolverError(f"HiGHS refused a {n} x {d} model")
         self.calls += 1
         h.run()
@@ -197,6 +208,10 @@ class HighsBackend:
             if has_ray:
                 ray = np.asarray(values, dtype=np.float64)
         return RawSolution(status, name, None, None, ray, float("nan"))
+
+
+def _f64(a: FloatArray) -> FloatArray:
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 _local = threading.local()

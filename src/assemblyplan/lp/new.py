@@ -52,7 +52,7 @@ from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 __all__ = ["LP_FORMS", "combined_direction", "new_test", "step3"]
 
 FloatArray = NDArray[np.float64]
-LP_FORMS = ("box", "equality")
+LP_FORMS = ("stiemke", "box", "equality")
 
 
 def combined_direction(A: FloatArray) -> FloatArray:
@@ -65,6 +65,20 @@ def _solve_form(
 ) -> RawSolution:
     n, d = sys.A.shape
     m = len(sys.A_eq)
+    if form == "stiemke":
+        # Variables (y >= 0, w free), d rows: A^T y + A_eq^T w = -a*. Basis size d, not n + m.
+        T = np.hstack([sys.A.T, sys.A_eq.T]) if m else np.ascontiguousarray(sys.A.T)
+        lo = np.concatenate([np.zeros(n), np.full(m, -np.inf)])
+        return be.solve(
+            np.zeros(n + m),
+            T,
+            -astar,
+            -astar,
+            lo,
+            None,
+            solver=solver,
+            presolve=solver == "ipm",
+        )
     if form == "box":
         M = sys.stacked()
         lo = np.zeros(n + m)
@@ -100,6 +114,19 @@ def _read(
 ) -> tuple[str, FloatArray | None, FloatArray | None, FloatArray | None]:
     """Turn a raw answer into ("unbounded", u) or ("bounded", z, w), checked; else ("", ...)."""
     n = len(sys.A)
+    if form == "stiemke":
+        if raw.status is LPStatus.FEASIBLE and raw.x is not None:
+            z, w = 1.0 + np.maximum(raw.x[:n], 0.0), raw.x[n:]
+            if check_bounded_unit(sys.A, sys.A_eq, z, w, tol, rank_known=True):
+                return "bounded", None, z, w
+        elif raw.status is LPStatus.INFEASIBLE and raw.dual_ray is not None:
+            r = raw.dual_ray
+            norm = float(np.linalg.norm(r))
+            for sign in (1.0, -1.0):
+                u = sign * r / norm if norm > 0 else r
+                if float(astar @ u) > 0 and check_direction_unit(sys.A, sys.A_eq, u, tol):
+                    return "unbounded", u, None, None
+        return "", None, None, None
     if raw.status is LPStatus.FEASIBLE and raw.x is not None:
         x = raw.x
         if form == "box" and raw.objective <= tol.ray:
@@ -132,12 +159,16 @@ def step3(
     astar: FloatArray,
     tol: Tolerance,
     be: HighsBackend,
-    lp_form: str = "box",
+    lp_form: str = "stiemke",
 ) -> tuple[str, FloatArray | None, FloatArray | None, FloatArray | None, list[str]]:
-    """Step 3 with its fallbacks; assumes full rank. Returns (verdict, u, z, w, attempts)."""
+    """Step 3 with its fallbacks; assumes full rank. Returns (verdict, u, z, w, attempts).
+
+    The form asked for runs first (dual simplex, presolve off), then the others in the order
+    stiemke, box, equality, and last the box LP with the interior-point solver.
+    """
     plan = [(lp_form, "simplex")]
-    other = "equality" if lp_form == "box" else "box"
-    plan += [(other, "simplex"), ("box", "ipm")]
+    plan += [(f, "simplex") for f in LP_FORMS if f != lp_form]
+    plan.append(("box", "ipm"))
     attempts: list[str] = []
     for form, solver in plan:
         raw = _solve_form(sys, astar, form, solver, be)
@@ -155,7 +186,7 @@ def new_test(
     *,
     feasibility_first: bool = False,
     rank_method: RankMethod = "auto",
-    lp_form: str = "box",
+    lp_form: str = "stiemke",
 ) -> HomogeneousOutcome:
     """The new test on the homogeneous cone of a normalised system.
 
@@ -168,7 +199,7 @@ def new_test(
     feasibility_first : bool
         Run the LP (step 3) before the rank step.
     rank_method : {"auto", "svd", "qr"}
-    lp_form : {"box", "equality"}
+    lp_form : {"stiemke", "box", "equality"}
         Formulation of step 3 tried first.
 
     Returns

@@ -56,6 +56,10 @@ def as_matrix(value: Any, name: str, d: int | None = None) -> FloatArray:
         arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} must be a numeric 2-D array; {exc}") from None
+    if arr.ndim == 2 and arr.size and (d is None or arr.shape[1] == d):
+        if np.isfinite(arr).all():  # the common case, checked with one pass
+            arr.setflags(write=False)
+            return arr
     if arr.size == 0 and d is not None:
         arr = arr.reshape(0, d)
     if arr.ndim != 2:
@@ -183,14 +187,21 @@ class LinearSystem:
         return zi, wi
 
 
+def _zeros(n: int) -> FloatArray:
+    return np.zeros(n)
+
+
 def _unit_rows(
     A: FloatArray, b: FloatArray, tol: Tolerance
 ) -> tuple[FloatArray, FloatArray, IntArray, FloatArray, IntArray]:
+    if len(A) == 0:
+        empty = np.zeros(0, dtype=np.intp)
+        return A, b, empty, np.ones(0), empty
     norms = np.sqrt(np.einsum("ij,ij->i", A, A))
-    big = float(norms.max()) if len(norms) else 0.0
-    cutoff = tol.zero_row * big if big > 1.0 else tol.zero_row
-    keep = np.flatnonzero(norms > cutoff)
-    zero = np.flatnonzero(norms <= cutoff)
+    if float(norms.min()) > tol.zero_row:  # the common case: no zero rows
+        return A / norms[:, None], b / norms, np.arange(len(A)), norms, np.zeros(0, np.intp)
+    keep = np.flatnonzero(norms > tol.zero_row)
+    zero = np.flatnonzero(norms <= tol.zero_row)
     scale = norms[keep]
     return A[keep] / scale[:, None], b[keep] / scale, keep, scale, zero
 
@@ -230,7 +241,7 @@ def normalise(
     n, d = Am.shape
     if d == 0:
         raise InputError("A must have at least one column (the number of variables d >= 1)")
-    bv = np.zeros(n) if b is None else as_vector(b, "b", n, "A")
+    bv = _zeros(n) if b is None else as_vector(b, "b", n, "A")
     if A_eq is None:
         if b_eq is not None:
             raise InputError("b_eq was given without A_eq")
@@ -238,21 +249,21 @@ def normalise(
     else:
         Em = as_matrix(A_eq, "A_eq", d)
     m = Em.shape[0]
-    ev = np.zeros(m) if b_eq is None else as_vector(b_eq, "b_eq", m, "A_eq")
+    ev = _zeros(m) if b_eq is None else as_vector(b_eq, "b_eq", m, "A_eq")
 
     An, bn, keep, scale, zero = _unit_rows(Am, bv, tol)
     En, en, keep_eq, scale_eq, zero_eq = _unit_rows(Em, ev, tol)
-    slack = tol.feasibility * max(1.0, float(np.abs(bv).max(initial=0.0)))
     violation: int | None = None
     violation_eq = False
-    bad = zero[bv[zero] > slack]
-    bad_eq = zero_eq[np.abs(ev[zero_eq]) > slack]
-    if len(bad):
-        violation = int(bad[0])
-    elif len(bad_eq):
-        violation, violation_eq = int(bad_eq[0]), True
-    arrays = (An, bn, En, en, scale, scale_eq)
-    for arr in arrays:
+    if len(zero) or len(zero_eq):
+        slack = tol.feasibility * max(1.0, float(np.abs(bv).max(initial=0.0)))
+        bad = zero[bv[zero] > slack]
+        bad_eq = zero_eq[np.abs(ev[zero_eq]) > slack]
+        if len(bad):
+            violation = int(bad[0])
+        elif len(bad_eq):
+            violation, violation_eq = int(bad_eq[0]), True
+    for arr in (An, bn, En, en, scale, scale_eq):
         arr.setflags(write=False)
     return LinearSystem(
         An, bn, En, en, keep, keep_eq, scale, scale_eq, n, m, violation, violation_eq

@@ -86,7 +86,7 @@ def unboundedness_test(
     method: str = "new",
     feasibility_first: bool = False,
     rank_method: RankMethod = "auto",
-    lp_form: str = "box",
+    lp_form: str = "stiemke",
     max_feasibility_tests: int | None = None,
     tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
@@ -111,8 +111,11 @@ def unboundedness_test(
         New test only: run the LP before the rank step.
     rank_method : {"auto", "svd", "qr"}
         New test only: factorisation of the rank step.
-    lp_form : {"box", "equality"}
-        New test only: first formulation of step 3 (the other is the fallback).
+    lp_form : {"stiemke", "box", "equality"}
+        New test only: first formulation of step 3 (the others are its fallbacks). ``"stiemke"``
+        solves the Farkas dual of the paper's LP (multipliers as variables, d rows),
+        ``"box"`` is ``max a*.x, A x >= 0, -1 <= x <= 1``, ``"equality"`` the paper's
+        ``{A x >= 0, a*.x = 1}``.
     max_feasibility_tests : int or None
         Simple test only: budget of feasibility tests (status ``UNKNOWN`` when exhausted).
     tol : Tolerance
