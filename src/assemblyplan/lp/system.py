@@ -56,10 +56,10 @@ def as_matrix(value: Any, name: str, d: int | None = None) -> FloatArray:
         arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} must be a numeric 2-D array; {exc}") from None
-    if arr.ndim == 2 and arr.size and (d is None or arr.shape[1] == d):
-        if np.isfinite(arr).all():  # the common case, checked with one pass
-            arr.setflags(write=False)
-            return arr
+    fine = arr.ndim == 2 and arr.size and (d is None or arr.shape[1] == d)
+    if fine and np.isfinite(arr).all():  # the common case, checked with one pass
+        arr.setflags(write=False)
+        return arr
     if arr.size == 0 and d is not None:
         arr = arr.reshape(0, d)
     if arr.ndim != 2:
