@@ -54,7 +54,25 @@ def _parser() -> argparse.ArgumentParser:
     )
     ub.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     ub.add_argument("--seed", type=int, default=0, help="random seed of the cells (default 0)")
+    ub.add_argument(
+        "--scale",
+        type=_positive_float,
+        default=1.0,
+        metavar="S",
+        help="run the cases at S times the paper's dimensions (default 1; e.g. 0.1 for a "
+        "smoke run)",
+    )
     return p
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0 < value <= 1:
+        raise argparse.ArgumentTypeError(f"must be in (0, 1]; got {text}")
+    return value
 
 
 def _progress(msg: str) -> None:
@@ -64,26 +82,34 @@ def _progress(msg: str) -> None:
 def _bench_unbounded(args: argparse.Namespace) -> int:
     from assemblyplan.bench import unbounded as ub
 
-    t0 = time.perf_counter()
-    out: dict[str, Any] = {"seed": args.seed, "quick": bool(args.quick)}
-    rows = ub.run_table2(quick=args.quick, seed=args.seed, progress=_progress)
-    out["table2"] = rows
-    print(ub.format_table2(rows))
-    if args.planning:
-        prow = ub.run_planning(seed=args.seed, quick=args.quick)
-        out["planning"] = prow
-        print()
-        print(ub.format_planning(prow))
-    out["seconds"] = time.perf_counter() - t0
-    if args.json:
+    sink = None
+    if args.json:  # fail before a minute of measuring, not after
         try:
-            with open(args.json, "w", encoding="utf-8") as fh:
-                json.dump(out, fh, indent=2)
-                fh.write("\n")
+            sink = open(args.json, "w", encoding="utf-8")  # noqa: SIM115
         except OSError as exc:
             print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
             return EXIT_USAGE
-        print(f"wrote {args.json}")
+    t0 = time.perf_counter()
+    out: dict[str, Any] = {"seed": args.seed, "quick": bool(args.quick), "scale": args.scale}
+    try:
+        rows = ub.run_table2(
+            quick=args.quick, seed=args.seed, progress=_progress, d_scale=args.scale
+        )
+        out["table2"] = rows
+        print(ub.format_table2(rows))
+        if args.planning:
+            prow = ub.run_planning(seed=args.seed, quick=args.quick)
+            out["planning"] = prow
+            print()
+            print(ub.format_planning(prow))
+        out["seconds"] = time.perf_counter() - t0
+        if sink is not None:
+            json.dump(out, sink, indent=2)
+            sink.write("\n")
+            print(f"wrote {args.json}")
+    finally:
+        if sink is not None:
+            sink.close()
     return EXIT_OK
 
 
