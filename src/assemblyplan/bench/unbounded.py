@@ -41,6 +41,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from assemblyplan.bench.cells import TABLE2_CASES, Cell, planning_cell, table2_case
 from assemblyplan.lp.highs import HighsBackend, RawSolution
@@ -282,6 +283,20 @@ def run_table2(
     return rows
 
 
+def _planning_calls(
+    A: NDArray[np.float64], sys: LinearSystem, backend: HighsBackend
+) -> dict[str, Callable[[], Any]]:
+    """The five measurements of one planning cell, as closures over that cell."""
+    tol = DEFAULT_TOLERANCE
+    return {
+        "rank": lambda: rank_step(sys.stacked(), tol),
+        "new": lambda: unboundedness_test(A, backend=backend),
+        "ff": lambda: unboundedness_test(A, feasibility_first=True, backend=backend),
+        "bare": lambda: bare_lp(sys, backend),
+        "simple": lambda: unboundedness_test(A, method="simple", backend=backend),
+    }
+
+
 def _samples_for(k: int, samples: int | Mapping[int, int] | None, quick: bool) -> int:
     if samples is None:
         full = 200 if k <= 5 else 100 if k <= 10 else 40
@@ -351,26 +366,24 @@ def run_planning(
             warm = [planning_cell(k, rng, rows_per_pair, bounded=bounded) for _ in range(3)]
             times: dict[str, list[float]] = {m: [] for m in ("rank", "new", "ff", "bare", "simple")}
             verdicts: dict[str, list[str]] = {m: [] for m in ("new", "ff", "simple", "by", "bare")}
-            for timed, cell in [(False, c) for c in warm] + [(True, c) for c in cells]:
+            order = list(times)
+            for i, (timed, cell) in enumerate(
+                [(False, c) for c in warm] + [(True, c) for c in cells]
+            ):
                 A = cell.A
                 sys = normalise(A, None, None, None, tol)
-                t0 = time.perf_counter()
-                rank_step(sys.stacked(), tol)
-                t1 = time.perf_counter()
-                rn = unboundedness_test(A, backend=backend)
-                t2 = time.perf_counter()
-                rf = unboundedness_test(A, feasibility_first=True, backend=backend)
-                t3 = time.perf_counter()
-                raw = bare_lp(sys, backend)
-                t4 = time.perf_counter()
-                rs = unboundedness_test(A, method="simple", backend=backend)
-                t5 = time.perf_counter()
+                calls = _planning_calls(A, sys, backend)
+                got: dict[str, Any] = {}
+                # Rotate the order per cell, so that no method always runs first on a new cell
+                # (the first call pays for cold caches).
+                for key in order[i % len(order) :] + order[: i % len(order)]:
+                    t0 = time.perf_counter()
+                    got[key] = calls[key]()
+                    if timed:
+                        times[key].append(time.perf_counter() - t0)
                 if not timed:
                     continue
-                for key, dt in zip(
-                    times, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4), strict=True
-                ):
-                    times[key].append(dt)
+                rn, rf, rs, raw = got["new"], got["ff"], got["simple"], got["bare"]
                 verdicts["new"].append(rn.status.value)
                 verdicts["ff"].append(rf.status.value)
                 verdicts["simple"].append(rs.status.value)

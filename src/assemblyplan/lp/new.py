@@ -8,14 +8,16 @@ On a normalised system ``{A x >= 0, A_eq x = 0}`` (unit rows, the cone ``S0`` of
 2. **Combined direction** ``a* = sum of the rows of A``. If ``a* = 0``, ``z = 1`` is a Stiemke
    certificate: bounded. (Equality rows are orthogonal to every direction and add nothing.)
 3. **One LP.** With full rank, ``S0 != {0}`` iff some ``u`` in ``S0`` has ``a*.u > 0``
-   (Lemma 2). The paper's formulation is ``{A x >= 0, A_eq x = 0, a*.x = 1}``; HiGHS answers
-   ``Unknown`` on it for large bounded cells (measured: 11 of 12 at d = 200, n = 500), so the
-   default is the equivalent **box LP** ``max a*.x, A x >= 0, A_eq x = 0, -1 <= x <= 1``, which is
-   always feasible. Its optimum is positive iff unbounded; the optimal ``x`` is the direction,
-   and when the optimum is 0 the row duals ``y`` give the Stiemke certificate ``z = 1 - y > 0``
-   (``A^T (1 - y) = a* - A^T y = 0`` since ``x = 0`` is interior to the box). When a
-   certificate does not check, the paper's equality form and the interior-point solver are
-   tried before the answer is "numerical".
+   (Lemma 2). The paper's formulation is ``C = {A x >= 0, A_eq x = 0, a*.x = 1}``; HiGHS answers
+   ``Unknown`` on it for large bounded cells (measured: 11 of 12 at d = 200, n = 500). The
+   default here is its Farkas alternative, the **Stiemke LP**
+   ``{y >= 0, w : A^T y + A_eq^T w = -a*}``: feasible iff ``C`` is infeasible. Its solution is
+   the bounded certificate ``z = 1 + y > 0`` (``A^T z + A_eq^T w = 0``) and, when it is
+   infeasible, HiGHS' dual ray is the direction. It has ``d`` rows instead of ``n + m``, and was
+   measured faster than ``C`` on every cell tried. Fallbacks, in order: the **box LP**
+   ``max a*.x, A x >= 0, A_eq x = 0, -1 <= x <= 1`` (always feasible; at optimum 0 the row
+   duals give ``z = 1 - y``), the paper's ``C`` (its Farkas ray gives ``z = y + lambda``), and
+   the box LP with the interior-point solver; when no certificate checks, "numerical".
 
 Option ``feasibility_first`` runs step 3 before step 1 (§5.1 notes that the LP can be the
 cheaper step); a positive optimum then decides without the factorisation.
