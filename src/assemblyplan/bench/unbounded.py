@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.bench.cells import TABLE2_CASES, Cell, planning_cell, table2_case
 from assemblyplan.lp.highs import HighsBackend, RawSolution
-from assemblyplan.lp.new import combined_direction, step3
+from assemblyplan.lp.new import combined_direction, new_test, step3
 from assemblyplan.lp.rank import rank_step
 from assemblyplan.lp.system import LinearSystem, normalise
 from assemblyplan.lp.unboundedness import unboundedness_test
@@ -292,6 +292,7 @@ def _planning_calls(
         "rank": lambda: rank_step(sys.stacked(), tol),
         "new": lambda: unboundedness_test(A, backend=backend),
         "ff": lambda: unboundedness_test(A, feasibility_first=True, backend=backend),
+        "core": lambda: new_test(sys, tol, backend),
         "bare": lambda: bare_lp(sys, backend),
         "simple": lambda: unboundedness_test(A, method="simple", backend=backend),
     }
@@ -348,7 +349,9 @@ def run_planning(
     list of dict
         Per ``(k, variant)``: ``d``, median ``rows``, medians in microseconds ``rank_us`` (rank
         step on the normalised rows), ``new_us`` (whole ``unboundedness_test``, homogeneous),
-        ``new_ff_us`` (the same with ``feasibility_first=True``), ``bare_us`` (:func:`bare_lp`),
+        ``new_ff_us`` (the same with ``feasibility_first=True``), ``core_us`` (the new test on
+        the already normalised system, :func:`assemblyplan.lp.new.new_test`, as a planner calls
+        it: no validation, no result object), ``bare_us`` (:func:`bare_lp`),
         ``simple_us``; ``new_over_bare``; counts of verdicts matching the construction
         (``new_ok``, ``new_ff_ok``, ``simple_ok``) and summaries of verdicts, deciding steps and
         bare-LP statuses.
@@ -364,26 +367,28 @@ def run_planning(
             rng = np.random.default_rng([seed, k, v])
             cells = [planning_cell(k, rng, rows_per_pair, bounded=bounded) for _ in range(n)]
             warm = [planning_cell(k, rng, rows_per_pair, bounded=bounded) for _ in range(3)]
-            times: dict[str, list[float]] = {m: [] for m in ("rank", "new", "ff", "bare", "simple")}
+            times: dict[str, list[float]] = {
+                m: [] for m in ("rank", "new", "ff", "core", "bare", "simple")
+            }
             verdicts: dict[str, list[str]] = {m: [] for m in ("new", "ff", "simple", "by", "bare")}
-            order = list(times)
-            for i, (timed, cell) in enumerate(
-                [(False, c) for c in warm] + [(True, c) for c in cells]
+            prepared = [(c.A, normalise(c.A, None, None, None, tol)) for c in warm + cells]
+            calls = [_planning_calls(A, sys, backend) for A, sys in prepared]
+            got: dict[str, list[Any]] = {key: [] for key in times}
+            # Each method in its own pass over all cells (steady state, as a planner calls it),
+            # in two rounds of opposite order, so that no method always runs after another.
+            for round_ in (list(times), list(reversed(times))):
+                for key in round_:
+                    for j, call in enumerate(calls):
+                        t0 = time.perf_counter()
+                        res = call[key]()
+                        dt = time.perf_counter() - t0
+                        if j >= len(warm):
+                            times[key].append(dt)
+                            if round_[0] == "rank":
+                                got[key].append(res)
+            for rn, rf, rs, raw in zip(
+                got["new"], got["ff"], got["simple"], got["bare"], strict=True
             ):
-                A = cell.A
-                sys = normalise(A, None, None, None, tol)
-                calls = _planning_calls(A, sys, backend)
-                got: dict[str, Any] = {}
-                # Rotate the order per cell, so that no method always runs first on a new cell
-                # (the first call pays for cold caches).
-                for key in order[i % len(order) :] + order[: i % len(order)]:
-                    t0 = time.perf_counter()
-                    got[key] = calls[key]()
-                    if timed:
-                        times[key].append(time.perf_counter() - t0)
-                if not timed:
-                    continue
-                rn, rf, rs, raw = got["new"], got["ff"], got["simple"], got["bare"]
                 verdicts["new"].append(rn.status.value)
                 verdicts["ff"].append(rf.status.value)
                 verdicts["simple"].append(rs.status.value)
@@ -399,10 +404,12 @@ def run_planning(
                 "rank_us": _median_us(times["rank"]),
                 "new_us": _median_us(times["new"]),
                 "new_ff_us": _median_us(times["ff"]),
+                "core_us": _median_us(times["core"]),
                 "bare_us": _median_us(times["bare"]),
                 "simple_us": _median_us(times["simple"]),
             }
             row["new_over_bare"] = row["new_us"] / row["bare_us"]
+            row["core_over_bare"] = row["core_us"] / row["bare_us"]
             row["new_ok"] = sum(s == expected for s in verdicts["new"])
             row["new_ff_ok"] = sum(s == expected for s in verdicts["ff"])
             row["simple_ok"] = sum(s == expected for s in verdicts["simple"])
@@ -556,8 +563,8 @@ def format_planning(rows: Sequence[Mapping[str, Any]]) -> str:
     """
     groups = [
         ("cell", ["k", "d", "rows", "variant", "cells"]),
-        ("median microseconds", ["rank", "new", "new(ff)", "bare LP", "simple"]),
-        ("ratio", ["new/bare"]),
+        ("median microseconds", ["rank", "new", "new(ff)", "core", "bare LP", "simple"]),
+        ("ratio", ["new/bare", "core/bare"]),
         ("verdict ok", ["new", "ff", "simple"]),
         ("new decided by", ["step"]),
         ("notes (prototype)", ["rank", "new", "bare", "simple"]),
@@ -576,9 +583,11 @@ def format_planning(rows: Sequence[Mapping[str, Any]]) -> str:
             us(r["rank_us"]),
             us(r["new_us"]),
             us(r["new_ff_us"]),
+            us(r["core_us"]),
             us(r["bare_us"]),
             us(r["simple_us"]),
             _ratio(r["new_over_bare"]),
+            _ratio(r["core_over_bare"]),
             f"{r['new_ok']}/{r['cells']}",
             f"{r['new_ff_ok']}/{r['cells']}",
             f"{r['simple_ok']}/{r['cells']}",

@@ -96,6 +96,7 @@ class HighsBackend:
         self._h: Any = core()
         self._h.setOptionValue("output_flag", False)
         self._error = highspy.HighsStatus.kError
+        self._statuses: dict[Any, tuple[str, LPStatus]] = {}
         self._bounds: dict[int, tuple[FloatArray, FloatArray, NDArray[np.int32]]] = {}
         self._options: dict[str, Any] = {}
         self._set("threads", 1)
@@ -190,8 +191,11 @@ class HighsBackend:
             raise SolverError(f"HiGHS refused a {n} x {d} model")
         self.calls += 1
         h.run()
-        name = h.getModelStatus().name
-        status = status_from_highs(name)
+        code = h.getModelStatus()
+        known = self._statuses.get(code)
+        if known is None:
+            known = self._statuses[code] = (code.name, status_from_highs(code.name))
+        name, status = known
         if status is LPStatus.FEASIBLE:
             sol = h.getSolution()
             return RawSolution(

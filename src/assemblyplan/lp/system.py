@@ -180,10 +180,16 @@ class LinearSystem:
         -------
         (n_in,) and (m_in,) float arrays
         """
-        zi = np.full(self.n_in, fill)
-        zi[self.keep] = z / self.scale
-        wi = np.zeros(self.m_in)
-        wi[self.keep_eq] = w / self.scale_eq
+        if len(self.keep) == self.n_in:  # no zero rows were removed: keep is 0..n-1
+            zi = z / self.scale
+        else:
+            zi = np.full(self.n_in, fill)
+            zi[self.keep] = z / self.scale
+        if len(self.keep_eq) == self.m_in:
+            wi = w / self.scale_eq
+        else:
+            wi = np.zeros(self.m_in)
+            wi[self.keep_eq] = w / self.scale_eq
         return zi, wi
 
 
