@@ -1,0 +1,132 @@
+"""Convex decomposition of planar polygons with holes (DESIGN.md §2: parts are unions of convex pieces).
+
+A constrained Delaunay triangulation of the polygon (shapely / GEOS) is merged greedily into
+convex pieces (Hertel-Mehlhorn): a diagonal is removed whenever the union of the two pieces it
+separates is still convex. The result has at most four times the minimum number of pieces and is
+exact in the sense that the pieces tile the polygon (their union is the polygon, interiors are
+disjoint), which the tests check with shapely.
+
+Examples
+--------
+>>> from assemblyplan.geometry.polygon import make_polygon
+>>> from assemblyplan.geometry.decompose import convex_pieces
+>>> L = make_polygon([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]])
+>>> len(convex_pieces(L))
+2
+>>> square = make_polygon([[0, 0], [1, 0], [1, 1], [0, 1]])
+>>> convex_pieces(square)[0].tolist()
+[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.geometry.polygon import PolygonWithHoles, ring_area
+
+__all__ = ["convex_pieces", "is_convex", "simplify_convex"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _cross(o: FloatArray, a: FloatArray, b: FloatArray) -> float:
+    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+
+
+def is_convex(ring: FloatArray, rtol: float = 1e-12) -> bool:
+    """Whether a ccw ring is convex (collinear vertices allowed).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_convex(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]))
+    True
+    >>> is_convex(np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 0.2], [1.0, 1.0]]))
+    False
+    """
+    m = len(ring)
+    scale = float(np.abs(ring - ring.mean(axis=0)).max()) ** 2
+    for i in range(m):
+        if _cross(ring[i - 1], ring[i], ring[(i + 1) % m]) < -rtol * scale:
+            return False
+    return True
+
+
+def simplify_convex(ring: FloatArray, rtol: float = 1e-12) -> FloatArray:
+    """Drop collinear vertices of a convex ccw ring; start at the lexicographically least vertex."""
+    scale = float(np.abs(ring - ring.mean(axis=0)).max()) ** 2
+    pts = [p for p in ring]
+    changed = True
+    while changed and len(pts) > 3:
+        changed = False
+        for i in range(len(pts)):
+            if abs(_cross(pts[i - 1], pts[i], pts[(i + 1) % len(pts)])) <= rtol * scale:
+                del pts[i]
+                changed = True
+                break
+    out = np.array(pts, dtype=np.float64)
+    start = int(np.lexsort((out[:, 1], out[:, 0]))[0])
+    out = np.roll(out, -start, axis=0)
+    out.setflags(write=False)
+    return out
+
+
+def _triangles(poly: PolygonWithHoles) -> list[list[tuple[float, float]]]:
+    import shapely
+
+    tris = shapely.constrained_delaunay_triangles(poly.to_shapely())
+    out = []
+    for t in shapely.get_parts(tris):
+        ring = np.asarray(t.exterior.coords)[:-1]
+        if ring_area(ring) < 0:
+            ring = ring[::-1]
+        if ring_area(ring) > 0:
+            out.append([(float(x), float(y)) for x, y in ring])
+    return out
+
+
+def _merge(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> list | None:
+    """Union of two ccw convex rings sharing exactly one edge, if convex; else None."""
+    na, nb = len(a), len(b)
+    for i in range(na):
+        p, q = a[i], a[(i + 1) % na]
+        for j in range(nb):
+            if b[j] == q and b[(j + 1) % nb] == p:
+                # walk a from q around to p, then b from p around to q
+                ring = [a[(i + 1 + k) % na] for k in range(na)]  # q ... p
+                ring += [b[(j + 2 + k) % nb] for k in range(nb - 2)]  # after p ... before q
+                arr = np.array(ring)
+                return ring if is_convex(arr) else None
+    return None
+
+
+def convex_pieces(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
+    """Convex pieces (ccw ``(m, 2)`` read-only arrays) that tile ``poly``.
+
+    Parameters
+    ----------
+    poly : PolygonWithHoles
+
+    Returns
+    -------
+    tuple of (m, 2) float arrays
+        A single piece when ``poly`` is convex and has no holes.
+    """
+    if not poly.holes and is_convex(poly.exterior):
+        return (simplify_convex(poly.exterior),)
+    pieces = _triangles(poly)
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(pieces)):
+            for j in range(i + 1, len(pieces)):
+                u = _merge(pieces[i], pieces[j])
+                if u is not None:
+                    pieces[i] = u
+                    del pieces[j]
+                    merged = True
+                    break
+            if merged:
+                break
+    return tuple(simplify_convex(np.array(p, dtype=np.float64)) for p in pieces)

@@ -1,0 +1,152 @@
+"""Planar polygons with holes: validation and orientation (input boundary of 2D parts).
+
+A :class:`PolygonWithHoles` holds an exterior ring (counter-clockwise) and hole rings
+(clockwise), as read-only ``(m, 2)`` arrays without the closing vertex. :func:`make_polygon`
+validates raw rings and returns one, or raises :class:`ValueError` with the fault named
+(the caller adds the file and part).
+
+Examples
+--------
+>>> from assemblyplan.geometry.polygon import make_polygon
+>>> p = make_polygon([[0, 0], [0, 1], [1, 1], [1, 0]])
+>>> p.exterior.tolist()
+[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+>>> p.area
+1.0
+>>> make_polygon([[0, 0], [1, 1], [1, 0], [0, 1]])
+Traceback (most recent call last):
+...
+ValueError: the polygon is self-intersecting (Self-intersection[0.5 0.5])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["PolygonWithHoles", "make_polygon", "ring_area"]
+
+FloatArray = NDArray[np.float64]
+
+
+def ring_area(ring: FloatArray) -> float:
+    """Signed area of a closed ring given without its closing vertex (positive: ccw).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ring_area(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
+    0.5
+    """
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+@dataclass(frozen=True, eq=False)
+class PolygonWithHoles:
+    """A valid planar polygon: ccw exterior, cw holes, read-only ``(m, 2)`` float arrays."""
+
+    exterior: FloatArray
+    holes: tuple[FloatArray, ...] = ()
+
+    @property
+    def area(self) -> float:
+        """Area (exterior minus holes)."""
+        return ring_area(self.exterior) + sum(ring_area(h) for h in self.holes)
+
+    def to_shapely(self) -> Any:
+        """The same polygon as a ``shapely.Polygon``."""
+        import shapely
+
+        return shapely.Polygon(self.exterior, [h for h in self.holes])
+
+    def translated(self, offset: Sequence[float]) -> PolygonWithHoles:
+        """The polygon moved by ``offset``."""
+        o = np.asarray(offset, dtype=np.float64)
+        return PolygonWithHoles(_ro(self.exterior + o), tuple(_ro(h + o) for h in self.holes))
+
+
+def _ro(a: FloatArray) -> FloatArray:
+    a = np.array(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+def _clean_ring(raw: Any, what: str) -> FloatArray:
+    try:
+        ring = np.array(raw, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be a list of [x, y] points") from None
+    if ring.ndim != 2 or ring.shape[1] != 2:
+        raise ValueError(f"{what} must be a list of [x, y] points; got shape {ring.shape}")
+    if not np.all(np.isfinite(ring)):
+        raise ValueError(f"{what} has a coordinate that is NaN or infinite")
+    if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
+        ring = ring[:-1]
+    # drop consecutive duplicates
+    keep = np.ones(len(ring), dtype=bool)
+    keep[1:] = np.any(ring[1:] != ring[:-1], axis=1)
+    ring = ring[keep]
+    if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
+        ring = ring[:-1]
+    if len(np.unique(ring, axis=0)) < 3:
+        raise ValueError(f"{what} has fewer than three distinct vertices")
+    return ring
+
+
+def make_polygon(exterior: Any, holes: Sequence[Any] = ()) -> PolygonWithHoles:
+    """Validate rings and build a :class:`PolygonWithHoles`.
+
+    Parameters
+    ----------
+    exterior : array_like of shape (m, 2)
+        Outer ring, either orientation, closing vertex optional.
+    holes : sequence of array_like
+        Hole rings.
+
+    Returns
+    -------
+    PolygonWithHoles
+
+    Raises
+    ------
+    ValueError
+        Fewer than three distinct vertices, NaN or inf, zero area, a self-intersecting ring,
+        or a hole not inside the exterior (or touching it or another hole along a line).
+    """
+    import shapely
+    from shapely.validation import explain_validity
+
+    ext = _clean_ring(exterior, "the polygon")
+    hs = [_clean_ring(h, f"hole {i}") for i, h in enumerate(holes)]
+    if np.linalg.matrix_rank(ext - ext.mean(axis=0)) < 2:
+        raise ValueError("the polygon has zero area (its vertices are collinear)")
+    outer = shapely.Polygon(ext)
+    if not outer.is_valid:
+        raise ValueError(f"the polygon is self-intersecting ({explain_validity(outer)})")
+    if abs(ring_area(ext)) <= 0.0:
+        raise ValueError("the polygon has zero area")
+    for i, h in enumerate(hs):
+        hp = shapely.Polygon(h)
+        if abs(ring_area(h)) <= 0.0:
+            raise ValueError(f"hole {i} has zero area")
+        if not hp.is_valid:
+            raise ValueError(f"hole {i} is self-intersecting ({explain_validity(hp)})")
+        if not outer.contains(hp):
+            raise ValueError(f"hole {i} is not inside the polygon")
+    if ring_area(ext) < 0:
+        ext = ext[::-1]
+    hs = [h[::-1] if ring_area(h) > 0 else h for h in hs]
+    full = shapely.Polygon(ext, hs)
+    if not full.is_valid:
+        raise ValueError(f"the holes overlap or cut the polygon ({explain_validity(full)})")
+    if full.area <= 0:
+        raise ValueError("the polygon has zero area")
+    # start the exterior at its lexicographically smallest vertex (canonical form)
+    start = int(np.lexsort((ext[:, 1], ext[:, 0]))[0])
+    ext = np.roll(ext, -start, axis=0)
+    return PolygonWithHoles(_ro(ext), tuple(_ro(h) for h in hs))
