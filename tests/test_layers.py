@@ -12,15 +12,17 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "assemblyplan"
 SHARED = {"errors", "tolerance", "__init__"}
+# io, viz, verify and geometry are leaves or near-leaves; api and cli orchestrate everything.
 ALLOWED: dict[str, set[str]] = {
     "cli": {"*"},
+    "api": {"*"},
     "bench": {"lp", "planners", "constraints", "geometry", "problem", "plan", "io", "verify"},
     "planners": {"constraints", "lp", "plan", "problem"},
     "constraints": {"geometry", "lp", "problem"},
     "verify": {"geometry", "problem", "plan"},
     "io": {"geometry", "problem", "plan"},
     "viz": {"geometry", "problem", "plan"},
-    "geometry": {"problem"},
+    "geometry": set(),
     "lp": set(),
     "plan": {"problem"},
     "problem": {"geometry"},

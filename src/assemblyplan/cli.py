@@ -1,12 +1,17 @@
 """The ``assemblyplan`` command line.
 
-Subcommands (more arrive with the planners):
+Subcommands:
 
+* ``assemblyplan plan FILE [--method mhanded] [--json] [-o plan.json] [--min-hands] ...``:
+  plan a disassembly, verify it, print a summary (or the plan as JSON).
+* ``assemblyplan verify FILE plan.json``: re-check a plan file with the independent verifier.
+* ``assemblyplan animate FILE plan.json -o out.gif|out.mp4|out.png``: pictures of a plan.
 * ``assemblyplan bench unbounded [--quick] [--planning] [--json FILE]``: the paper's Table 2
   (§5.1) measured here, beside the paper's figures; ``--planning`` adds planning-size cells.
 
-Exit codes: 0 success, 2 bad input or usage, 4 internal error. No traceback reaches the user
-unless ``ASSEMBLYPLAN_DEBUG=1`` is set.
+Exit codes: 0 success (``plan``: a motion was found; ``verify``: the plan holds), 1 proved
+interlocked (``verify``: the plan fails), 2 bad input or usage, 3 unknown (a budget ran out),
+4 internal error. No traceback reaches the user unless ``ASSEMBLYPLAN_DEBUG=1`` is set.
 """
 
 from __future__ import annotations
@@ -20,7 +25,9 @@ from collections.abc import Sequence
 from typing import Any
 
 EXIT_OK = 0
+EXIT_INTERLOCKED = 1
 EXIT_USAGE = 2
+EXIT_UNKNOWN = 3
 EXIT_INTERNAL = 4
 
 
@@ -32,6 +39,56 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-V", "--version", action="store_true", help="print the version and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    pl = sub.add_parser(
+        "plan",
+        help="plan a disassembly of an assembly file and verify it",
+        description="Plan how to take an assembly apart (.json or .svg), check the plan with "
+        "the independent verifier, and print a summary or the plan.",
+    )
+    pl.add_argument("file", help="assembly file (.json or .svg)")
+    pl.add_argument(
+        "--method",
+        default="mhanded",
+        choices=["mhanded"],
+        help="planner: mhanded = one simultaneous one-shot motion per step (paper §4.2)",
+    )
+    pl.add_argument("--json", action="store_true", help="print the plan as JSON")
+    pl.add_argument("-o", "--output", metavar="PLAN", help="write the plan to this JSON file")
+    pl.add_argument(
+        "--min-hands",
+        action="store_true",
+        help="also find the fewest hands of a one-shot motion (proved optimal, or a bound)",
+    )
+    pl.add_argument("--time-limit", type=float, metavar="S", help="seconds before 'unknown'")
+    pl.add_argument(
+        "--budget-cells", type=int, metavar="N", help="most cells tested before 'unknown'"
+    )
+    pl.add_argument(
+        "--no-heuristic",
+        action="store_true",
+        help="mhanded: do not drop disjunctions implied by the convex cell (paper §4.2.1)",
+    )
+    pl.add_argument(
+        "--search",
+        default="backtrack",
+        choices=["backtrack", "dnf"],
+        help="mhanded: explore the normal form by pruned backtracking (default) or cell by "
+        "cell as the paper does",
+    )
+    pl.add_argument(
+        "--unbounded-test", default="new", choices=["new", "simple"], help="paper §3.3 or §3.2"
+    )
+    ve = sub.add_parser("verify", help="check a plan file with the independent verifier")
+    ve.add_argument("file", help="assembly file")
+    ve.add_argument("plan", help="plan file (JSON) written by 'assemblyplan plan -o'")
+    an = sub.add_parser("animate", help="draw a plan: GIF or MP4 animation, PNG storyboard")
+    an.add_argument("file", help="assembly file")
+    an.add_argument("plan", help="plan file (JSON)")
+    an.add_argument(
+        "-o", "--output", required=True, metavar="OUT", help="out.gif, out.mp4 or out.png"
+    )
+    an.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
+    an.add_argument("--seconds", type=float, default=4.0, help="length of the animation")
     bench = sub.add_parser("bench", help="reproduce the paper's tables on this machine")
     bsub = bench.add_subparsers(dest="bench", metavar="BENCHMARK", required=True)
     ub = bsub.add_parser(
@@ -113,6 +170,123 @@ def _bench_unbounded(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _load_plan(path: str) -> Any:
+    from assemblyplan.errors import InputError
+    from assemblyplan.plan import Plan
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    try:
+        return Plan.from_dict(data)
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None
+
+
+def _fmt_vec(v: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+
+
+def _summary(asm: Any, plan: Any) -> str:
+    lines = [f"{asm.name}: {len(asm.parts)} parts, base {asm.base!r}: {plan.verdict}"]
+    extra, stats = plan.extra, plan.stats
+    if plan.verdict == "disassemblable":
+        hands = extra.get("hands")
+        lines.append(f"  one-shot motion with {hands} hand{'s' if hands != 1 else ''}:")
+        vel = extra.get("velocities") or {}
+        for group in extra.get("groups", []):
+            v = vel.get(group[0], [0.0, 0.0])
+            label = "stays (base)" if asm.base in group else f"moves {_fmt_vec(v)}"
+            lines.append(f"    {', '.join(group)}: {label}")
+        if "min_hands" in extra:
+            how = "proved" if extra.get("min_hands_proved") else "upper bound"
+            lines.append(f"  fewest hands: {extra['min_hands']} ({how})")
+        if plan.stuck:
+            lines.append(
+                "  stay together (no one-shot motion separates them): "
+                + "; ".join(", ".join(s) for s in plan.stuck)
+            )
+        lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
+    elif plan.verdict == "interlocked":
+        lines.append("  no one-shot translation separates any part (exhaustive search)")
+    else:
+        lines.append(f"  undecided: {stats.get('decided_by', '')}")
+    sec = stats.get("seconds", {})
+    lines.append(
+        f"  cells tested {stats.get('cells_tested', 0)}, settled by the heuristic "
+        f"{stats.get('heuristic_settled', 0)}, unboundedness tests "
+        f"{stats.get('unboundedness_tests', 0)}, LP calls {stats.get('lp_calls', 0)}, "
+        f"{sec.get('total', 0.0):.3f} s"
+    )
+    return "\n".join(lines)
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from assemblyplan.api import load, plan
+
+    asm = load(args.file)
+    result = plan(
+        asm,
+        args.method,
+        heuristic=not args.no_heuristic,
+        search=args.search,
+        time_limit=args.time_limit,
+        budget_cells=args.budget_cells,
+        min_hands=args.min_hands,
+        unbounded_test=args.unbounded_test,
+    )
+    data = result.to_dict()
+    if args.output:
+        try:
+            with open(args.output, "w", encoding="utf-8") as fh:
+                json.dump(data, fh, indent=2)
+                fh.write("\n")
+        except OSError as exc:
+            print(f"assemblyplan: cannot write {args.output}: {exc.strerror}", file=sys.stderr)
+            return EXIT_USAGE
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(_summary(asm, result))
+        if args.output:
+            print(f"wrote {args.output}")
+    return {"disassemblable": EXIT_OK, "interlocked": EXIT_INTERLOCKED}.get(
+        result.verdict, EXIT_UNKNOWN
+    )
+
+
+def _verify(args: argparse.Namespace) -> int:
+    from assemblyplan.api import load, verify
+
+    asm = load(args.file)
+    plan = _load_plan(args.plan)
+    report = verify(asm, plan)
+    if report.ok:
+        print(f"{args.plan}: the plan holds for {args.file} ({report.steps_checked} steps checked)")
+        return EXIT_OK
+    print(f"{args.plan}: the plan FAILS for {args.file}:")
+    for failure in report.failures:
+        print(f"  {failure}")
+    return EXIT_INTERLOCKED
+
+
+def _animate(args: argparse.Namespace) -> int:
+    from assemblyplan.api import load
+    from assemblyplan.viz import animate
+
+    asm = load(args.file)
+    plan = _load_plan(args.plan)
+    out = animate(asm, plan, args.output, fps=args.fps, seconds=args.seconds)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code.
 
@@ -137,11 +311,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     from assemblyplan.errors import InputError
 
     try:
+        if args.command == "plan":
+            return _plan(args)
+        if args.command == "verify":
+            return _verify(args)
+        if args.command == "animate":
+            return _animate(args)
         if args.command == "bench" and args.bench == "unbounded":
             return _bench_unbounded(args)
         parser.print_help()
         return EXIT_USAGE
     except InputError as exc:
+        print(f"assemblyplan: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except ImportError as exc:  # an optional dependency is missing
         print(f"assemblyplan: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

@@ -12,7 +12,7 @@ True
 
 from __future__ import annotations
 
-__all__ = ["AssemblyPlanError", "InputError", "SolverError"]
+__all__ = ["AssemblyPlanError", "InputError", "SolverError", "VerificationError"]
 
 
 class AssemblyPlanError(Exception):
@@ -25,3 +25,7 @@ class InputError(AssemblyPlanError, ValueError):
 
 class SolverError(AssemblyPlanError, RuntimeError):
     """The LP back end itself failed to load a model (never a verdict on the model)."""
+
+
+class VerificationError(AssemblyPlanError, RuntimeError):
+    """A planner produced a plan that the independent verifier rejects: an internal error."""

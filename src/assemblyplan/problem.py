@@ -104,6 +104,18 @@ class Assembly:
         """The part called ``name``."""
         return self.parts[self._index[name]]
 
+    def subassembly(self, names: Sequence[str]) -> Assembly:
+        """The assembly of the parts ``names`` (input order kept), in the same placement.
+
+        The base stays the base when it is among them; otherwise the first of them is.
+        """
+        wanted = set(names)
+        parts = tuple(p for p in self.parts if p.name in wanted)
+        base = self.base if self.base in wanted else parts[0].name
+        groups = tuple(g for g in self.groups if set(g) <= wanted)
+        index = {p.name: i for i, p in enumerate(parts)}
+        return Assembly(self.name, self.dimension, parts, base, groups, self.source, index)
+
     @property
     def bounds(self) -> FloatArray:
         """``(2, D)`` bounding box of the whole assembly."""

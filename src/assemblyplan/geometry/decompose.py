@@ -1,4 +1,4 @@
-"""Convex decomposition of planar polygons with holes (DESIGN.md §2: parts are unions of convex pieces).
+"""Convex decomposition of planar polygons with holes (DESIGN.md §2: unions of convex pieces).
 
 A constrained Delaunay triangulation of the polygon (shapely / GEOS) is merged greedily into
 convex pieces (Hertel-Mehlhorn): a diagonal is removed whenever the union of the two pieces it
@@ -47,16 +47,13 @@ def is_convex(ring: FloatArray, rtol: float = 1e-12) -> bool:
     """
     m = len(ring)
     scale = float(np.abs(ring - ring.mean(axis=0)).max()) ** 2
-    for i in range(m):
-        if _cross(ring[i - 1], ring[i], ring[(i + 1) % m]) < -rtol * scale:
-            return False
-    return True
+    return all(_cross(ring[i - 1], ring[i], ring[(i + 1) % m]) >= -rtol * scale for i in range(m))
 
 
 def simplify_convex(ring: FloatArray, rtol: float = 1e-12) -> FloatArray:
     """Drop collinear vertices of a convex ccw ring; start at the lexicographically least vertex."""
     scale = float(np.abs(ring - ring.mean(axis=0)).max()) ** 2
-    pts = [p for p in ring]
+    pts = list(ring)
     changed = True
     while changed and len(pts) > 3:
         changed = False

@@ -62,7 +62,7 @@ class PolygonWithHoles:
         """The same polygon as a ``shapely.Polygon``."""
         import shapely
 
-        return shapely.Polygon(self.exterior, [h for h in self.holes])
+        return shapely.Polygon(self.exterior, list(self.holes))
 
     def translated(self, offset: Sequence[float]) -> PolygonWithHoles:
         """The polygon moved by ``offset``."""

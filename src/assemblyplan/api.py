@@ -1,0 +1,187 @@
+"""The Python front door: ``load``, ``plan``, ``verify`` (DESIGN.md §4).
+
+:func:`plan` compiles an assembly's constraints, runs the chosen planner, turns the answer into
+a :class:`~assemblyplan.plan.Plan` and has the independent verifier check it before it is
+returned: a plan that fails verification is never returned as found
+(:class:`~assemblyplan.errors.VerificationError`).
+
+The m-handed method (paper §4.2) answers with one simultaneous one-shot motion; each group of
+more than one part that this motion leaves together is then planned again the same way, so the
+tree takes the assembly apart as far as one-shot motions can (parts that no one-shot motion
+separates are listed in ``stuck``).
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.api import plan
+>>> sq = lambda x, y: [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]
+>>> asm = make_assembly("row", 2, [planar_part("A", sq(0, 0)), planar_part("B", sq(1, 0)),
+...                                planar_part("C", sq(2, 0))])
+>>> p = plan(asm, method="mhanded")
+>>> p.verdict, p.verified, p.extra["hands"], p.extra["groups"]
+('disassemblable', True, 2, [['A'], ['B'], ['C']])
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+from typing import Any
+
+from assemblyplan.errors import InputError, VerificationError
+from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+
+__all__ = ["METHODS", "load", "plan", "verify"]
+
+METHODS = ("mhanded",)
+
+
+def load(path: str) -> Assembly:
+    """Read an assembly file (``.json`` or ``.svg``); see :mod:`assemblyplan.io`."""
+    from assemblyplan.io import load as _load
+
+    return _load(path)
+
+
+def verify(assembly: Assembly, plan: Plan) -> Any:
+    """Check a plan with the independent verifier (:func:`assemblyplan.verify.verify`)."""
+    from assemblyplan.verify import verify as _verify
+
+    return _verify(assembly, plan)
+
+
+def _mhanded_tree(
+    assembly: Assembly,
+    options: dict[str, Any],
+    totals: dict[str, Any],
+    stuck: list[tuple[str, ...]],
+    top: dict[str, Any],
+) -> PlanNode:
+    from assemblyplan.constraints.mhanded import compile_mhanded
+    from assemblyplan.planners.mhanded import plan_mhanded, to_node
+
+    t = time.perf_counter()
+    system = compile_mhanded(assembly)
+    totals["seconds"]["compile"] += time.perf_counter() - t
+    result = plan_mhanded(system, **options)
+    for key in ("cells_tested", "heuristic_settled", "unboundedness_tests", "lp_calls"):
+        totals[key] += result.stats.get(key, 0)
+    for key, sec in result.stats["seconds"].items():
+        totals["seconds"][key] = totals["seconds"].get(key, 0.0) + sec
+    if not top:
+        top.update(result=result, stats=dict(result.stats))
+    node = to_node(system, result)
+    if result.verdict != "disassemblable":
+        if result.verdict == "unknown":
+            totals["unknown"] = True
+        stuck.append(node.parts)
+        return node
+    children = []
+    sub_options = {k: v for k, v in options.items() if k != "min_hands"}
+    for group in result.groups:
+        if len(group) > 1:
+            children.append(
+                _mhanded_tree(assembly.subassembly(group), sub_options, totals, stuck, top)
+            )
+    return replace(node, children=tuple(children))
+
+
+def plan(
+    assembly: Assembly,
+    method: str = "mhanded",
+    *,
+    heuristic: bool = True,
+    search: str = "backtrack",
+    time_limit: float | None = None,
+    budget_cells: int | None = None,
+    min_hands: bool = False,
+    unbounded_test: str = "new",
+    tol: Tolerance = DEFAULT_TOLERANCE,
+) -> Plan:
+    """Plan the disassembly of an assembly and verify the plan.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    method : {"mhanded"}
+        The planner.
+    heuristic : bool
+        m-handed: the paper's projection heuristic.
+    search : {"backtrack", "dnf"}
+        m-handed: how the disjunctive normal form is explored.
+    time_limit : float or None
+        Seconds for the whole plan; running out gives verdict "unknown".
+    budget_cells : int or None
+        Most cells tested at the root; running out gives verdict "unknown".
+    min_hands : bool
+        m-handed: also find the fewest hands of a one-shot motion of the whole assembly.
+    unbounded_test : {"new", "simple"}
+    tol : Tolerance
+
+    Returns
+    -------
+    Plan
+        ``verified`` is True for every plan returned with a motion.
+
+    Raises
+    ------
+    InputError
+        Unknown method or options.
+    VerificationError
+        The planner produced a plan the verifier rejects (an internal error, never a result).
+    """
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
+    t0 = time.perf_counter()
+    totals: dict[str, Any] = {
+        "cells_tested": 0,
+        "heuristic_settled": 0,
+        "unboundedness_tests": 0,
+        "lp_calls": 0,
+        "seconds": {"compile": 0.0},
+        "unknown": False,
+    }
+    stuck: list[tuple[str, ...]] = []
+    top: dict[str, Any] = {}
+    options = {
+        "heuristic": heuristic,
+        "search": search,
+        "time_limit": time_limit,
+        "budget_cells": budget_cells,
+        "min_hands": min_hands,
+        "unbounded_test": unbounded_test,
+        "tol": tol,
+    }
+    tree = _mhanded_tree(assembly, options, totals, stuck, top)
+    root = top["result"]
+    verdict = root.verdict
+    stats: dict[str, Any] = {k: v for k, v in top["stats"].items() if k != "seconds"}
+    stats["total"] = {k: v for k, v in totals.items() if k not in ("seconds", "unknown")}
+    seconds = dict(totals["seconds"])
+    extra: dict[str, Any] = {"method": method, "hands": root.hands}
+    if min_hands and root.verdict == "disassemblable":
+        extra["min_hands"] = root.min_hands
+        extra["min_hands_proved"] = root.min_hands_proved
+    if root.velocities is not None:
+        extra["velocities"] = {
+            n: [float(x) for x in v] for n, v in zip(assembly.names, root.velocities, strict=True)
+        }
+    else:
+        extra["velocities"] = None
+    extra["groups"] = root.groups
+    result = Plan(verdict, tree, False, tuple(stuck), stats, extra)
+    if verdict == "disassemblable":
+        t = time.perf_counter()
+        report = verify(assembly, result)
+        seconds["verify"] = time.perf_counter() - t
+        if not report.ok:
+            raise VerificationError(
+                "the planner produced a plan that fails verification: "
+                + "; ".join(report.failures[:5])
+            )
+        result = replace(result, verified=True)
+    seconds["total"] = time.perf_counter() - t0
+    stats["seconds"] = seconds
+    return result

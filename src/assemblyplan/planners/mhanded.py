@@ -1,0 +1,552 @@
+"""m-handed one-shot disassembly of planar parts (paper §4.2, §5.2).
+
+Every part but the base gets a constant velocity; the motion separates the assembly when every
+pair's relative velocity lies in the pair's allowed cone (a ray that never enters the open
+configuration-space obstacle). The velocity constraints are system (1) of §4.2.1: a conjunction
+over the pairs of (disjunctions of) convex cones, compiled by
+:mod:`assemblyplan.constraints.mhanded`. The planner:
+
+1. **All pairs separated**: Dawson's construction, no LP. The convex hulls of pairwise separated
+   parts have disjoint interiors and are star-shaped about their centroids, so moving every part
+   with velocity ``c_i - c_base`` (``c`` the hull centroids) never makes two parts overlap: at
+   time ``t`` the assembly is the initial one scaled by ``1 + t`` with every hull shrunk about
+   its centre.
+2. **The convex cell** of all non-disjunctive pairs: one unboundedness test (§3.3). Bounded means
+   interlocked (every cell of the normal form lies inside it); with no disjunctive pair it
+   decides (the paper's polynomial case of no separated pair).
+3. **The paper's heuristic**: the convex cell is projected into each disjunctive pair's
+   relative-velocity plane; a disjunction whose cone contains the projection is implied and
+   dropped (one implied-inequality LP per cone row, :mod:`assemblyplan.lp.implied`).
+4. **Lazy search of the disjunctive normal form** with early stop. ``search="dnf"`` walks the
+   normal form cell by cell, as the paper does. ``search="backtrack"`` (default) tests partial
+   conjunctions: a bounded partial cell prunes every cell below it, and an unbounded direction
+   that already satisfies the remaining disjunctions ends the search. Both are exhaustive when
+   they answer "interlocked"; a budget that runs out answers "unknown".
+
+The answer is a velocity per part; parts of equal velocity form groups, and the number of hands
+is the number of groups that move relative to the base (groups minus one). ``min_hands`` searches
+for the fewest hands of any one-shot separating motion (:func:`min_hands_search`).
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.constraints.mhanded import compile_mhanded
+>>> from assemblyplan.planners.mhanded import plan_mhanded
+>>> sq = lambda x, y: [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]
+>>> asm = make_assembly("row", 2, [planar_part("A", sq(0, 0)), planar_part("B", sq(1, 0))])
+>>> r = plan_mhanded(compile_mhanded(asm))
+>>> r.verdict, r.hands, r.groups
+('disassemblable', 1, [['A'], ['B']])
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.constraints.mhanded import MHandedSystem, PairConstraint
+from assemblyplan.lp.highs import HighsBackend, default_backend
+from assemblyplan.lp.implied import implied_inequality
+from assemblyplan.lp.outcome import UStatus
+from assemblyplan.lp.unboundedness import unboundedness_test
+from assemblyplan.plan import PlanNode
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+
+__all__ = ["SEARCHES", "MHandedResult", "min_hands_search", "plan_mhanded", "to_node"]
+
+FloatArray = NDArray[np.float64]
+SEARCHES = ("backtrack", "dnf")
+GROUP_RTOL = 1e-7
+"""Velocities closer than this (relative to the fastest part) are one group."""
+
+
+@dataclass
+class _Budget:
+    cells: int | None
+    deadline: float | None
+    tested: int = 0
+
+    def exhausted(self) -> bool:
+        if self.cells is not None and self.tested >= self.cells:
+            return True
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+
+@dataclass
+class MHandedResult:
+    """Outcome of :func:`plan_mhanded`.
+
+    Attributes
+    ----------
+    verdict : str
+        ``"disassemblable"``, ``"interlocked"`` (proved: the search was exhaustive) or
+        ``"unknown"`` (a budget ran out, or an LP could not be decided).
+    velocities : (k, 2) float array or None
+        One velocity per part (the base's is 0), fastest part at unit speed.
+    groups : list of list of str
+        Parts of equal velocity; the base's group first.
+    hands : int or None
+        Moving groups (groups minus one).
+    min_hands : int or None
+        Fewest hands of any one-shot motion, when asked for.
+    min_hands_proved : bool
+        Whether ``min_hands`` is proved optimal (otherwise it is an upper bound).
+    stats : dict
+        ``cells_tested``, ``heuristic_settled``, ``disjunctive_pairs``, ``separated_pairs``,
+        ``nonseparated_pairs``, ``unboundedness_tests``, ``lp_calls``, ``seconds`` per phase,
+        ``decided_by`` and, for "unknown", what was explored.
+    """
+
+    verdict: str
+    velocities: FloatArray | None = None
+    groups: list[list[str]] = field(default_factory=list)
+    hands: int | None = None
+    min_hands: int | None = None
+    min_hands_proved: bool = False
+    stats: dict[str, Any] = field(default_factory=dict)
+
+
+def _stack(
+    blocks: Sequence[tuple[FloatArray, FloatArray]], d: int
+) -> tuple[FloatArray, FloatArray]:
+    rows = [b[0] for b in blocks if len(b[0])]
+    eqs = [b[1] for b in blocks if len(b[1])]
+    A = np.vstack(rows) if rows else np.zeros((0, d))
+    E = np.vstack(eqs) if eqs else np.zeros((0, d))
+    return A, E
+
+
+def _satisfies(system: MHandedSystem, pair: PairConstraint, x: FloatArray, tol: float) -> bool:
+    """Whether the relative velocity of ``pair`` under ``x`` lies in one of its cones."""
+    if pair.kind == "free":
+        return True
+    rel = system.relative_map(pair.i, pair.j) @ x
+    scale = max(float(np.abs(x).max(initial=0.0)), 1e-300)
+    if pair.kind == "blocked":
+        return float(np.abs(rel).max()) <= tol * scale
+    return any(bool(np.all(c @ rel >= -tol * scale)) for c in pair.rel_cones)
+
+
+def _groups(system: MHandedSystem, v: FloatArray) -> list[list[int]]:
+    speed = float(np.abs(v).max(initial=0.0))
+    reps: list[FloatArray] = [np.zeros(2)]
+    members: list[list[int]] = [[]]
+    for idx in range(len(v)):
+        if idx == system.base:
+            members[0].append(idx)
+            continue
+        for g, rep in enumerate(reps):
+            if float(np.abs(v[idx] - rep).max()) <= GROUP_RTOL * speed:
+                members[g].append(idx)
+                break
+        else:
+            reps.append(v[idx].copy())
+            members.append([idx])
+    return members
+
+
+class _Tester:
+    """Unboundedness tests of cells, counted against the budget."""
+
+    def __init__(
+        self, system: MHandedSystem, method: str, tol: Tolerance, backend: HighsBackend
+    ) -> None:
+        self.system, self.method, self.tol, self.backend = system, method, tol, backend
+        self.tests = 0
+        self.numerical = 0
+
+    def test(self, A: FloatArray, E: FloatArray) -> tuple[str, FloatArray | None]:
+        """``("unbounded", u)``, ``("bounded", None)`` or ``("unknown", None)``."""
+        self.tests += 1
+        if self.system.d == 0:
+            return "bounded", None
+        if len(A) == 0 and len(E) == 0:
+            u = np.zeros(self.system.d)
+            u[0] = 1.0
+            return "unbounded", u
+        r = unboundedness_test(
+            A if len(A) else np.zeros((0, self.system.d)),
+            A_eq=E if len(E) else None,
+            method=self.method,
+            tol=self.tol,
+            backend=self.backend,
+        )
+        if r.status is UStatus.UNBOUNDED:
+            return "unbounded", r.direction
+        if r.status is UStatus.BOUNDED:
+            return "bounded", None
+        self.numerical += 1
+        return "unknown", None
+
+
+def _heuristic(
+    system: MHandedSystem,
+    A: FloatArray,
+    E: FloatArray,
+    pairs: list[PairConstraint],
+    tol: Tolerance,
+    backend: HighsBackend,
+) -> tuple[list[PairConstraint], int]:
+    """Drop the disjunctive pairs whose constraint the convex cell already implies (§4.2.1)."""
+    left = []
+    calls = 0
+    for pair in pairs:
+        L = system.relative_map(pair.i, pair.j)
+        settled = False
+        for cone in pair.rel_cones:
+            ok = True
+            for row in cone:
+                calls += 1
+                if implied_inequality(A, E, row @ L, tol, backend).value != "feasible":
+                    ok = False
+                    break
+            if ok:
+                settled = True
+                break
+        if not settled:
+            left.append(pair)
+    return left, calls
+
+
+def _search_backtrack(
+    system: MHandedSystem,
+    base: list[tuple[FloatArray, FloatArray]],
+    pairs: list[PairConstraint],
+    tester: _Tester,
+    budget: _Budget,
+) -> tuple[str, FloatArray | None]:
+    d = system.d
+    explored_all = True
+    stack: list[tuple[tuple[FloatArray, FloatArray], ...]] = [()]
+    while stack:
+        if budget.exhausted():
+            return "unknown", None
+        chosen = stack.pop()
+        A, E = _stack([*base, *chosen], d)
+        budget.tested += 1
+        verdict, u = tester.test(A, E)
+        if verdict == "bounded":
+            continue
+        if verdict == "unknown":
+            explored_all = False  # cannot prune on an undecided cell, nor conclude from it
+            continue
+        assert u is not None
+        open_pairs = [p for p in pairs if not _satisfies(system, p, u, 1e-9)]
+        if not open_pairs:
+            return "found", u
+        # branch on the open pair with the fewest alternatives
+        pick = min(open_pairs, key=lambda p: len(p.alternatives))
+        for alt in reversed(pick.alternatives):
+            stack.append((*chosen, alt))
+    return ("exhausted" if explored_all else "unknown"), None
+
+
+def _search_dnf(
+    system: MHandedSystem,
+    base: list[tuple[FloatArray, FloatArray]],
+    pairs: list[PairConstraint],
+    tester: _Tester,
+    budget: _Budget,
+) -> tuple[str, FloatArray | None]:
+    explored_all = True
+    for combo in itertools.product(*(p.alternatives for p in pairs)):
+        if budget.exhausted():
+            return "unknown", None
+        A, E = _stack([*base, *combo], system.d)
+        budget.tested += 1
+        verdict, u = tester.test(A, E)
+        if verdict == "unbounded":
+            return "found", u
+        if verdict == "unknown":
+            explored_all = False
+    return ("exhausted" if explored_all else "unknown"), None
+
+
+def _finish(
+    system: MHandedSystem, x: FloatArray | None, velocities: FloatArray | None
+) -> tuple[FloatArray, list[list[int]]]:
+    """Velocities (unit top speed, groups snapped to exactly equal vectors) and groups."""
+    if velocities is None:
+        assert x is not None
+        v = system.velocities(x)
+    else:
+        v = velocities.copy()
+    speed = float(np.abs(v).max(initial=0.0))
+    if speed > 0:
+        v = v / speed
+    members = _groups(system, v)
+    snapped = v.copy()
+    for g, idxs in enumerate(members):
+        rep = np.zeros(2) if g == 0 else v[idxs[0]]
+        for idx in idxs:
+            snapped[idx] = rep
+    flat = np.zeros(system.d)
+    for part, c in system.columns.items():
+        flat[c : c + 2] = snapped[part]
+    if all(_satisfies(system, p, flat, 1e-9) for p in system.pairs):
+        v = snapped
+    else:  # snapping broke a constraint: keep the exact velocities, every part its own group
+        members = [[system.base]] + [[i] for i in range(len(v)) if i != system.base]
+    return v, [m for m in members if m]
+
+
+def plan_mhanded(
+    system: MHandedSystem,
+    *,
+    heuristic: bool = True,
+    search: str = "backtrack",
+    time_limit: float | None = None,
+    budget_cells: int | None = None,
+    min_hands: bool = False,
+    unbounded_test: str = "new",
+    extra_equalities: FloatArray | None = None,
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    backend: HighsBackend | None = None,
+) -> MHandedResult:
+    """Find a one-shot separating motion, or prove that none exists.
+
+    Parameters
+    ----------
+    system : MHandedSystem
+        From :func:`assemblyplan.constraints.mhanded.compile_mhanded`.
+    heuristic : bool
+        Use the paper's projection heuristic to drop implied disjunctions.
+    search : {"backtrack", "dnf"}
+        How the disjunctive normal form is explored.
+    time_limit : float or None
+        Seconds; running out answers "unknown".
+    budget_cells : int or None
+        Most cells tested; running out answers "unknown".
+    min_hands : bool
+        Also search for the fewest hands (:func:`min_hands_search`).
+    unbounded_test : {"new", "simple"}
+        The unboundedness test (§3.3 or §3.2).
+    extra_equalities : (e, d) float array or None
+        Rows ``R x = 0`` added to every cell (used by the min-hands search to merge parts).
+    tol : Tolerance
+    backend : HighsBackend or None
+
+    Returns
+    -------
+    MHandedResult
+    """
+    if search not in SEARCHES:
+        raise ValueError(f"search must be one of {SEARCHES}; got {search!r}")
+    be = backend if backend is not None else default_backend()
+    t0 = time.perf_counter()
+    deadline = None if time_limit is None else t0 + time_limit
+    res = _decide(
+        system,
+        heuristic,
+        search,
+        deadline,
+        budget_cells,
+        unbounded_test,
+        extra_equalities,
+        tol,
+        be,
+    )
+    if min_hands and res.verdict == "disassemblable":
+        t = time.perf_counter()
+        best, proved, explored = min_hands_search(
+            system,
+            res,
+            heuristic=heuristic,
+            search=search,
+            deadline=deadline,
+            unbounded_test=unbounded_test,
+            tol=tol,
+            backend=be,
+        )
+        res.min_hands, res.min_hands_proved = best, proved
+        res.stats["min_hands_assignments"] = explored
+        res.stats["seconds"]["min_hands"] = time.perf_counter() - t
+    res.stats["seconds"]["total"] = time.perf_counter() - t0
+    return res
+
+
+def _decide(
+    system: MHandedSystem,
+    heuristic: bool,
+    search: str,
+    deadline: float | None,
+    budget_cells: int | None,
+    unbounded_test: str,
+    extra_equalities: FloatArray | None,
+    tol: Tolerance,
+    be: HighsBackend,
+) -> MHandedResult:
+    t0 = time.perf_counter()
+    budget = _Budget(budget_cells, deadline)
+    calls0 = be.calls
+    d = system.d
+    seconds: dict[str, float] = {}
+    constrained = [p for p in system.pairs if p.kind != "free"]
+    stats: dict[str, Any] = {
+        "pairs": len(system.pairs),
+        "separated_pairs": sum(p.separated for p in system.pairs),
+        "nonseparated_pairs": sum(not p.separated for p in system.pairs),
+        "disjunctive_pairs": sum(p.kind == "disjunctive" for p in system.pairs),
+        "cells_tested": 0,
+        "heuristic_settled": 0,
+        "unboundedness_tests": 0,
+        "lp_calls": 0,
+        "seconds": seconds,
+    }
+
+    def done(
+        verdict: str, x: FloatArray | None = None, v: FloatArray | None = None, **kw: Any
+    ) -> MHandedResult:
+        stats["cells_tested"] = budget.tested
+        stats["unboundedness_tests"] = tester.tests
+        stats["lp_calls"] = be.calls - calls0
+        stats.update(kw)
+        res = MHandedResult(verdict, stats=stats)
+        if verdict == "disassemblable":
+            vel, members = _finish(system, x, v)
+            res.velocities = vel
+            res.groups = [[system.names[i] for i in g] for g in members]
+            res.hands = len(members) - 1
+        seconds["total"] = time.perf_counter() - t0
+        return res
+
+    tester = _Tester(system, unbounded_test, tol, be)
+    if len(system.names) < 2:
+        return done("interlocked", decided_by="single part")
+    if extra_equalities is None and all(p.separated for p in constrained):
+        # Dawson: radial motion about the hull centroids separates pairwise separated parts.
+        v = system.reference - system.reference[system.base]
+        if len(constrained) == 0 or float(np.abs(v).max()) > 0:
+            return done("disassemblable", v=v, decided_by="dawson")
+    convex = [p for p in system.pairs if p.kind in ("convex", "blocked")]
+    disjunctive = [p for p in system.pairs if p.kind == "disjunctive"]
+    base_blocks = [p.alternatives[0] for p in convex]
+    if extra_equalities is not None and len(extra_equalities):
+        base_blocks.append((np.zeros((0, d)), extra_equalities))
+    A, E = _stack(base_blocks, d)
+    t = time.perf_counter()
+    budget.tested += 1
+    verdict, u = tester.test(A, E)
+    seconds["convex_cell"] = time.perf_counter() - t
+    if verdict == "bounded":
+        return done("interlocked", decided_by="convex cell bounded")
+    if verdict == "unknown":
+        return done("unknown", decided_by="convex cell undecided (numerical)")
+    assert u is not None
+    if all(_satisfies(system, p, u, 1e-9) for p in disjunctive):
+        return done("disassemblable", x=u, decided_by="convex cell")
+    if heuristic:
+        t = time.perf_counter()
+        before = len(disjunctive)
+        disjunctive, _ = _heuristic(system, A, E, disjunctive, tol, be)
+        stats["heuristic_settled"] = before - len(disjunctive)
+        seconds["heuristic"] = time.perf_counter() - t
+    t = time.perf_counter()
+    run = _search_backtrack if search == "backtrack" else _search_dnf
+    outcome, u = run(system, base_blocks, disjunctive, tester, budget)
+    seconds["search"] = time.perf_counter() - t
+    stats["remaining_disjunctive_pairs"] = len(disjunctive)
+    if outcome == "found":
+        res = done("disassemblable", x=u, decided_by=f"{search} search")
+    elif outcome == "exhausted":
+        res = done("interlocked", decided_by=f"{search} search exhausted")
+    else:
+        why = "budget" if budget.exhausted() else "numerical trouble in some cells"
+        res = done("unknown", decided_by=f"{search} search stopped ({why})")
+    return res
+
+
+def _merge_rows(system: MHandedSystem, labels: Sequence[int], parts: Sequence[int]) -> FloatArray:
+    """Equalities ``v_p = v_q`` for parts of equal label; label 0 means "with the base"."""
+    rows = []
+    first: dict[int, int] = {}
+    for part, lab in zip(parts, labels, strict=False):
+        if lab == 0:
+            rows.append(system.relative_map(part, system.base))
+        elif lab in first:
+            rows.append(system.relative_map(part, first[lab]))
+        else:
+            first[lab] = part
+    return np.vstack(rows) if rows else np.zeros((0, system.d))
+
+
+def min_hands_search(
+    system: MHandedSystem,
+    found: MHandedResult,
+    *,
+    heuristic: bool = True,
+    search: str = "backtrack",
+    deadline: float | None = None,
+    unbounded_test: str = "new",
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    backend: HighsBackend | None = None,
+) -> tuple[int, bool, int]:
+    """Fewest hands of a one-shot separating motion: ``(hands, proved, assignments tried)``.
+
+    For ``h = 1, 2, ...`` below the hands of the motion already found, the non-base parts are
+    assigned labels ``0..h`` (0: moves with the base) part by part, in canonical order; a partial
+    assignment adds the equalities ``v_p = v_q`` of equal labels, and when the m-handed search
+    proves that no motion satisfies them, no completion can either, so the branch is pruned. A
+    complete assignment with a motion proves ``h`` hands suffice. The answer is proved optimal
+    when every smaller ``h`` was refuted exhaustively; otherwise it is an upper bound.
+    """
+    assert found.hands is not None
+    best = found.hands
+    movable = [i for i in range(len(system.names)) if i != system.base]
+    explored = 0
+    proved = True
+    for h in range(1, best):
+        feasible_h = False
+        stack: list[tuple[int, ...]] = [()]
+        complete = True
+        while stack and not feasible_h:
+            if deadline is not None and time.perf_counter() > deadline:
+                return best, False, explored
+            labels = stack.pop()
+            explored += 1
+            E = _merge_rows(system, labels, movable)
+            r = plan_mhanded(
+                system,
+                heuristic=heuristic,
+                search=search,
+                extra_equalities=E,
+                unbounded_test=unbounded_test,
+                tol=tol,
+                backend=backend,
+                time_limit=None if deadline is None else max(deadline - time.perf_counter(), 0),
+            )
+            if r.verdict == "interlocked":
+                continue  # no motion with these merges: prune
+            if r.verdict == "unknown":
+                complete = False
+                continue
+            if len(labels) == len(movable):
+                feasible_h = True
+                break
+            top = max(labels, default=0)
+            for lab in range(min(top + 1, h), -1, -1):
+                stack.append((*labels, lab))
+        if feasible_h:
+            return h, proved, explored
+        if not complete:
+            proved = False
+    return best, proved, explored
+
+
+def to_node(system: MHandedSystem, result: MHandedResult) -> PlanNode:
+    """The plan node of an m-handed answer: one waypoint (the input placement), one escape.
+
+    Without a motion the node has no escape (its parts are stuck).
+    """
+    names = system.names
+    zero = dict.fromkeys(names, (0.0, 0.0))
+    if result.verdict != "disassemblable" or result.velocities is None:
+        return PlanNode(tuple(names), (zero,))
+    vel = {n: (float(v[0]), float(v[1])) for n, v in zip(names, result.velocities, strict=True)}
+    return PlanNode(tuple(names), (zero,), vel)
