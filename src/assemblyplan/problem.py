@@ -206,7 +206,7 @@ def make_assembly(
     Raises
     ------
     InputError
-        Fewer than two parts, mixed dimensions, duplicate names, a missing base or group member,
+        No parts, mixed dimensions, duplicate names, a missing base or group member,
         or overlapping parts (each overlapping pair named with its overlap area).
     """
     where = source or name

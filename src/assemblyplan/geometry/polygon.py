@@ -132,8 +132,8 @@ def make_polygon(exterior: Any, holes: Sequence[Any] = ()) -> PolygonWithHoles:
         raise ValueError("the polygon has zero area")
     for i, h in enumerate(hs):
         hp = shapely.Polygon(h)
-        if abs(ring_area(h)) <= 0.0:
-            raise ValueError(f"hole {i} has zero area")
+        if np.linalg.matrix_rank(h - h.mean(axis=0)) < 2:
+            raise ValueError(f"hole {i} has zero area (its vertices are collinear)")
         if not hp.is_valid:
             raise ValueError(f"hole {i} is self-intersecting ({explain_validity(hp)})")
         if not outer.contains(hp):

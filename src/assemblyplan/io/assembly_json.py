@@ -1,0 +1,489 @@
+"""Assembly files in JSON, ``"format": 1`` (DESIGN.md §4, planar parts).
+
+The document this module reads and writes::
+
+    {"format": 1, "name": "demo", "dimension": 2, "base": "frame",
+     "groups": [["a", "b"]],
+     "parts": [{"name": "frame", "polygon": [[x, y], ...], "holes": [[[x, y], ...], ...]},
+               ...]}
+
+``name`` (default: the file's stem), ``base`` (the part held fixed; default: the first part),
+``groups`` (parts that may stay together) and a part's ``holes`` are optional. Every other field
+of DESIGN.md §4 (``convex_pieces``, ``boxes``, ``voxels``, ``mesh``, ``eps``, ``placement``) and
+``"dimension": 3`` are refused with a message saying so: a later loader adds them.
+
+Loading validates the whole document at the boundary (STYLE.md, practice 7): JSON syntax (with
+line and column), the format version, unknown or repeated keys (so typos are caught), types,
+``NaN`` / ``Infinity`` literals, and through :func:`assemblyplan.problem.planar_part` and
+:func:`assemblyplan.problem.make_assembly` self-intersecting rings, rings with fewer than three
+distinct vertices or zero area, holes outside their polygon, duplicate names, a base or group
+member that is not a part, and parts whose interiors overlap (touching parts are legal). Every
+fault is an :class:`~assemblyplan.errors.InputError` whose message starts with the file, names
+the part (by name, or by index when it has no usable name) and says what is wrong.
+
+Examples
+--------
+>>> from assemblyplan.io.assembly_json import dump_json, loads_json
+>>> asm = loads_json('''{"format": 1, "name": "pair", "dimension": 2, "parts": [
+...     {"name": "A", "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]]},
+...     {"name": "B", "polygon": [[1, 0], [2, 0], [2, 1], [1, 1]]}]}''')
+>>> asm.names, asm.base
+(('A', 'B'), 'A')
+>>> dump_json(asm)["parts"][1]
+{'name': 'B', 'polygon': [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]]}
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from assemblyplan.errors import InputError
+from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
+
+__all__ = ["FORMAT", "PART_KEYS", "TOP_KEYS", "dump_json", "load_json", "loads_json", "save_json"]
+
+FORMAT = 1
+"""The version of the assembly file this module reads and writes."""
+
+TOP_KEYS = ("format", "name", "dimension", "base", "groups", "parts")
+"""Keys allowed at the top of a format-1 document."""
+
+PART_KEYS = ("name", "polygon", "holes")
+"""Keys allowed in a part of a format-1 document (planar parts)."""
+
+_LATER_TOP = ("eps", "placement")
+_LATER_PART = ("convex_pieces", "boxes", "voxels", "voxel_size", "mesh")
+
+PathLike = str | os.PathLike[str]
+
+
+# ---------------------------------------------------------------------------------------------
+# reading files (shared with the SVG loader)
+
+
+def read_source(path: PathLike) -> bytes:
+    """The bytes of ``path``, or an :class:`InputError` saying why they cannot be read.
+
+    Examples
+    --------
+    >>> read_source("/nonexistent/x.json")
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: /nonexistent/x.json: no such file
+    """
+    p = Path(path)
+    try:
+        return p.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{p}: is a directory, not a file") from None
+    except OSError as exc:
+        raise InputError(f"{p}: cannot read ({exc.strerror or exc})") from None
+
+
+def default_name(source: str) -> str:
+    """The assembly name used when the file gives none: the file's stem (``"assembly"``)."""
+    if source.startswith("<"):
+        return "assembly"
+    return Path(source).stem or "assembly"
+
+
+# ---------------------------------------------------------------------------------------------
+# JSON decoding with the faults python's json module lets through
+
+
+class _NonFinite:
+    """Stands for a ``NaN`` / ``Infinity`` literal, so the validator can name where it was."""
+
+    __slots__ = ("literal",)
+
+    def __init__(self, literal: str) -> None:
+        self.literal = literal
+
+    def __repr__(self) -> str:
+        return self.literal
+
+
+class _Object(dict[str, Any]):
+    """A JSON object that remembers keys given more than once (json keeps the last silently)."""
+
+    def __init__(self, pairs: Sequence[tuple[str, Any]]) -> None:
+        super().__init__()
+        repeated: list[str] = []
+        for key, value in pairs:
+            if key in self and key not in repeated:
+                repeated.append(key)
+            self[key] = value
+        self.repeated = tuple(repeated)
+
+
+def _decode(text: str, source: str) -> Any:
+    try:
+        return json.loads(text, parse_constant=_NonFinite, object_pairs_hook=_Object)
+    except json.JSONDecodeError as exc:
+        raise InputError(
+            f"{source}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
+        ) from None
+    except RecursionError:
+        raise InputError(f"{source}: invalid JSON: nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer literal longer than python's digit limit
+        raise InputError(f"{source}: invalid JSON: {exc}") from None
+
+
+def _kind(value: Any) -> str:
+    """The JSON type of ``value``, for messages."""
+    if isinstance(value, _NonFinite):
+        return f"the literal {value.literal}"
+    if isinstance(value, dict):
+        return "an object"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, str):
+        return f"the string {json.dumps(value)}"
+    if isinstance(value, bool):
+        return json.dumps(value)
+    if value is None:
+        return "null"
+    return f"the number {value!r}"
+
+
+def _show(value: Any) -> str:
+    """A short JSON rendering of ``value`` for messages."""
+    if isinstance(value, _NonFinite):
+        return value.literal
+    try:
+        text = json.dumps(value, default=repr)
+    except ValueError:
+        text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+# ---------------------------------------------------------------------------------------------
+# validation
+
+
+def _fail(source: str, message: str) -> InputError:
+    return InputError(f"{source}: {message}")
+
+
+def _check_keys(obj: _Object, allowed: Sequence[str], later: Sequence[str], where: str) -> None:
+    """Raise ``ValueError`` (message without the file) for unknown or repeated keys."""
+    prefix = f"{where}: " if where else ""
+    if obj.repeated:
+        raise ValueError(f"{prefix}the key {obj.repeated[0]!r} is given more than once")
+    for key in obj:
+        if key in later:
+            raise ValueError(
+                f"{prefix}{key!r} is not supported yet by this loader "
+                f"(format 1 reads {', '.join(repr(k) for k in allowed)})"
+            )
+        if key not in allowed:
+            listed = ", ".join(repr(k) for k in allowed)
+            raise ValueError(f"{prefix}unknown key {key!r} (allowed: {listed})")
+
+
+def _format_version(doc: _Object) -> None:
+    if "format" not in doc:
+        raise ValueError(f"'format' is missing (this loader reads \"format\": {FORMAT})")
+    fmt = doc["format"]
+    if isinstance(fmt, bool) or fmt != FORMAT or not isinstance(fmt, int | float):
+        got = _show(fmt)
+        raise ValueError(f'unsupported format {got} (this loader reads "format": {FORMAT})')
+
+
+def _dimension(doc: _Object) -> int:
+    if "dimension" not in doc:
+        raise ValueError("'dimension' is missing (2 for planar parts)")
+    dim = doc["dimension"]
+    if not isinstance(dim, bool) and isinstance(dim, int | float) and dim == 3:
+        raise ValueError("3D assemblies are not supported yet by this loader")
+    if isinstance(dim, bool) or not isinstance(dim, int | float) or dim != 2:
+        raise ValueError(f"'dimension' must be 2 (or 3, not supported yet); got {_kind(dim)}")
+    return 2
+
+
+def _coordinate(value: Any, what: str) -> float:
+    if isinstance(value, _NonFinite):
+        raise ValueError(
+            f"{what} has the coordinate {value.literal}; coordinates must be finite numbers "
+            "(NaN and Infinity are not allowed)"
+        )
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"{what} has a coordinate that is not a number: {_kind(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        x = math.inf
+    if not math.isfinite(x):
+        raise ValueError(f"{what} has a coordinate too large to be finite: {_show(value)}")
+    return x
+
+
+def _ring(raw: Any, what: str) -> list[list[float]]:
+    """Check the JSON structure of a ring; its geometry is checked by ``planar_part``."""
+    if not isinstance(raw, list):
+        raise ValueError(f"{what} must be a list of [x, y] points; got {_kind(raw)}")
+    points = []
+    for k, point in enumerate(raw):
+        if not isinstance(point, list) or len(point) != 2:
+            raise ValueError(f"{what} point {k} must be [x, y]; got {_show(point)}")
+        points.append([_coordinate(c, f"{what} point {k}") for c in point])
+    return points
+
+
+def _part(raw: Any, index: int, source: str) -> Part:
+    """Validate one entry of ``parts`` and build the part."""
+    if not isinstance(raw, _Object):
+        raise _fail(
+            source,
+            f"part at index {index} must be an object with 'name' and 'polygon'; got {_kind(raw)}",
+        )
+    name = raw.get("name")
+    good_name = isinstance(name, str) and name != ""
+    label = f"part {name!r}" if good_name else f"part at index {index}"
+    try:
+        _check_keys(raw, PART_KEYS, _LATER_PART, label)
+        if "name" not in raw:
+            raise ValueError(f"{label}: 'name' is missing")
+        if not good_name:
+            raise ValueError(f"{label}: 'name' must be a non-empty string; got {_kind(name)}")
+        if "polygon" not in raw:
+            raise ValueError(f"{label}: 'polygon' is missing")
+        polygon = _ring(raw["polygon"], f"{label}: the polygon")
+        holes_raw = raw.get("holes", [])
+        if not isinstance(holes_raw, list):
+            raise ValueError(f"{label}: 'holes' must be a list of rings; got {_kind(holes_raw)}")
+        holes = [_ring(h, f"{label}: hole {i}") for i, h in enumerate(holes_raw)]
+    except ValueError as exc:
+        raise _fail(source, str(exc)) from None
+    try:
+        return planar_part(str(name), polygon, holes)
+    except InputError as exc:  # "part 'B': hole 0 is not inside the polygon"
+        raise _fail(source, str(exc)) from None
+
+
+def _groups(doc: _Object) -> list[list[str]]:
+    raw = doc.get("groups", [])
+    if not isinstance(raw, list):
+        raise ValueError(f"'groups' must be a list of lists of part names; got {_kind(raw)}")
+    groups: list[list[str]] = []
+    owner: dict[str, int] = {}
+    for i, group in enumerate(raw):
+        if not isinstance(group, list) or not group:
+            raise ValueError(
+                f"group {i} must be a non-empty list of part names; got {_show(group)}"
+            )
+        for member in group:
+            if not isinstance(member, str):
+                raise ValueError(f"group {i} has a member that is not a part name: {_kind(member)}")
+            if member in owner:
+                where = "twice" if owner[member] == i else f"also in group {owner[member]}"
+                raise ValueError(f"group {i} lists part {member!r} {where}")
+            owner[member] = i
+        groups.append(list(group))
+    return groups
+
+
+def _assembly(doc: Any, source: str) -> Assembly:
+    """Validate a decoded document and build the assembly."""
+    if not isinstance(doc, _Object):
+        raise _fail(source, f"the document must be a JSON object; got {_kind(doc)}")
+    try:
+        _format_version(doc)
+        _check_keys(doc, TOP_KEYS, _LATER_TOP, "")
+        dimension = _dimension(doc)
+        name = doc.get("name", default_name(source))
+        if not isinstance(name, str):
+            raise ValueError(f"'name' must be a string; got {_kind(name)}")
+        base = doc.get("base")
+        if base is not None and not isinstance(base, str):
+            raise ValueError(f"'base' must be the name of a part; got {_kind(base)}")
+        if "parts" not in doc:
+            raise ValueError("'parts' is missing")
+        raw_parts = doc["parts"]
+        if not isinstance(raw_parts, list) or not raw_parts:
+            raise ValueError(f"'parts' must be a non-empty list of parts; got {_show(raw_parts)}")
+        groups = _groups(doc)
+    except ValueError as exc:
+        raise _fail(source, str(exc)) from None
+    parts = [_part(raw, i, source) for i, raw in enumerate(raw_parts)]
+    return make_assembly(name, dimension, parts, base, groups, source=source)
+
+
+# ---------------------------------------------------------------------------------------------
+# public API
+
+
+def loads_json(text: str, source: str = "<string>") -> Assembly:
+    """Read an assembly from the text of a format-1 JSON assembly file.
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    source : str
+        Where the text came from; it starts every error message and becomes
+        ``Assembly.source``.
+
+    Returns
+    -------
+    Assembly
+        Validated: ccw exterior rings starting at their lexicographically least vertex, cw holes,
+        convex pieces, and no two parts whose interiors overlap.
+
+    Raises
+    ------
+    InputError
+        Any fault of the document, naming the source, the part and the fault.
+
+    Examples
+    --------
+    >>> two = '''{"format": 1, "name": "two", "dimension": 2, "base": "B", "parts": [
+    ...     {"name": "A", "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]]},
+    ...     {"name": "B", "polygon": [[1, 0], [2, 0], [2, 1], [1, 1]]}]}'''
+    >>> asm = loads_json(two)
+    >>> asm.name, asm.names, asm.base, asm.part("B").polygons[0].area
+    ('two', ('A', 'B'), 'B', 1.0)
+
+    Touching is legal; overlapping is not, and a literal ``NaN`` is refused:
+
+    >>> loads_json(two.replace("[[1, 0], [2, 0]", "[[0.5, 0], [2, 0]"), source="t")
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: t: parts overlap in the given placement: A and B (area 0.25)
+    >>> loads_json(two.replace("[1, 1], [0, 1]]", "[1, NaN], [0, 1]]"), "t")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: t: part 'A': the polygon point 2 has the coordinate NaN; ...
+    >>> loads_json('{"format": 1, "dimension": 3, "parts": []}')
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: <string>: 3D assemblies are not supported yet by this loader
+    """
+    if not isinstance(text, str):
+        raise InputError(f"{source}: expected the document as text; got {type(text).__name__}")
+    return _assembly(_decode(text, source), source)
+
+
+def load_json(path: PathLike) -> Assembly:
+    """Read a format-1 JSON assembly file (see :func:`loads_json`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file, UTF-8 encoded.
+
+    Returns
+    -------
+    Assembly
+        With ``source`` set to ``str(path)``; its name defaults to the file's stem.
+
+    Raises
+    ------
+    InputError
+        A missing or unreadable file, or any fault of the document; every message starts with
+        the path.
+    """
+    source = str(path)
+    data = read_source(path)
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{source}: not UTF-8 text (byte {exc.start})") from None
+    return loads_json(text, source)
+
+
+def dump_json(assembly: Assembly) -> dict[str, Any]:
+    """The format-1 document of a planar assembly, as plain python data.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        Planar, each part given as one polygon (as every part read by this package is).
+
+    Returns
+    -------
+    dict
+        ``format``, ``name``, ``dimension``, ``base``, ``groups`` (when there are any) and
+        ``parts``, each with ``name``, ``polygon`` and ``holes`` (when there are any); the rings
+        are the normalised ones of the assembly, so loading the result gives the same arrays.
+
+    Raises
+    ------
+    InputError
+        The assembly is 3D or has a part that is not a single polygon.
+
+    Examples
+    --------
+    >>> from assemblyplan.problem import make_assembly, planar_part
+    >>> asm = make_assembly("one", 2, [planar_part("A", [[0, 0], [0, 1], [1, 0]])])
+    >>> doc = dump_json(asm)
+    >>> doc["format"], doc["name"], doc["dimension"], doc["base"]
+    (1, 'one', 2, 'A')
+    >>> doc["parts"]
+    [{'name': 'A', 'polygon': [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]}]
+    """
+    where = assembly.source or assembly.name
+    if assembly.dimension != 2:
+        raise InputError(f"{where}: 3D assemblies cannot be written in format {FORMAT} yet")
+    parts: list[dict[str, Any]] = []
+    for part in assembly.parts:
+        if part.dimension != 2 or len(part.polygons) != 1:
+            raise InputError(
+                f"{where}: part {part.name!r}: format {FORMAT} holds one polygon per part; "
+                f"this part has {len(part.polygons)}"
+            )
+        poly = part.polygons[0]
+        entry: dict[str, Any] = {"name": part.name, "polygon": poly.exterior.tolist()}
+        if poly.holes:
+            entry["holes"] = [h.tolist() for h in poly.holes]
+        parts.append(entry)
+    doc: dict[str, Any] = {
+        "format": FORMAT,
+        "name": assembly.name,
+        "dimension": assembly.dimension,
+        "base": assembly.base,
+    }
+    if assembly.groups:
+        doc["groups"] = [list(g) for g in assembly.groups]
+    doc["parts"] = parts
+    return doc
+
+
+def _text(doc: dict[str, Any]) -> str:
+    """The document as JSON text: one line per part, so files stay readable and diffable."""
+    lines = ["{"]
+    for key, value in doc.items():
+        if key == "parts":
+            continue
+        lines.append(f"  {json.dumps(key)}: {json.dumps(value, ensure_ascii=False)},")
+    rows = [f"    {json.dumps(p, ensure_ascii=False)}" for p in doc["parts"]]
+    lines.append('  "parts": [')
+    lines.append(",\n".join(rows))
+    lines.append("  ]")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def save_json(assembly: Assembly, path: PathLike) -> None:
+    """Write ``assembly`` to ``path`` as a format-1 JSON assembly file (see :func:`dump_json`).
+
+    Coordinates are written with python's shortest round-trip float representation, so
+    :func:`load_json` gives back the same polygons exactly.
+
+    Raises
+    ------
+    InputError
+        The assembly cannot be written in format 1, or the file cannot be written.
+    """
+    text = _text(dump_json(assembly))
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write ({exc.strerror or exc})") from None
