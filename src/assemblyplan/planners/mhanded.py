@@ -280,6 +280,7 @@ def _finish(
     speed = float(np.abs(v).max(initial=0.0))
     if speed > 0:
         v = v / speed
+    v[np.abs(v) <= 1e-12] = 0.0  # round-off of the LP, not motion
     members = _groups(system, v)
     snapped = v.copy()
     for g, idxs in enumerate(members):
