@@ -19,7 +19,9 @@ Examples
 ...                                planar_part("C", sq(2, 0))])
 >>> p = plan(asm, method="mhanded")
 >>> p.verdict, p.verified, p.extra["hands"], p.extra["groups"]
-('disassemblable', True, 2, [['A'], ['B'], ['C']])
+('disassemblable', True, 1, [['A', 'B'], ['C']])
+>>> [child.parts for child in p.tree.children]  # A and B are then taken apart in turn
+[('A', 'B')]
 """
 
 from __future__ import annotations

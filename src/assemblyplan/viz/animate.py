@@ -1,0 +1,235 @@
+"""Animations and storyboards of a disassembly plan (the paper's Fig. 8, DESIGN.md §4).
+
+:func:`animate` plays a plan tree on a planar assembly and writes a ``.gif`` (Pillow), an
+``.mp4`` (ffmpeg) or a ``.png`` storyboard of 4-8 snapshots along the motion, each titled with
+its time and step. The motion follows :mod:`assemblyplan.viz.timeline`: a node's path, then
+its escape until the groups' bounding boxes are 20% of the assembly size apart, then each
+child in turn, shifted to where its group went; while a child plays, the parts outside it stay
+where they are and are drawn faded. The last picture shows every part where it ended,
+unfaded. Arrows show the motion of each moving group (its displacement along a path segment,
+its escape velocity in an escape; one arrow from each of its parts): in the animation those of
+the motion in progress (in the first frames, the first motion), in the storyboard those of the
+step named in the panel's title, which follows the snapshot. The view is the same for every
+frame: it holds every position visited.
+
+matplotlib and Pillow are optional (extra ``viz``) and imported inside the functions; the Agg
+canvas is used directly, so no backend or rcParams is changed.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.plan import Plan, PlanNode
+>>> from assemblyplan.viz import animate
+>>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
+...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
+>>> zero = {"A": (0.0, 0.0), "B": (0.0, 0.0)}
+>>> plan = Plan("disassemblable", PlanNode(("A", "B"), (zero,), {"A": (0, 0), "B": (1, 0)}))
+>>> out = pathlib.Path(tempfile.mkdtemp())
+>>> animate(asm, plan, out / "two.gif", fps=5, seconds=1, dpi=30).name
+'two.gif'
+>>> animate(asm, plan, out / "two.png", dpi=30).stat().st_size > 0
+True
+>>> animate(asm, plan, out / "two.svg")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+assemblyplan.errors.InputError: cannot write 'two.svg': ...; use one of .gif, .mp4, .png
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from assemblyplan.errors import InputError
+from assemblyplan.plan import Plan
+from assemblyplan.problem import Assembly
+from assemblyplan.viz.draw import (
+    INSTALL_HINT,
+    Scene,
+    arrow_starts,
+    check_planar,
+    new_figure,
+    require_matplotlib,
+    scene_limits,
+)
+from assemblyplan.viz.shapes import Outline, outline
+from assemblyplan.viz.timeline import Frame, Timeline, make_timeline
+
+__all__ = ["ANIMATION_WIDTH", "PANEL_WIDTH", "SUFFIXES", "animate"]
+
+SUFFIXES = (".gif", ".mp4", ".png")
+"""The output formats :func:`animate` writes, chosen by the file's suffix."""
+
+ANIMATION_WIDTH = 6.0
+"""Width of an animation in inches (``6 * dpi`` pixels; the height follows the scene)."""
+
+PANEL_WIDTH = 2.4
+"""Width of one storyboard panel in inches."""
+
+TITLE_SPACE = 0.6
+"""Inches above the drawing for the assembly name and the step."""
+
+
+def _check(assembly: Assembly, out: Path, fps: int, seconds: float, dpi: float) -> str:
+    suffix = out.suffix.lower()
+    if suffix not in SUFFIXES:
+        raise InputError(
+            f"cannot write {out.name!r}: unsupported suffix {out.suffix!r}; "
+            f"use one of {', '.join(SUFFIXES)}"
+        )
+    check_planar(assembly)
+    if isinstance(fps, bool) or not isinstance(fps, int) or fps <= 0:
+        raise InputError(f"fps must be a positive whole number; got {fps!r}")
+    for name, value in (("seconds", seconds), ("dpi", dpi)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a positive number; got {value!r}")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"cannot write {str(out)!r}: the folder {str(parent)!r} does not exist")
+    if suffix == ".mp4" and shutil.which("ffmpeg") is None:
+        raise InputError(
+            f"cannot write {out.name!r}: ffmpeg is needed for .mp4 and was not found on PATH; "
+            "write .gif or .png instead"
+        )
+    return suffix
+
+
+def _limits(outlines: dict[str, Outline], frames: list[Frame]) -> np.ndarray:
+    poses = [(f.offsets, arrow_starts(outlines, f.offsets, f.arrows)) for f in frames]
+    return scene_limits(outlines, poses)
+
+
+def _aspect(limits: np.ndarray) -> float:
+    width, height = limits[1] - limits[0]
+    return float(np.clip(height / width, 0.3, 1.6))
+
+
+def _even_inches(inches: float, dpi: float) -> float:
+    """``inches`` rounded so that it is an even number of pixels (video encoders need it)."""
+    return max(2, 2 * round(inches * dpi / 2)) / dpi
+
+
+def _write_animation(
+    assembly: Assembly,
+    timeline: Timeline,
+    outlines: dict[str, Outline],
+    limits: np.ndarray,
+    out: Path,
+    suffix: str,
+    fps: int,
+    dpi: float,
+) -> None:
+    from matplotlib import animation
+
+    if suffix == ".gif":
+        try:
+            import PIL  # noqa: F401
+        except ImportError as exc:
+            raise ImportError(INSTALL_HINT) from exc
+        writer: Any = animation.PillowWriter(fps=fps)
+    else:
+        writer = animation.FFMpegWriter(fps=fps, codec="h264")  # yuv420p, even size
+    width = _even_inches(ANIMATION_WIDTH, dpi)
+    drawing = width * _aspect(limits)
+    height = _even_inches(drawing + TITLE_SPACE, dpi)
+    fig = new_figure(width, height, dpi)
+    ax = fig.add_axes((0.02, 0.02, 0.96, 1 - (TITLE_SPACE + 0.04) / height))
+    fig.suptitle(assembly.name, fontsize=11, y=1 - 0.08 / height, va="top")
+    scene = Scene(ax, assembly, fontsize=8.5, outlines=outlines)
+    scene.set_limits(limits)
+    title = ax.set_title("", fontsize=9)
+    with writer.saving(fig, os.fspath(out), dpi):
+        for frame in timeline.frames():
+            scene.update(frame.offsets, frame.faded, frame.arrows)
+            title.set_text(frame.label)
+            writer.grab_frame()
+
+
+def _write_storyboard(
+    assembly: Assembly,
+    timeline: Timeline,
+    outlines: dict[str, Outline],
+    limits: np.ndarray,
+    out: Path,
+    dpi: float,
+) -> None:
+    keys = timeline.key_frames()
+    n = len(keys)
+    ncols = n if n <= 4 else math.ceil(n / 2)
+    nrows = math.ceil(n / ncols)
+    panel_h = PANEL_WIDTH * _aspect(limits) + 0.45
+    fig = new_figure(ncols * PANEL_WIDTH, nrows * panel_h + 0.4, dpi)
+    fig.set_layout_engine("constrained")
+    fig.suptitle(assembly.name, fontsize=10)
+    axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
+    for ax, frame in zip(axes, keys, strict=False):
+        scene = Scene(ax, assembly, fontsize=5.5, outlines=outlines)
+        scene.update(frame.offsets, frame.faded, frame.arrows)
+        scene.set_limits(limits)
+        ax.set_title(f"t = {frame.time:.2f} s\n{frame.label}", fontsize=6.5)
+    for ax in axes[n:]:
+        ax.set_axis_off()
+    fig.savefig(os.fspath(out), dpi=dpi)
+
+
+def animate(
+    assembly: Assembly,
+    plan: Plan,
+    out_path: str | os.PathLike[str],
+    *,
+    fps: int = 20,
+    seconds: float = 4.0,
+    dpi: float = 100,
+) -> Path:
+    """Write an animation (``.gif``, ``.mp4``) or a storyboard (``.png``) of a plan.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        A planar assembly.
+    plan : Plan
+        A plan of ``assembly``; one without a tree (nothing separates) gives still pictures.
+    out_path : str or path-like
+        The file to write; its suffix chooses the format: ``.gif`` (Pillow), ``.mp4``
+        (ffmpeg) or ``.png`` (4-8 snapshots along the motion, each titled with its time in the
+        animation and its step).
+    fps : int
+        Frames per second of the animation.
+    seconds : float
+        Length of the animation (a plan of many steps takes longer: every segment gets at least
+        three frames); the storyboard's times are those of the same animation.
+    dpi : float
+        Pixels per inch. An animation is ``6 * dpi`` pixels wide; a storyboard panel 2.4 inches.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    InputError
+        An unsupported suffix, a 3D assembly, ``.mp4`` without ffmpeg, a missing folder,
+        ``fps`` not a positive integer, non-positive ``seconds`` or ``dpi``, or a plan naming
+        parts the assembly does not have.
+    ImportError
+        matplotlib or Pillow is missing (install the ``viz`` extra).
+    """
+    out = Path(out_path)
+    suffix = _check(assembly, out, fps, seconds, dpi)
+    require_matplotlib()
+    timeline = make_timeline(assembly, plan, fps=fps, seconds=seconds)
+    outlines = {p.name: outline(p) for p in assembly.parts}
+    frames = timeline.frames()
+    limits = _limits(outlines, frames + timeline.key_frames())
+    if suffix == ".png":
+        _write_storyboard(assembly, timeline, outlines, limits, out, dpi)
+    else:
+        _write_animation(assembly, timeline, outlines, limits, out, suffix, fps, dpi)
+    return out

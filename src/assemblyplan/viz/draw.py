@@ -1,0 +1,301 @@
+"""Drawing a planar assembly with matplotlib: coloured parts with holes, the base, labels, arrows.
+
+Each part is one ``PathPatch`` (its polygons and their holes in one compound path), coloured
+from the ``tab20`` cycle (dark shades first, so neighbours in the input differ strongly), with
+its name at its label point. The base (the part held fixed) is drawn with a dark hatch and
+labelled ``"<name> (base)"``. A :class:`Scene` keeps the artists so that an animation moves
+them by changing their transforms instead of redrawing the figure from scratch.
+
+matplotlib is an optional dependency (extra ``viz``); it is imported inside the functions and
+only the Agg canvas is used, so nothing here touches the global backend or rcParams.
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.viz import draw_assembly
+>>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
+...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
+>>> ax = draw_assembly(asm, offsets={"B": (0.5, 0.0)})
+>>> [t.get_text() for t in ax.texts]
+['A (base)', 'B']
+>>> bool(ax.get_xlim()[1] > 2.5)
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.errors import InputError
+from assemblyplan.problem import Assembly
+from assemblyplan.viz.shapes import Outline, outline
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+__all__ = ["INSTALL_HINT", "Scene", "arrow_starts", "draw_assembly", "new_figure", "part_colours"]
+
+FloatArray = NDArray[np.float64]
+
+INSTALL_HINT = "install the viz extra: pip install 'assemblyplan[viz]'"
+FADED_ALPHA = 0.22
+BASE_HATCH = "///"
+DARK = "0.12"
+
+
+def require_matplotlib() -> None:
+    """Raise :class:`ImportError` with the install hint when matplotlib is missing."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError as exc:
+        raise ImportError(INSTALL_HINT) from exc
+
+
+def check_planar(assembly: Assembly) -> None:
+    """Raise :class:`InputError` for a 3D assembly (only planar pictures exist yet)."""
+    if assembly.dimension != 2:
+        raise InputError("3D pictures are not supported yet")
+
+
+def new_figure(width: float, height: float, dpi: float) -> Any:
+    """A matplotlib ``Figure`` on its own Agg canvas (no pyplot, no global state)."""
+    require_matplotlib()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), dpi=dpi)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def part_colours(n: int) -> list[tuple[float, float, float, float]]:
+    """``n`` RGBA colours from the ``tab20`` cycle, its ten dark shades before the light ones.
+
+    Examples
+    --------
+    >>> cs = part_colours(21)
+    >>> len(set(cs[:20])), cs[0] == cs[20]
+    (20, True)
+    """
+    require_matplotlib()
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab20"]
+    order = [*range(0, 20, 2), *range(1, 20, 2)]
+    return [tuple(float(c) for c in cmap(order[i % 20])) for i in range(n)]  # type: ignore[misc]
+
+
+def _path(outline_: Outline) -> Any:
+    from matplotlib.path import Path
+
+    verts: list[FloatArray] = []
+    codes: list[Any] = []
+    for exterior, holes in outline_.rings:
+        for ring in (exterior, *holes):
+            verts.append(np.vstack([ring, ring[:1]]))
+            codes.extend([Path.MOVETO, *[Path.LINETO] * (len(ring) - 1), Path.CLOSEPOLY])
+    return Path(np.vstack(verts), codes)
+
+
+def scene_limits(
+    outlines: Mapping[str, Outline],
+    poses: Sequence[tuple[Mapping[str, FloatArray], Sequence[tuple[FloatArray, FloatArray]]]],
+    margin: float = 0.06,
+) -> FloatArray:
+    """``(2, 2)`` box holding every part at every pose and every arrow, with a margin.
+
+    ``poses`` lists ``(offsets, [(arrow start, arrow vector), ...])``; the margin is a fraction
+    of the box's larger side.
+    """
+    lows, highs = [], []
+    for offsets, arrows in poses:
+        for name, o in outlines.items():
+            off = np.asarray(offsets.get(name, np.zeros(2)), dtype=np.float64)
+            lows.append(o.bounds[0] + off)
+            highs.append(o.bounds[1] + off)
+        for origin, vec in arrows:
+            lows.extend([origin, origin + vec])
+            highs.extend([origin, origin + vec])
+    lo, hi = np.min(lows, axis=0), np.max(highs, axis=0)
+    pad = margin * float(max(hi - lo)) or 1.0
+    return np.array([lo - pad, hi + pad])
+
+
+def arrow_starts(
+    outlines: Mapping[str, Outline],
+    offsets: Mapping[str, FloatArray],
+    arrows: Sequence[tuple[Sequence[str], FloatArray]],
+) -> list[tuple[FloatArray, FloatArray]]:
+    """``(start, vector)`` of every arrow drawn for ``arrows`` (group, vector).
+
+    A group's vector is drawn once for each of its parts, from the part's label point (the
+    centroid of a group can lie outside all of its parts).
+    """
+    out = []
+    for group, vec in arrows:
+        for name in group:
+            off = np.asarray(offsets.get(name, (0.0, 0.0)), dtype=np.float64)
+            out.append((outlines[name].label_point + off, vec))
+    return out
+
+
+class Scene:
+    """The artists of one planar assembly on one Axes, moved by :meth:`update`.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    assembly : Assembly
+        A planar assembly.
+    fontsize : float
+        Size of the part labels in points.
+    outlines : mapping of str to Outline or None
+        The parts' outlines when already computed (:func:`assemblyplan.viz.shapes.outline`).
+    """
+
+    def __init__(
+        self,
+        ax: Axes,
+        assembly: Assembly,
+        fontsize: float = 7.0,
+        outlines: Mapping[str, Outline] | None = None,
+    ) -> None:
+        from matplotlib.patches import PathPatch
+
+        check_planar(assembly)
+        self.ax = ax
+        self.assembly = assembly
+        self.outlines = dict(outlines) if outlines else {p.name: outline(p) for p in assembly.parts}
+        self.patches: dict[str, Any] = {}
+        self.labels: dict[str, Any] = {}
+        self._arrows: list[Any] = []
+        colours = part_colours(len(assembly.parts))
+        for colour, part in zip(colours, assembly.parts, strict=True):
+            o = self.outlines[part.name]
+            base = part.name == assembly.base
+            patch = PathPatch(
+                _path(o),
+                facecolor=colour,
+                edgecolor=DARK if base else "0.25",
+                linewidth=1.3 if base else 0.8,
+                hatch=BASE_HATCH if base else None,
+                zorder=3 if base else 2,
+            )
+            ax.add_patch(patch)
+            self.patches[part.name] = patch
+            text = ax.text(
+                float(o.label_point[0]),
+                float(o.label_point[1]),
+                f"{part.name} (base)" if base else part.name,
+                ha="center",
+                va="center",
+                fontsize=fontsize,
+                zorder=6,
+                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.75},
+            )
+            self.labels[part.name] = text
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+
+    def set_limits(self, limits: FloatArray) -> None:
+        """Fix the view to the ``(2, 2)`` box ``limits``."""
+        self.ax.set_xlim(limits[0, 0], limits[1, 0])
+        self.ax.set_ylim(limits[0, 1], limits[1, 1])
+
+    def arrow_starts(
+        self, offsets: Mapping[str, FloatArray], arrows: Sequence[tuple[Sequence[str], FloatArray]]
+    ) -> list[tuple[FloatArray, FloatArray]]:
+        """``(start, vector)`` of the arrows drawn (see :func:`arrow_starts`)."""
+        return arrow_starts(self.outlines, offsets, arrows)
+
+    def update(
+        self,
+        offsets: Mapping[str, Any] | None = None,
+        faded: Collection[str] = (),
+        arrows: Sequence[tuple[Sequence[str], FloatArray]] = (),
+    ) -> None:
+        """Move every part to its offset, fade ``faded`` and draw ``arrows`` (group, vector)."""
+        from matplotlib.patches import FancyArrowPatch
+        from matplotlib.transforms import Affine2D
+
+        offsets = offsets or {}
+        moved = {n: np.asarray(offsets.get(n, (0.0, 0.0)), dtype=np.float64) for n in self.outlines}
+        for name, patch in self.patches.items():
+            off = moved[name]
+            patch.set_transform(Affine2D().translate(off[0], off[1]) + self.ax.transData)
+            alpha = FADED_ALPHA if name in faded else 1.0
+            patch.set_alpha(alpha)
+            text = self.labels[name]
+            text.set_position(self.outlines[name].label_point + off)
+            text.set_alpha(0.4 if name in faded else 1.0)
+        for artist in self._arrows:
+            artist.remove()
+        self._arrows = []
+        for start, vec in self.arrow_starts(moved, arrows):
+            arrow = FancyArrowPatch(
+                tuple(start),
+                tuple(start + vec),
+                arrowstyle="-|>",
+                mutation_scale=12,
+                linewidth=1.8,
+                color=DARK,
+                zorder=5,
+                shrinkA=0,
+                shrinkB=0,
+            )
+            self.ax.add_patch(arrow)
+            self._arrows.append(arrow)
+
+
+def draw_assembly(
+    assembly: Assembly,
+    ax: Axes | None = None,
+    offsets: Mapping[str, Sequence[float]] | None = None,
+    *,
+    faded: Collection[str] = (),
+) -> Axes:
+    """Draw one snapshot of a planar assembly.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        A planar assembly.
+    ax : matplotlib.axes.Axes or None
+        Where to draw; a new figure on an Agg canvas when ``None`` (save it with
+        ``ax.figure.savefig(path)``).
+    offsets : mapping of str to (2,) sequence or None
+        Each part's offset from its input placement (missing parts stay at 0).
+    faded : collection of str
+        Parts drawn faded.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        With fixed limits around the drawn parts, equal aspect and no ticks.
+
+    Raises
+    ------
+    InputError
+        For a 3D assembly, or offsets naming unknown parts.
+    ImportError
+        When matplotlib is not installed.
+    """
+    check_planar(assembly)
+    require_matplotlib()
+    unknown = sorted(set(offsets or {}) - set(assembly.names))
+    if unknown:
+        raise InputError(f"offsets name parts the assembly does not have: {unknown}")
+    moved = {n: np.asarray(v, dtype=np.float64) for n, v in (offsets or {}).items()}
+    if ax is None:
+        ax = new_figure(5.0, 4.0, 100).add_subplot()
+        assert ax is not None
+    scene = Scene(ax, assembly)
+    scene.update(moved, faded)
+    scene.set_limits(scene_limits(scene.outlines, [(moved, [])]))
+    ax.set_title(assembly.name)
+    return ax
