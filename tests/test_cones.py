@@ -61,7 +61,7 @@ def test_slot_between_two_walls_allows_two_rays():
 def test_separated_pair_is_a_disjunction_of_two_half_planes():
     d = pair_directions([sq(5, 0)], [sq(0, 0)])
     assert len(d.arcs) == 1 and len(d.cones) == 2
-    start, width = forbidden_wedge(minkowski_difference(sq(5, 0), sq(0, 0)))
+    _, width = forbidden_wedge(minkowski_difference(sq(5, 0), sq(0, 0)))
     assert math.isclose(width, 2 * math.atan(1 / 4), rel_tol=1e-12)
     assert not allowed(d, [-1, 0]) and allowed(d, [-1, 0.26]) and allowed(d, [1, 0])
 
@@ -101,9 +101,9 @@ def convex_polygon(draw):
 def test_cones_agree_with_sampled_rays(a, b, angle, gap):
     """A direction is allowed exactly when the swept piece never overlaps the other piece.
 
-    Piece B is pushed away from A along ``angle`` (at least ``gap``) until they are disjoint; then for
-    72 sample directions the ray test with shapely (sweep far, measure overlap area) must agree
-    with the cones, except within a small angle of an arc end.
+    Piece B is pushed away from A along ``angle`` (at least ``gap``) until they are disjoint;
+    then for 72 sample directions the ray test with shapely (sweep far, measure overlap area)
+    must agree with the cones, except within a small angle of an arc end.
     """
     shift = np.array([math.cos(angle), math.sin(angle)])
     pa = shapely.Polygon(a)

@@ -16,7 +16,17 @@ SHARED = {"errors", "tolerance", "__init__"}
 ALLOWED: dict[str, set[str]] = {
     "cli": {"*"},
     "api": {"*"},
-    "bench": {"lp", "planners", "constraints", "geometry", "problem", "plan", "io", "verify"},
+    "bench": {
+        "api",
+        "lp",
+        "planners",
+        "constraints",
+        "geometry",
+        "problem",
+        "plan",
+        "io",
+        "verify",
+    },
     "planners": {"constraints", "lp", "plan", "problem"},
     "constraints": {"geometry", "lp", "problem"},
     "verify": {"geometry", "problem", "plan"},

@@ -46,7 +46,9 @@ def example_files(paths: Sequence[str | Path]) -> list[tuple[Path, dict[str, Any
     for raw in paths:
         p = Path(raw)
         if p.is_dir():
-            candidates = sorted(q for q in p.glob("*.json") if not q.name.endswith(".expected.json"))
+            candidates = sorted(
+                q for q in p.glob("*.json") if not q.name.endswith(".expected.json")
+            )
         elif p.exists():
             candidates = [p]
         else:
@@ -93,7 +95,7 @@ def run_mhanded(
     from assemblyplan.api import load, plan
 
     rows = []
-    for path, expected in example_files(paths):
+    for path, _expected in example_files(paths):
         t0 = time.perf_counter()
         asm = load(str(path))
         p = plan(asm, "mhanded")
