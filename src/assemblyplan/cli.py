@@ -8,6 +8,8 @@ Subcommands:
 * ``assemblyplan animate FILE plan.json -o out.gif|out.mp4|out.png``: pictures of a plan.
 * ``assemblyplan bench unbounded [--quick] [--planning] [--json FILE]``: the paper's Table 2
   (§5.1) measured here, beside the paper's figures; ``--planning`` adds planning-size cells.
+* ``assemblyplan bench mhanded [PATHS]``: the m-handed examples with and without the heuristic
+  (§5.2).
 
 Exit codes: 0 success (``plan``: a motion was found; ``verify``: the plan holds), 1 proved
 interlocked (``verify``: the plan fails), 2 bad input or usage, 3 unknown (a budget ran out),
@@ -119,7 +121,45 @@ def _parser() -> argparse.ArgumentParser:
         help="run the cases at S times the paper's dimensions (default 1; e.g. 0.1 for a "
         "smoke run)",
     )
+    mb = bsub.add_parser(
+        "mhanded",
+        help="m-handed examples with and without the heuristic (paper §5.2)",
+        description="Per m-handed example: parts, separated and nonseparated pairs, cells "
+        "tested with the heuristic and without it (plain normal form, budgeted and "
+        "extrapolated), unboundedness tests, time; the paper's figures beside ours.",
+    )
+    mb.add_argument(
+        "paths", nargs="*", default=["examples"], help="example files or folders (examples/)"
+    )
+    mb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    mb.add_argument(
+        "--baseline-budget",
+        type=int,
+        default=2048,
+        metavar="N",
+        help="cells the baseline without the heuristic may test (default 2048)",
+    )
     return p
+
+
+def _bench_mhanded(args: argparse.Namespace) -> int:
+    from assemblyplan.bench.mhanded import format_mhanded, run_mhanded
+
+    rows = run_mhanded(args.paths, baseline_budget=args.baseline_budget, progress=_progress)
+    if not rows:
+        print("assemblyplan: no m-handed examples with expected answers found", file=sys.stderr)
+        return EXIT_USAGE
+    print(format_mhanded(rows))
+    if args.json:
+        try:
+            with open(args.json, "w", encoding="utf-8") as fh:
+                json.dump({"mhanded": rows}, fh, indent=2)
+                fh.write("\n")
+        except OSError as exc:
+            print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"wrote {args.json}")
+    return EXIT_OK
 
 
 def _positive_float(text: str) -> float:
@@ -319,6 +359,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _animate(args)
         if args.command == "bench" and args.bench == "unbounded":
             return _bench_unbounded(args)
+        if args.command == "bench" and args.bench == "mhanded":
+            return _bench_mhanded(args)
         parser.print_help()
         return EXIT_USAGE
     except InputError as exc:
