@@ -20,3 +20,12 @@ def test_readme_python_blocks_run(capsys):
     for block in blocks:
         exec(compile(block, str(README), "exec"), {})
     assert capsys.readouterr().out  # the examples print their answers
+
+
+def test_readme_assembly_files_load():
+    from assemblyplan.io import loads_json
+
+    blocks = re.findall(r"```json\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+    assert blocks
+    for block in blocks:
+        assert len(loads_json(block, source="README.md").parts) >= 2
