@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: run test lint typecheck unit bench clean
+.PHONY: run test lint typecheck unit bench bench-unbounded clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -12,7 +12,15 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
+EXAMPLE := examples/fig8-four-hands.json
+
 run: $(STAMP)
+	mkdir -p build
+	$(VENV)/bin/assemblyplan plan $(EXAMPLE) --method mhanded --min-hands -o build/fig8-plan.json
+	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.gif
+	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.png
+
+bench-unbounded: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(VENV)/bin/assemblyplan bench unbounded --quick
 
 test: lint typecheck unit
@@ -29,6 +37,7 @@ unit: $(STAMP)
 
 bench: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(VENV)/bin/assemblyplan bench unbounded --planning
+	$(VENV)/bin/assemblyplan bench mhanded examples
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

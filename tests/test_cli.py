@@ -83,10 +83,12 @@ def _write(tmp_path, name, data):
 def test_plan_exit_codes_and_json(tmp_path, capsys):
     ring = _write(tmp_path, "ring.json", RING)
     stack = _write(tmp_path, "stack.json", STACK)
-    assert main(["plan", ring]) == 1
+    assert main(["plan", ring, "--method", "mhanded"]) == 1
     assert "interlocked" in capsys.readouterr().out
     out = tmp_path / "plan.json"
-    assert main(["plan", stack, "--json", "--min-hands", "-o", str(out)]) == 0
+    assert (
+        main(["plan", stack, "--method", "mhanded", "--json", "--min-hands", "-o", str(out)]) == 0
+    )
     printed = json.loads(capsys.readouterr().out)
     assert printed == json.loads(out.read_text())
     assert printed["verdict"] == "disassemblable" and printed["verified"] is True
@@ -108,14 +110,26 @@ def test_plan_budget_gives_unknown_exit_3(tmp_path):
         for i in range(6)
     ]
     row = _write(tmp_path, "row.json", {"format": 1, "dimension": 2, "parts": parts})
-    code = main(["plan", row, "--no-heuristic", "--search", "dnf", "--budget-cells", "1"])
+    code = main(
+        [
+            "plan",
+            row,
+            "--method",
+            "mhanded",
+            "--no-heuristic",
+            "--search",
+            "dnf",
+            "--budget-cells",
+            "1",
+        ]
+    )
     assert code in (0, 3)
 
 
 def test_verify_and_animate_commands(tmp_path, capsys):
     stack = _write(tmp_path, "stack.json", STACK)
     plan_file = tmp_path / "plan.json"
-    assert main(["plan", stack, "-o", str(plan_file)]) == 0
+    assert main(["plan", stack, "--method", "mhanded", "-o", str(plan_file)]) == 0
     assert main(["verify", stack, str(plan_file)]) == 0
     assert "holds" in capsys.readouterr().out
     bad = json.loads(plan_file.read_text())

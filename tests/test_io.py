@@ -170,7 +170,7 @@ def test_not_utf8(tmp_path):
         ({"format": 2}, ["unsupported format 2"]),
         ({"format": "1"}, ['unsupported format "1"']),
         ({"format": True}, ["unsupported format true"]),
-        ({"dimension": 3}, ["3D assemblies are not supported yet by this loader"]),
+        ({"dimension": 3}, ["part 'A': 'polygon' is for 2D parts", "'convex_pieces' or 'boxes'"]),
         ({"dimension": 4}, ["'dimension' must be 2", "4"]),
         ({"dimension": "2"}, ["'dimension' must be 2"]),
         ({"parts": []}, ["'parts' must be a non-empty list"]),

@@ -501,7 +501,7 @@ def test_a_plan_read_back_from_json_verifies_the_same():
     assert verify(stack(), again) == verify(stack(), p)
 
 
-def test_3d_plans_are_not_claimed_verified():
+def test_3d_plans_are_verified_too():
     cube = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
     a = make_assembly(
         "cubes", 3, [Part("A", 3, (cube,)), Part("B", 3, (cube + np.array([1.0, 0.0, 0.0]),))]
@@ -510,5 +510,5 @@ def test_3d_plans_are_not_claimed_verified():
         ("A", "B"), ({"A": (0, 0, 0), "B": (0, 0, 0)},), {"A": (0, 0, 0), "B": (1, 0, 0)}
     )
     r = verify(a, Plan("disassemblable", tree))
-    assert not r.ok and "only planar" in r.failures[0]
+    assert r.ok, r.failures  # 3D plans are verified now (tests/test_verify3d.py)
     assert verify(a, Plan("interlocked", None)).ok

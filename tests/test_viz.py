@@ -10,7 +10,7 @@ import pytest
 
 from assemblyplan.errors import InputError
 from assemblyplan.plan import Plan, PlanNode
-from assemblyplan.problem import Part, make_assembly, planar_part
+from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
 from assemblyplan.viz import animate, draw_assembly
 from assemblyplan.viz.timeline import ESCAPE_MARGIN, build_segments, make_timeline
 
@@ -140,16 +140,23 @@ def test_bad_suffix_lists_the_supported_ones(tmp_path):
         animate(u_frame(), path_plan(), tmp_path / "plan.svg")
 
 
-def test_3d_is_not_supported_yet(tmp_path):
+def test_3d_is_drawn_and_other_dimensions_are_input_errors(tmp_path):
     cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
     moved = cube + np.array([1.0, 0.0, 0.0])
     asm = make_assembly("cubes", 3, [Part("A", 3, (cube,)), Part("B", 3, (moved,))])
     zero = {"A": (0.0, 0.0, 0.0), "B": (0.0, 0.0, 0.0)}
     plan = Plan("disassemblable", PlanNode(("A", "B"), (zero,), {"A": zero["A"], "B": (1, 0, 0)}))
-    with pytest.raises(InputError, match="3D pictures are not supported yet"):
-        animate(asm, plan, tmp_path / "cubes.gif")
-    with pytest.raises(InputError, match="3D pictures are not supported yet"):
-        draw_assembly(asm)
+    assert animate(asm, plan, tmp_path / "cubes.png", dpi=DPI).is_file()
+    assert draw_assembly(asm).name == "3d"
+    for dim in (1, 4):
+        parts = (Part("A", dim, (np.eye(dim + 1, dim),)), Part("B", dim, (np.eye(dim + 1, dim),)))
+        odd = Assembly(f"{dim}d", dim, parts, "A", _index={"A": 0, "B": 1})
+        message = rf"pictures are made of 2D and 3D assemblies; '{dim}d' is {dim}D"
+        with pytest.raises(InputError, match=message):
+            animate(odd, plan, tmp_path / "odd.gif")
+        with pytest.raises(InputError, match=message):
+            draw_assembly(odd)
+    assert not (tmp_path / "odd.gif").exists()
 
 
 def test_plan_naming_unknown_parts_is_input_error(tmp_path):

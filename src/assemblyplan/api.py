@@ -37,7 +37,7 @@ from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["METHODS", "load", "plan", "verify"]
 
-METHODS = ("mhanded",)
+METHODS = ("translational", "mhanded")
 
 
 def load(path: str) -> Assembly:
@@ -90,16 +90,62 @@ def _mhanded_tree(
     return replace(node, children=tuple(children))
 
 
+def _translational(
+    assembly: Assembly,
+    reduction: bool,
+    time_limit: float | None,
+    budget_cells: int | None,
+    progress: Any,
+) -> Plan:
+    from assemblyplan.planners.complete import disassemble
+
+    out = disassemble(
+        assembly,
+        reduction=reduction,
+        time_limit=time_limit,
+        budget_cells=budget_cells,
+        progress=progress,
+    )
+    root = out.root
+    verdict = root.verdict
+    stats: dict[str, Any] = {
+        "decided_by": "D-node search" + ("" if reduction else " without reduction"),
+        "cells_visited": root.stats.get("nodes", 0),
+        "unboundedness_tests": root.stats.get("utests", 0),
+        "lp_calls": root.stats.get("lp_calls", 0),
+        "frontier": root.stats.get("frontier", 0),
+        "start_active_obstacles": root.stats.get("start_active"),
+        "obstacles": root.stats.get("obstacles"),
+        "total": {k: v for k, v in out.stats.items() if k != "seconds"},
+        "seconds": {
+            "first_separation": root.stats.get("seconds", 0.0),
+            "complete": out.stats.get("seconds", 0.0),
+        },
+    }
+    extra: dict[str, Any] = {"method": "translational"}
+    if verdict == "disassemblable":
+        extra["groups"] = out.node.groups()
+        extra["moves"] = len(out.node.path) - 1
+    tree = out.node if verdict != "unknown" or out.node.escape is not None else None
+    stuck = tuple(out.stuck)
+    if verdict == "unknown":
+        stuck = ()
+    return Plan(verdict, tree, False, stuck, stats, extra)
+
+
 def plan(
     assembly: Assembly,
-    method: str = "mhanded",
+    method: str = "translational",
     *,
     heuristic: bool = True,
     search: str = "backtrack",
+    reduction: bool = True,
     time_limit: float | None = None,
     budget_cells: int | None = None,
     min_hands: bool = False,
     unbounded_test: str = "new",
+    progress: Any = None,
+    convex_first: bool = True,
     tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Plan:
     """Plan the disassembly of an assembly and verify the plan.
@@ -107,12 +153,15 @@ def plan(
     Parameters
     ----------
     assembly : Assembly
-    method : {"mhanded"}
-        The planner.
+    method : {"translational", "mhanded"}
+        The planner: sequences of coordinated straight-line moves found by the D-node search
+        (§4.3, complete disassembly as in §5.3), or one-shot m-handed motions (§4.2).
     heuristic : bool
         m-handed: the paper's projection heuristic.
     search : {"backtrack", "dnf"}
         m-handed: how the disjunctive normal form is explored.
+    reduction : bool
+        translational: D-node reduction (§4.3.5).
     time_limit : float or None
         Seconds for the whole plan; running out gives verdict "unknown".
     budget_cells : int or None
@@ -120,6 +169,10 @@ def plan(
     min_hands : bool
         m-handed: also find the fewest hands of a one-shot motion of the whole assembly.
     unbounded_test : {"new", "simple"}
+    progress : callable or None
+        translational: called with search statistics now and then.
+    convex_first : bool
+        m-handed: test the convex cell first (off: the paper's order, for comparisons).
     tol : Tolerance
 
     Returns
@@ -137,6 +190,9 @@ def plan(
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
     t0 = time.perf_counter()
+    if method == "translational":
+        result = _translational(assembly, reduction, time_limit, budget_cells, progress)
+        return _checked(assembly, result, t0)
     totals: dict[str, Any] = {
         "cells_tested": 0,
         "heuristic_settled": 0,
@@ -154,6 +210,7 @@ def plan(
         "budget_cells": budget_cells,
         "min_hands": min_hands,
         "unbounded_test": unbounded_test,
+        "convex_first": convex_first,
         "tol": tol,
     }
     tree = _mhanded_tree(assembly, options, totals, stuck, top)
@@ -173,8 +230,14 @@ def plan(
     else:
         extra["velocities"] = None
     extra["groups"] = root.groups
-    result = Plan(verdict, tree, False, tuple(stuck), stats, extra)
-    if verdict == "disassemblable":
+    stats["seconds"] = seconds
+    return _checked(assembly, Plan(verdict, tree, False, tuple(stuck), stats, extra), t0)
+
+
+def _checked(assembly: Assembly, result: Plan, t0: float) -> Plan:
+    """Run the independent verifier on a plan with a motion; raise if it fails."""
+    seconds = dict(result.stats.get("seconds", {}))
+    if result.verdict == "disassemblable":
         t = time.perf_counter()
         report = verify(assembly, result)
         seconds["verify"] = time.perf_counter() - t
@@ -185,5 +248,4 @@ def plan(
             )
         result = replace(result, verified=True)
     seconds["total"] = time.perf_counter() - t0
-    stats["seconds"] = seconds
-    return result
+    return replace(result, stats={**result.stats, "seconds": seconds})

@@ -50,9 +50,19 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("file", help="assembly file (.json or .svg)")
     pl.add_argument(
         "--method",
-        default="mhanded",
-        choices=["mhanded"],
-        help="planner: mhanded = one simultaneous one-shot motion per step (paper §4.2)",
+        default="translational",
+        choices=["translational", "mhanded"],
+        help="planner: translational = coordinated straight-line moves through "
+        "configuration-space cells, complete disassembly (paper §4.3, default); mhanded = one "
+        "simultaneous one-shot motion per step (paper §4.2)",
+    )
+    pl.add_argument(
+        "--no-reduction",
+        action="store_true",
+        help="translational: keep every obstacle in every D-node (paper §4.3.5, to compare)",
+    )
+    pl.add_argument(
+        "--quiet", action="store_true", help="no progress bar on stderr for long searches"
     )
     pl.add_argument("--json", action="store_true", help="print the plan as JSON")
     pl.add_argument("-o", "--output", metavar="PLAN", help="write the plan to this JSON file")
@@ -135,9 +145,9 @@ def _parser() -> argparse.ArgumentParser:
     mb.add_argument(
         "--baseline-budget",
         type=int,
-        default=2048,
+        default=2**14 + 1,
         metavar="N",
-        help="cells the baseline without the heuristic may test (default 2048)",
+        help="cells the baseline without the heuristic may test (default 2^14 + 1)",
     )
     return p
 
@@ -236,6 +246,8 @@ def _fmt_vec(v: Sequence[float]) -> str:
 def _summary(asm: Any, plan: Any) -> str:
     lines = [f"{asm.name}: {len(asm.parts)} parts, base {asm.base!r}: {plan.verdict}"]
     extra, stats = plan.extra, plan.stats
+    if extra.get("method") == "translational":
+        return _summary_translational(asm, plan)
     if plan.verdict == "disassemblable":
         hands = extra.get("hands")
         lines.append(f"  one-shot motion with {hands} hand{'s' if hands != 1 else ''}:")
@@ -267,20 +279,81 @@ def _summary(asm: Any, plan: Any) -> str:
     return "\n".join(lines)
 
 
+class _ProgressBar:
+    """One self-overwriting status line on stderr, shown after the first second."""
+
+    def __init__(self) -> None:
+        self.t0 = time.perf_counter()
+        self.shown = False
+
+    def __call__(self, stats: dict[str, Any]) -> None:
+        elapsed = time.perf_counter() - self.t0
+        if elapsed < 1.0:
+            return
+        self.shown = True
+        print(
+            f"\r  cells {stats.get('nodes', 0)}  U-tests {stats.get('utests', 0)}  "
+            f"frontier {stats.get('frontier', 0)}  {elapsed:.1f} s   ",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
+
+    def close(self) -> None:
+        if self.shown:
+            print(file=sys.stderr)
+
+
+def _summary_translational(asm: Any, plan: Any) -> str:
+    stats = plan.stats
+    lines = [f"{asm.name}: {len(asm.parts)} parts, base {asm.base!r}: {plan.verdict}"]
+
+    def walk(node: Any, depth: int) -> None:
+        pad = "  " * (depth + 1)
+        moves = len(node.path) - 1
+        if node.escape is None:
+            lines.append(f"{pad}{', '.join(node.parts)}: stuck")
+            return
+        groups = node.groups()
+        parts = " | ".join(", ".join(g) for g in groups)
+        lines.append(f"{pad}{moves} move{'s' if moves != 1 else ''}, then apart: {parts}")
+        for child in node.children:
+            walk(child, depth + 1)
+
+    if plan.tree is not None:
+        walk(plan.tree, 0)
+    if plan.stuck:
+        lines.append("  interlocked subassemblies: " + "; ".join(", ".join(s) for s in plan.stuck))
+    if plan.verdict == "disassemblable":
+        lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
+    sec = stats.get("seconds", {})
+    lines.append(
+        f"  first separation: {stats.get('cells_visited', 0)} cells, "
+        f"{stats.get('unboundedness_tests', 0)} U-tests, {stats.get('lp_calls', 0)} LPs; "
+        f"total {sec.get('total', 0.0):.3f} s"
+    )
+    return "\n".join(lines)
+
+
 def _plan(args: argparse.Namespace) -> int:
     from assemblyplan.api import load, plan
 
     asm = load(args.file)
+    bar = None if args.quiet or not sys.stderr.isatty() else _ProgressBar()
     result = plan(
         asm,
         args.method,
         heuristic=not args.no_heuristic,
         search=args.search,
+        reduction=not args.no_reduction,
         time_limit=args.time_limit,
         budget_cells=args.budget_cells,
         min_hands=args.min_hands,
         unbounded_test=args.unbounded_test,
+        progress=bar,
     )
+    if bar is not None:
+        bar.close()
     data = result.to_dict()
     if args.output:
         try:

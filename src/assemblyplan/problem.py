@@ -1,11 +1,14 @@
 """Parts and assemblies: validated, immutable values (DESIGN.md §2, §4).
 
 A :class:`Part` is a union of convex pieces (``(m, D)`` vertex arrays; in the plane ccw convex
-polygons) and, for planar parts, the polygons it was given as (used by the verifier and the
-pictures). An :class:`Assembly` is the parts in their initial placement, the base held fixed,
-and the groups of parts that may stay together. :func:`make_assembly` validates: unique names,
-one dimension, an existing base and group members, and no two parts whose interiors overlap
-(touching parts are legal; overlapping ones are reported by pair and overlap area).
+polygons, in space the corners of convex polytopes) and, for planar parts, the polygons it was
+given as (used by the verifier and the pictures). :func:`planar_part` builds a planar part from
+a polygon with holes, :func:`spatial_part` a spatial one from convex pieces (point sets whose
+hulls are the pieces) or axis-aligned boxes. An :class:`Assembly` is the parts in their initial
+placement, the base held fixed, and the groups of parts that may stay together.
+:func:`make_assembly` validates: unique names, one dimension, an existing base and group
+members, and no two parts whose interiors overlap (touching parts are legal; overlapping ones
+are reported by pair and overlap area in 2D, overlap volume in 3D).
 
 Examples
 --------
@@ -19,6 +22,19 @@ Examples
 Traceback (most recent call last):
 ...
 assemblyplan.errors.InputError: bad: parts overlap in the given placement: A and B (area 1)
+
+In space, boxes touching face to face are legal, overlapping ones are reported by volume:
+
+>>> from assemblyplan.problem import spatial_part
+>>> a = make_assembly("cubes", 3, [spatial_part("A", boxes=[[0, 0, 0, 1, 1, 1]]),
+...                                spatial_part("B", boxes=[[1, 0, 0, 2, 1, 1]])])
+>>> a.dimension, len(a.part("A").pieces[0]), a.part("A").polygons
+(3, 8, ())
+>>> make_assembly("bad", 3, [spatial_part("A", boxes=[[0, 0, 0, 2, 2, 2]]),
+...                          spatial_part("B", boxes=[[1, 1, 1, 3, 3, 3]])])
+Traceback (most recent call last):
+...
+assemblyplan.errors.InputError: bad: parts overlap in the given placement: A and B (volume 1)
 """
 
 from __future__ import annotations
@@ -33,8 +49,14 @@ from numpy.typing import NDArray
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.decompose import convex_pieces
 from assemblyplan.geometry.polygon import PolygonWithHoles, make_polygon
+from assemblyplan.geometry.polytope import (
+    ConvexPolytope,
+    box_polytope,
+    intersection_volume,
+    make_polytope,
+)
 
-__all__ = ["Assembly", "Part", "make_assembly", "planar_part"]
+__all__ = ["Assembly", "Part", "make_assembly", "planar_part", "spatial_part"]
 
 FloatArray = NDArray[np.float64]
 
@@ -156,6 +178,81 @@ def planar_part(name: str, polygon: Any, holes: Sequence[Any] = ()) -> Part:
     return Part(name, 2, convex_pieces(poly), (poly,))
 
 
+def spatial_part(name: str, convex_pieces: Any = None, boxes: Any = None) -> Part:
+    """Build a validated spatial part from convex pieces or axis-aligned boxes.
+
+    Parameters
+    ----------
+    name : str
+    convex_pieces : sequence of array_like of shape (n, 3), optional
+        Point sets; each piece is the convex hull of its points.
+    boxes : sequence of array_like of shape (6,), optional
+        ``[xmin, ymin, zmin, xmax, ymax, zmax]`` each. Exactly one of ``convex_pieces`` and
+        ``boxes`` is given.
+
+    Returns
+    -------
+    Part
+        ``dimension`` 3; ``pieces`` the pieces' corners (read-only ``(m, 3)`` arrays, sorted
+        lexicographically; a box has its 8 corners); ``polygons`` empty.
+
+    Raises
+    ------
+    InputError
+        Neither or both of ``convex_pieces`` and ``boxes``, no pieces, or a bad piece:
+        ``"part 'A': piece 2: its points lie on one plane (zero volume)"``, for boxes
+        ``"part 'A': box 0: zmin 1 is not less than zmax 1 (...)"``.
+
+    Examples
+    --------
+    >>> tet = spatial_part("T", convex_pieces=[[[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1],
+    ...                                         [0.1, 0.1, 0.1]]])
+    >>> tet.dimension, tet.pieces[0].tolist()
+    (3, [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+    >>> spatial_part("F", convex_pieces=[[[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]])
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: part 'F': piece 0: its points lie on one plane (zero volume)
+    >>> spatial_part("E")
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: part 'E': give exactly one of convex_pieces and boxes
+    """
+    if (convex_pieces is None) == (boxes is None):
+        raise InputError(f"part {name!r}: give exactly one of convex_pieces and boxes")
+    raw = convex_pieces if boxes is None else boxes
+    kind, field_name = ("piece", "convex_pieces") if boxes is None else ("box", "boxes")
+    try:
+        if isinstance(raw, str | bytes):
+            raise TypeError
+        entries = list(raw)
+    except TypeError:
+        raise InputError(f"part {name!r}: {field_name} must be a list; got {raw!r}") from None
+    if not entries:
+        raise InputError(f"part {name!r}: no pieces (a part needs at least one)")
+    polytopes: list[ConvexPolytope] = []
+    for k, entry in enumerate(entries):
+        what = f"{kind} {k}"
+        try:
+            if boxes is None:
+                poly = make_polytope(entry, what)
+                if poly.dimension != 3:
+                    raise ValueError(f"{what}: expected [x, y, z] points; got 2 coordinates")
+            else:
+                corners = np.asarray(entry, dtype=np.float64)
+                if corners.shape != (6,):
+                    raise ValueError(
+                        f"{what}: expected [xmin, ymin, zmin, xmax, ymax, zmax]; "
+                        f"got shape {corners.shape}"
+                    )
+                poly = box_polytope(corners[:3], corners[3:], what)
+        except (TypeError, ValueError) as exc:
+            message = str(exc) if str(exc).startswith(what) else f"{what}: not numbers ({exc})"
+            raise InputError(f"part {name!r}: {message}") from None
+        polytopes.append(poly)
+    return Part(name, 3, tuple(p.vertices for p in polytopes))
+
+
 def _overlaps(parts: Sequence[Part], tol_area: float) -> list[tuple[str, str, float]]:
     import shapely
 
@@ -168,6 +265,43 @@ def _overlaps(parts: Sequence[Part], tol_area: float) -> list[tuple[str, str, fl
             area = float(shapes[i].intersection(shapes[j]).area)
             if area > tol_area:
                 found.append((parts[i].name, parts[j].name, area))
+    return found
+
+
+def _polytopes(part: Part, where: str) -> list[ConvexPolytope]:
+    out = []
+    for k, piece in enumerate(part.pieces):
+        try:
+            out.append(make_polytope(piece, f"piece {k}"))
+        except ValueError as exc:
+            raise InputError(f"{where}: part {part.name!r}: {exc}") from None
+    return out
+
+
+def _overlaps_3d(
+    parts: Sequence[Part], tol_volume: float, where: str
+) -> list[tuple[str, str, float]]:
+    """Pairs of parts whose pieces overlap by more than ``tol_volume``, with the volume."""
+    polys = [_polytopes(p, where) for p in parts]
+    boxes = [np.array([pp.bounds for pp in ps]) for ps in polys]  # (pieces, 2, 3)
+    part_boxes = np.array([[b[:, 0].min(axis=0), b[:, 1].max(axis=0)] for b in boxes])
+    found = []
+    for i in range(len(parts)):
+        for j in range(i + 1, len(parts)):
+            lo = np.maximum(part_boxes[i, 0], part_boxes[j, 0])
+            hi = np.minimum(part_boxes[i, 1], part_boxes[j, 1])
+            if np.any(hi <= lo):
+                continue
+            bi, bj = boxes[i], boxes[j]
+            # piece pairs whose bounding boxes overlap with positive volume
+            gap = np.minimum(bi[:, None, 1], bj[None, :, 1]) - np.maximum(
+                bi[:, None, 0], bj[None, :, 0]
+            )
+            volume = 0.0
+            for a, b in zip(*np.nonzero(np.all(gap > 0, axis=2)), strict=True):
+                volume += intersection_volume(polys[i][a], polys[j][b])
+            if volume > tol_volume:
+                found.append((parts[i].name, parts[j].name, volume))
     return found
 
 
@@ -196,8 +330,8 @@ def make_assembly(
     source : str
         File the assembly came from, for messages.
     overlap_rtol : float
-        Interiors may overlap by at most ``overlap_rtol * scale**2`` in area (touching parts
-        are legal).
+        Interiors may overlap by at most ``overlap_rtol * scale**2`` in area (2D) or
+        ``overlap_rtol * scale**3`` in volume (3D); touching parts are legal.
 
     Returns
     -------
@@ -207,7 +341,8 @@ def make_assembly(
     ------
     InputError
         No parts, mixed dimensions, duplicate names, a missing base or group member,
-        or overlapping parts (each overlapping pair named with its overlap area).
+        a degenerate 3D piece (naming the part and the piece index), or overlapping parts
+        (each overlapping pair named with its overlap area in 2D, its volume in 3D).
     """
     where = source or name
     if dimension not in (2, 3):
@@ -235,5 +370,10 @@ def make_assembly(
         bad = _overlaps(parts, overlap_rtol * asm.scale**2)
         if bad:
             listed = ", ".join(f"{a} and {b} (area {area:.6g})" for a, b, area in bad)
+            raise InputError(f"{where}: parts overlap in the given placement: {listed}")
+    else:
+        bad = _overlaps_3d(parts, overlap_rtol * asm.scale**3, where)
+        if bad:
+            listed = ", ".join(f"{a} and {b} (volume {vol:.6g})" for a, b, vol in bad)
             raise InputError(f"{where}: parts overlap in the given placement: {listed}")
     return asm

@@ -66,8 +66,8 @@ def example_files(paths: Sequence[str | Path]) -> list[tuple[Path, dict[str, Any
 def run_mhanded(
     paths: Sequence[str | Path],
     *,
-    baseline_budget: int = 2048,
-    baseline_seconds: float = 20.0,
+    baseline_budget: int = 2**14 + 1,
+    baseline_seconds: float = 60.0,
     progress: Callable[[str], None] | None = None,
 ) -> list[dict[str, Any]]:
     """Measure every m-handed example.
@@ -94,19 +94,30 @@ def run_mhanded(
     """
     from assemblyplan.api import load, plan
 
+    def planning(p: Any) -> float:
+        sec = p.stats.get("seconds", {})
+        return float(sec.get("total", 0.0) - sec.get("compile", 0.0) - sec.get("verify", 0.0))
+
+    files = example_files(paths)
+    if files:  # warm up imports, HiGHS and shapely so that the first row is not skewed
+        plan(load(str(files[0][0])), "mhanded")
     rows = []
-    for path, _expected in example_files(paths):
+    for path, _expected in files:
         t0 = time.perf_counter()
         asm = load(str(path))
         p = plan(asm, "mhanded")
         seconds = time.perf_counter() - t0
         st = p.stats
+        t2 = time.perf_counter()
+        ph = plan(asm, "mhanded", convex_first=False)  # the paper's order: heuristic, then DNF
+        paper_order = time.perf_counter() - t2
         t1 = time.perf_counter()
         b = plan(
             asm,
             "mhanded",
             heuristic=False,
             search="dnf",
+            convex_first=False,
             budget_cells=baseline_budget,
             time_limit=baseline_seconds,
         )
@@ -131,12 +142,20 @@ def run_mhanded(
             "utests": st.get("unboundedness_tests"),
             "decided_by": st.get("decided_by"),
             "seconds": seconds,
+            "heur_cells": ph.stats.get("cells_tested"),
+            "heur_settled": ph.stats.get("heuristic_settled"),
+            "heur_seconds": paper_order,
+            "heur_planning": planning(ph),
+            "base_planning": planning(b),
             "base_verdict": b.verdict,
             "base_cells": cells_b,
             "base_seconds": base_seconds,
             "base_complete": complete,
             "base_extrapolated": extrapolated,
-            "speedup": extrapolated / seconds if seconds > 0 else None,
+            "speedup": extrapolated / paper_order if paper_order > 0 else None,
+            "planning_speedup": (
+                planning(b) / planning(ph) if complete and planning(ph) > 0 else None
+            ),
             "paper_seconds": paper.get("seconds"),
             "paper_seconds_without": paper.get("seconds_without"),
         }
@@ -150,9 +169,9 @@ def format_mhanded(rows: Sequence[dict[str, Any]]) -> str:
     """The benchmark as a plain-text table."""
     head = (
         f"{'example':<22} {'parts':>5} {'sep':>4} {'nonsep':>6} {'s':>3} "
-        f"{'verdict':<15} {'hands':>5} {'cells':>5} {'settled':>7} {'U-tests':>7} "
-        f"{'time s':>8} | {'no-heur cells':>13} {'time s':>8} {'all 2^s s':>10} "
-        f"{'speedup':>9} | {'paper s':>7} {'paper w/o':>9}"
+        f"{'verdict':<15} {'hands':>5} {'cells':>5} {'U-tests':>7} {'time s':>8} | "
+        f"{'cells':>5} {'settled':>7} {'time s':>8} | {'cells':>6} {'time s':>8} "
+        f"{'all 2^s s':>10} {'speedup':>9} {'planning':>9} | {'paper s':>7} {'paper w/o':>9}"
     )
     lines = [head, "-" * len(head)]
 
@@ -164,13 +183,19 @@ def format_mhanded(rows: Sequence[dict[str, Any]]) -> str:
         lines.append(
             f"{r['name']:<22} {r['parts']:>5} {r['separated']:>4} {r['nonseparated']:>6} "
             f"{r['disjunctive']:>3} {r['verdict']:<15} {num(r['hands'], 'd'):>5} "
-            f"{r['cells']:>5} {r['settled']:>7} {r['utests']:>7} {r['seconds']:>8.3f} | "
-            f"{cells_b:>13} {r['base_seconds']:>8.3f} {r['base_extrapolated']:>10.3g} "
-            f"{num(r['speedup'], '.3g'):>9} | {num(r['paper_seconds'], 'g'):>7} "
+            f"{r['cells']:>5} {r['utests']:>7} {r['seconds']:>8.3f} | "
+            f"{r['heur_cells']:>5} {r['heur_settled']:>7} {r['heur_seconds']:>8.3f} | "
+            f"{cells_b:>6} {r['base_seconds']:>8.3f} {r['base_extrapolated']:>10.3g} "
+            f"{num(r['speedup'], '.3g'):>9} {num(r['planning_speedup'], '.3g'):>9} | "
+            f"{num(r['paper_seconds'], 'g'):>7} "
             f"{num(r['paper_seconds_without'], 'g'):>9}"
         )
     lines.append(
-        "cells '+': the baseline (no heuristic, plain normal form) ran out of budget; "
-        "'all 2^s s' extrapolates its time to every cell."
+        "Columns: default planner (convex cell first) | the paper's order (projection "
+        "heuristic, then the normal form) | the paper's baseline without the heuristic, cell by "
+        "cell ('+': budget ran out; 'all 2^s s' extrapolates to every cell; speedup = that over "
+        "the paper's order with the heuristic; planning = the same ratio without loading, "
+        "compiling and verifying, when the baseline finished). Times include loading and "
+        "verification."
     )
     return "\n".join(lines)

@@ -1,4 +1,4 @@
-"""Assembly files in JSON, ``"format": 1`` (DESIGN.md §4, planar parts).
+"""Assembly files in JSON, ``"format": 1`` (DESIGN.md §4; planar and spatial parts).
 
 The document this module reads and writes::
 
@@ -7,19 +7,30 @@ The document this module reads and writes::
      "parts": [{"name": "frame", "polygon": [[x, y], ...], "holes": [[[x, y], ...], ...]},
                ...]}
 
+    {"format": 1, "name": "cubes", "dimension": 3,
+     "parts": [{"name": "A", "boxes": [[xmin, ymin, zmin, xmax, ymax, zmax], ...]},
+               {"name": "B", "convex_pieces": [[[x, y, z], ...], ...]}]}
+
+A planar part (``"dimension": 2``) is a ``polygon`` with optional ``holes``; a spatial part
+(``"dimension": 3``) is either ``convex_pieces`` (a list of point sets, each piece the convex
+hull of its points) or ``boxes`` (axis-aligned, ``[xmin, ymin, zmin, xmax, ymax, zmax]`` each).
 ``name`` (default: the file's stem), ``base`` (the part held fixed; default: the first part),
-``groups`` (parts that may stay together) and a part's ``holes`` are optional. Every other field
-of DESIGN.md §4 (``convex_pieces``, ``boxes``, ``voxels``, ``mesh``, ``eps``, ``placement``) and
-``"dimension": 3`` are refused with a message saying so: a later loader adds them.
+``groups`` (parts that may stay together) and a part's ``holes`` are optional. The remaining
+fields of DESIGN.md §4 (``voxels``, ``mesh``, ``eps``, ``placement``) are refused with a message
+saying they are not supported yet, and so are ``convex_pieces`` and ``boxes`` in a 2D file; a
+``polygon`` in a 3D file is refused as a 2D field.
 
 Loading validates the whole document at the boundary (STYLE.md, practice 7): JSON syntax (with
 line and column), the format version, unknown or repeated keys (so typos are caught), types,
-``NaN`` / ``Infinity`` literals, and through :func:`assemblyplan.problem.planar_part` and
-:func:`assemblyplan.problem.make_assembly` self-intersecting rings, rings with fewer than three
-distinct vertices or zero area, holes outside their polygon, duplicate names, a base or group
-member that is not a part, and parts whose interiors overlap (touching parts are legal). Every
-fault is an :class:`~assemblyplan.errors.InputError` whose message starts with the file, names
-the part (by name, or by index when it has no usable name) and says what is wrong.
+``NaN`` / ``Infinity`` literals, and through :func:`assemblyplan.problem.planar_part`,
+:func:`assemblyplan.problem.spatial_part` and :func:`assemblyplan.problem.make_assembly`
+self-intersecting rings, rings with fewer than three distinct vertices or zero area, holes
+outside their polygon, degenerate 3D pieces (fewer than four distinct points, all on one plane
+or line) and boxes with an empty extent, duplicate names, a base or group member that is not a
+part, and parts whose interiors overlap (named by pair with the overlap area, in 3D the overlap
+volume; touching parts are legal). Every fault is an :class:`~assemblyplan.errors.InputError`
+whose message starts with the file, names the part (by name, or by index when it has no usable
+name), in 3D the piece or box index, and says what is wrong.
 
 Examples
 --------
@@ -31,6 +42,13 @@ Examples
 (('A', 'B'), 'A')
 >>> dump_json(asm)["parts"][1]
 {'name': 'B', 'polygon': [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]]}
+>>> cubes = loads_json('''{"format": 1, "dimension": 3, "parts": [
+...     {"name": "A", "boxes": [[0, 0, 0, 1, 1, 1]]},
+...     {"name": "B", "convex_pieces": [[[1, 0, 0], [2, 0, 0], [1, 1, 0], [1, 0, 1]]]}]}''')
+>>> cubes.dimension, [len(p.pieces[0]) for p in cubes.parts]
+(3, [8, 4])
+>>> dump_json(cubes)["parts"][1]["convex_pieces"]
+[[[1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0], [2.0, 0.0, 0.0]]]
 """
 
 from __future__ import annotations
@@ -43,9 +61,18 @@ from pathlib import Path
 from typing import Any
 
 from assemblyplan.errors import InputError
-from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
+from assemblyplan.problem import Assembly, Part, make_assembly, planar_part, spatial_part
 
-__all__ = ["FORMAT", "PART_KEYS", "TOP_KEYS", "dump_json", "load_json", "loads_json", "save_json"]
+__all__ = [
+    "FORMAT",
+    "PART_KEYS",
+    "PART_KEYS_3D",
+    "TOP_KEYS",
+    "dump_json",
+    "load_json",
+    "loads_json",
+    "save_json",
+]
 
 FORMAT = 1
 """The version of the assembly file this module reads and writes."""
@@ -54,10 +81,14 @@ TOP_KEYS = ("format", "name", "dimension", "base", "groups", "parts")
 """Keys allowed at the top of a format-1 document."""
 
 PART_KEYS = ("name", "polygon", "holes")
-"""Keys allowed in a part of a format-1 document (planar parts)."""
+"""Keys allowed in a part of a format-1 document with ``"dimension": 2`` (planar parts)."""
+
+PART_KEYS_3D = ("name", "convex_pieces", "boxes")
+"""Keys allowed in a part of a format-1 document with ``"dimension": 3`` (one geometry each)."""
 
 _LATER_TOP = ("eps", "placement")
 _LATER_PART = ("convex_pieces", "boxes", "voxels", "voxel_size", "mesh")
+_LATER_PART_3D = ("voxels", "voxel_size", "mesh")
 
 PathLike = str | os.PathLike[str]
 
@@ -172,12 +203,23 @@ def _fail(source: str, message: str) -> InputError:
     return InputError(f"{source}: {message}")
 
 
-def _check_keys(obj: _Object, allowed: Sequence[str], later: Sequence[str], where: str) -> None:
-    """Raise ``ValueError`` (message without the file) for unknown or repeated keys."""
+def _check_keys(
+    obj: _Object,
+    allowed: Sequence[str],
+    later: Sequence[str],
+    where: str,
+    misplaced: dict[str, str] | None = None,
+) -> None:
+    """Raise ``ValueError`` (message without the file) for unknown or repeated keys.
+
+    ``misplaced`` maps keys that belong to the other dimension to the message saying so.
+    """
     prefix = f"{where}: " if where else ""
     if obj.repeated:
         raise ValueError(f"{prefix}the key {obj.repeated[0]!r} is given more than once")
     for key in obj:
+        if misplaced and key in misplaced:
+            raise ValueError(f"{prefix}{misplaced[key]}")
         if key in later:
             raise ValueError(
                 f"{prefix}{key!r} is not supported yet by this loader "
@@ -199,13 +241,13 @@ def _format_version(doc: _Object) -> None:
 
 def _dimension(doc: _Object) -> int:
     if "dimension" not in doc:
-        raise ValueError("'dimension' is missing (2 for planar parts)")
+        raise ValueError("'dimension' is missing (2 for planar parts, 3 for spatial ones)")
     dim = doc["dimension"]
-    if not isinstance(dim, bool) and isinstance(dim, int | float) and dim == 3:
-        raise ValueError("3D assemblies are not supported yet by this loader")
-    if isinstance(dim, bool) or not isinstance(dim, int | float) or dim != 2:
-        raise ValueError(f"'dimension' must be 2 (or 3, not supported yet); got {_kind(dim)}")
-    return 2
+    if isinstance(dim, bool) or not isinstance(dim, int | float) or dim not in (2, 3):
+        raise ValueError(
+            f"'dimension' must be 2 (planar parts) or 3 (spatial parts); got {_kind(dim)}"
+        )
+    return int(dim)
 
 
 def _coordinate(value: Any, what: str) -> float:
@@ -237,18 +279,87 @@ def _ring(raw: Any, what: str) -> list[list[float]]:
     return points
 
 
-def _part(raw: Any, index: int, source: str) -> Part:
+_MISPLACED_2D = {
+    key: f"{key!r} is not supported yet in 2D files (it is read for 3D parts, with "
+    "\"dimension\": 3); give a planar part as a 'polygon'"
+    for key in ("convex_pieces", "boxes")
+}
+_MISPLACED_3D = {
+    key: f"{key!r} is for 2D parts; a part of a 3D file is given by 'convex_pieces' or 'boxes'"
+    for key in ("polygon", "holes")
+}
+
+
+def _points_3d(raw: Any, what: str) -> list[list[float]]:
+    """Check the JSON structure of one convex piece; its geometry is checked by ``spatial_part``."""
+    if not isinstance(raw, list):
+        raise ValueError(f"{what} must be a list of [x, y, z] points; got {_kind(raw)}")
+    points = []
+    for k, point in enumerate(raw):
+        if not isinstance(point, list) or len(point) != 3:
+            raise ValueError(f"{what} point {k} must be [x, y, z]; got {_show(point)}")
+        points.append([_coordinate(c, f"{what} point {k}") for c in point])
+    return points
+
+
+def _box(raw: Any, what: str) -> list[float]:
+    if not isinstance(raw, list) or len(raw) != 6:
+        raise ValueError(f"{what} must be [xmin, ymin, zmin, xmax, ymax, zmax]; got {_show(raw)}")
+    return [_coordinate(c, what) for c in raw]
+
+
+def _spatial_geometry(raw: _Object, label: str) -> dict[str, Any]:
+    """The keyword arguments of ``spatial_part`` from a part of a 3D document."""
+    given = [key for key in ("convex_pieces", "boxes") if key in raw]
+    if not given:
+        raise ValueError(f"{label}: 'convex_pieces' or 'boxes' is missing")
+    if len(given) == 2:
+        raise ValueError(f"{label}: give either 'convex_pieces' or 'boxes', not both")
+    key = given[0]
+    entries = raw[key]
+    if key == "convex_pieces":
+        if not isinstance(entries, list) or not entries:
+            raise ValueError(
+                f"{label}: 'convex_pieces' must be a non-empty list of pieces (lists of "
+                f"[x, y, z] points); got {_show(entries)}"
+            )
+        pieces = [_points_3d(p, f"{label}: piece {k}") for k, p in enumerate(entries)]
+        return {"convex_pieces": pieces}
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(
+            f"{label}: 'boxes' must be a non-empty list of [xmin, ymin, zmin, xmax, ymax, zmax]; "
+            f"got {_show(entries)}"
+        )
+    return {"boxes": [_box(b, f"{label}: box {k}") for k, b in enumerate(entries)]}
+
+
+def _part(raw: Any, index: int, source: str, dimension: int = 2) -> Part:
     """Validate one entry of ``parts`` and build the part."""
     if not isinstance(raw, _Object):
+        needs = "'polygon'" if dimension == 2 else "'convex_pieces' or 'boxes'"
         raise _fail(
             source,
-            f"part at index {index} must be an object with 'name' and 'polygon'; got {_kind(raw)}",
+            f"part at index {index} must be an object with 'name' and {needs}; got {_kind(raw)}",
         )
     name = raw.get("name")
     good_name = isinstance(name, str) and name != ""
     label = f"part {name!r}" if good_name else f"part at index {index}"
+    if dimension == 3:
+        try:
+            _check_keys(raw, PART_KEYS_3D, _LATER_PART_3D, label, _MISPLACED_3D)
+            if "name" not in raw:
+                raise ValueError(f"{label}: 'name' is missing")
+            if not good_name:
+                raise ValueError(f"{label}: 'name' must be a non-empty string; got {_kind(name)}")
+            geometry = _spatial_geometry(raw, label)
+        except ValueError as exc:
+            raise _fail(source, str(exc)) from None
+        try:
+            return spatial_part(str(name), **geometry)
+        except InputError as exc:  # "part 'B': piece 1: its points lie on one plane (...)"
+            raise _fail(source, str(exc)) from None
     try:
-        _check_keys(raw, PART_KEYS, _LATER_PART, label)
+        _check_keys(raw, PART_KEYS, _LATER_PART, label, _MISPLACED_2D)
         if "name" not in raw:
             raise ValueError(f"{label}: 'name' is missing")
         if not good_name:
@@ -312,7 +423,7 @@ def _assembly(doc: Any, source: str) -> Assembly:
         groups = _groups(doc)
     except ValueError as exc:
         raise _fail(source, str(exc)) from None
-    parts = [_part(raw, i, source) for i, raw in enumerate(raw_parts)]
+    parts = [_part(raw, i, source, dimension) for i, raw in enumerate(raw_parts)]
     return make_assembly(name, dimension, parts, base, groups, source=source)
 
 
@@ -334,8 +445,9 @@ def loads_json(text: str, source: str = "<string>") -> Assembly:
     Returns
     -------
     Assembly
-        Validated: ccw exterior rings starting at their lexicographically least vertex, cw holes,
-        convex pieces, and no two parts whose interiors overlap.
+        Validated: in 2D ccw exterior rings starting at their lexicographically least vertex, cw
+        holes and convex pieces; in 3D each piece as the corners of its hull (sorted
+        lexicographically; a box as its 8 corners); and no two parts whose interiors overlap.
 
     Raises
     ------
@@ -361,10 +473,20 @@ def loads_json(text: str, source: str = "<string>") -> Assembly:
     Traceback (most recent call last):
     ...
     assemblyplan.errors.InputError: t: part 'A': the polygon point 2 has the coordinate NaN; ...
-    >>> loads_json('{"format": 1, "dimension": 3, "parts": []}')
+
+    In 3D, overlaps are reported by volume and bad pieces by part and index:
+
+    >>> boxes = '''{"format": 1, "dimension": 3, "parts": [
+    ...     {"name": "A", "boxes": [[0, 0, 0, 2, 2, 2]]},
+    ...     {"name": "B", "boxes": [[1, 1, 1, 3, 3, 3]]}]}'''
+    >>> loads_json(boxes, "b")
     Traceback (most recent call last):
     ...
-    assemblyplan.errors.InputError: <string>: 3D assemblies are not supported yet by this loader
+    assemblyplan.errors.InputError: b: parts overlap in the given placement: A and B (volume 1)
+    >>> loads_json(boxes.replace("1, 1, 1, 3, 3, 3", "2, 0, 0, 3, 2, 0"), "b")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: b: part 'B': box 0: zmin 0 is not less than zmax 0 (...)
     """
     if not isinstance(text, str):
         raise InputError(f"{source}: expected the document as text; got {type(text).__name__}")
@@ -400,24 +522,27 @@ def load_json(path: PathLike) -> Assembly:
 
 
 def dump_json(assembly: Assembly) -> dict[str, Any]:
-    """The format-1 document of a planar assembly, as plain python data.
+    """The format-1 document of an assembly, as plain python data.
 
     Parameters
     ----------
     assembly : Assembly
-        Planar, each part given as one polygon (as every part read by this package is).
+        Planar with each part given as one polygon (as every planar part read by this package
+        is), or spatial.
 
     Returns
     -------
     dict
         ``format``, ``name``, ``dimension``, ``base``, ``groups`` (when there are any) and
-        ``parts``, each with ``name``, ``polygon`` and ``holes`` (when there are any); the rings
-        are the normalised ones of the assembly, so loading the result gives the same arrays.
+        ``parts``. A planar part has ``name``, ``polygon`` and ``holes`` (when there are any),
+        a spatial part ``name`` and ``convex_pieces`` (boxes too are written as their corners);
+        the coordinates are the normalised ones of the assembly, so loading the result gives
+        the same arrays.
 
     Raises
     ------
     InputError
-        The assembly is 3D or has a part that is not a single polygon.
+        A planar part that is not a single polygon.
 
     Examples
     --------
@@ -430,10 +555,11 @@ def dump_json(assembly: Assembly) -> dict[str, Any]:
     [{'name': 'A', 'polygon': [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]}]
     """
     where = assembly.source or assembly.name
-    if assembly.dimension != 2:
-        raise InputError(f"{where}: 3D assemblies cannot be written in format {FORMAT} yet")
     parts: list[dict[str, Any]] = []
     for part in assembly.parts:
+        if assembly.dimension == 3:
+            parts.append({"name": part.name, "convex_pieces": [p.tolist() for p in part.pieces]})
+            continue
         if part.dimension != 2 or len(part.polygons) != 1:
             raise InputError(
                 f"{where}: part {part.name!r}: format {FORMAT} holds one polygon per part; "
@@ -475,7 +601,7 @@ def save_json(assembly: Assembly, path: PathLike) -> None:
     """Write ``assembly`` to ``path`` as a format-1 JSON assembly file (see :func:`dump_json`).
 
     Coordinates are written with python's shortest round-trip float representation, so
-    :func:`load_json` gives back the same polygons exactly.
+    :func:`load_json` gives back the same polygons (3D: the same piece corners) exactly.
 
     Raises
     ------

@@ -307,6 +307,7 @@ def plan_mhanded(
     min_hands: bool = False,
     unbounded_test: str = "new",
     extra_equalities: FloatArray | None = None,
+    convex_first: bool = True,
     tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
 ) -> MHandedResult:
@@ -330,6 +331,10 @@ def plan_mhanded(
         The unboundedness test (§3.3 or §3.2).
     extra_equalities : (e, d) float array or None
         Rows ``R x = 0`` added to every cell (used by the min-hands search to merge parts).
+    convex_first : bool
+        Test the convex cell of the single-cone pairs before anything else (step 2 of the
+        module docstring). Off, the planner runs as the paper describes it: the heuristic, then
+        the normal form (with ``heuristic=False, search="dnf"``: the paper's baseline).
     tol : Tolerance
     backend : HighsBackend or None
 
@@ -350,6 +355,7 @@ def plan_mhanded(
         budget_cells,
         unbounded_test,
         extra_equalities,
+        convex_first,
         tol,
         be,
     )
@@ -380,6 +386,7 @@ def _decide(
     budget_cells: int | None,
     unbounded_test: str,
     extra_equalities: FloatArray | None,
+    convex_first: bool,
     tol: Tolerance,
     be: HighsBackend,
 ) -> MHandedResult:
@@ -431,17 +438,18 @@ def _decide(
     if extra_equalities is not None and len(extra_equalities):
         base_blocks.append((np.zeros((0, d)), extra_equalities))
     A, E = _stack(base_blocks, d)
-    t = time.perf_counter()
-    budget.tested += 1
-    verdict, u = tester.test(A, E)
-    seconds["convex_cell"] = time.perf_counter() - t
-    if verdict == "bounded":
-        return done("interlocked", decided_by="convex cell bounded")
-    if verdict == "unknown":
-        return done("unknown", decided_by="convex cell undecided (numerical)")
-    assert u is not None
-    if all(_satisfies(system, p, u, 1e-9) for p in disjunctive):
-        return done("disassemblable", x=u, decided_by="convex cell")
+    if convex_first:
+        t = time.perf_counter()
+        budget.tested += 1
+        verdict, u = tester.test(A, E)
+        seconds["convex_cell"] = time.perf_counter() - t
+        if verdict == "bounded":
+            return done("interlocked", decided_by="convex cell bounded")
+        if verdict == "unknown":
+            return done("unknown", decided_by="convex cell undecided (numerical)")
+        assert u is not None
+        if all(_satisfies(system, p, u, 1e-9) for p in disjunctive):
+            return done("disassemblable", x=u, decided_by="convex cell")
     if heuristic:
         t = time.perf_counter()
         before = len(disjunctive)

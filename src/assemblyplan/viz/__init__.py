@@ -1,10 +1,12 @@
-"""Pictures of assemblies and plans: snapshots, animations and storyboards (planar for now).
+"""Pictures of assemblies and plans: snapshots, animations and storyboards, planar and 3D.
 
 * :func:`animate` writes a plan as ``.gif``, ``.mp4`` or a ``.png`` storyboard
   (:mod:`assemblyplan.viz.animate`);
-* :func:`draw_assembly` draws one snapshot on a matplotlib Axes (:mod:`assemblyplan.viz.draw`);
-* :mod:`assemblyplan.viz.timeline` turns a plan tree into the segments and frames shown, and
-  :mod:`assemblyplan.viz.shapes` a part into the outline drawn (both without matplotlib).
+* :func:`draw_assembly` draws one snapshot on a matplotlib Axes (:mod:`assemblyplan.viz.draw`
+  for planar assemblies, :mod:`assemblyplan.viz.draw3d` for 3D ones on an mplot3d Axes);
+* :mod:`assemblyplan.viz.timeline` turns a plan tree (of any dimension) into the segments and
+  frames shown, :mod:`assemblyplan.viz.shapes` a planar part into the outline drawn and
+  :mod:`assemblyplan.viz.solids` a 3D part into its boundary faces (all without matplotlib).
 
 This is a leaf layer (DESIGN.md §3): it imports only ``geometry``, ``problem``, ``plan`` and
 ``errors``. matplotlib and Pillow are optional (``pip install 'assemblyplan[viz]'``) and are

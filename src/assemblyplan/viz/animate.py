@@ -1,6 +1,6 @@
 """Animations and storyboards of a disassembly plan (the paper's Fig. 8, DESIGN.md §4).
 
-:func:`animate` plays a plan tree on a planar assembly and writes a ``.gif`` (Pillow), an
+:func:`animate` plays a plan tree on a planar or 3D assembly and writes a ``.gif`` (Pillow), an
 ``.mp4`` (ffmpeg) or a ``.png`` storyboard of 4-8 snapshots along the motion, each titled with
 its time and step. The motion follows :mod:`assemblyplan.viz.timeline`: a node's path, then
 its escape until the groups' bounding boxes are 20% of the assembly size apart, then each
@@ -10,7 +10,9 @@ unfaded. Arrows show the motion of each moving group (its displacement along a p
 its escape velocity in an escape; one arrow from each of its parts): in the animation those of
 the motion in progress (in the first frames, the first motion), in the storyboard those of the
 step named in the panel's title, which follows the snapshot. The view is the same for every
-frame: it holds every position visited.
+frame: it holds every position visited. A 3D assembly is drawn by
+:class:`assemblyplan.viz.draw3d.Scene3D`: see-through faces with dark edges, seen from a fixed
+camera (``view``, elevation and azimuth in degrees) with equal scale on the three axes.
 
 matplotlib and Pillow are optional (extra ``viz``) and imported inside the functions; the Agg
 canvas is used directly, so no backend or rcParams is changed.
@@ -30,6 +32,14 @@ Examples
 'two.gif'
 >>> animate(asm, plan, out / "two.png", dpi=30).stat().st_size > 0
 True
+>>> import numpy as np
+>>> from assemblyplan.problem import Part
+>>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+>>> cubes = make_assembly("cubes", 3, [Part("A", 3, (cube,)), Part("B", 3, (cube + [1, 0, 0],))])
+>>> zero3 = {"A": (0.0, 0.0, 0.0), "B": (0.0, 0.0, 0.0)}
+>>> plan3 = Plan("disassemblable", PlanNode(("A", "B"), (zero3,), {"A": (0, 0, 0), "B": (0, 0, 1)}))
+>>> animate(cubes, plan3, out / "cubes.png", dpi=20, view=(30, -45)).is_file()
+True
 >>> animate(asm, plan, out / "two.svg")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
@@ -41,8 +51,9 @@ from __future__ import annotations
 import math
 import os
 import shutil
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -53,13 +64,25 @@ from assemblyplan.viz.draw import (
     INSTALL_HINT,
     Scene,
     arrow_starts,
-    check_planar,
+    check_dimension,
     new_figure,
     require_matplotlib,
     scene_limits,
 )
+from assemblyplan.viz.draw3d import (
+    VIEW,
+    Scene3D,
+    add_axes3d,
+    check_view,
+    content_points,
+    fit_limits,
+    projected_aspect,
+)
 from assemblyplan.viz.shapes import Outline, outline
+from assemblyplan.viz.solids import Solid, solid
 from assemblyplan.viz.timeline import Frame, Timeline, make_timeline
+
+Shapes = dict[str, Outline] | dict[str, Solid]
 
 __all__ = ["ANIMATION_WIDTH", "PANEL_WIDTH", "SUFFIXES", "animate"]
 
@@ -83,7 +106,7 @@ def _check(assembly: Assembly, out: Path, fps: int, seconds: float, dpi: float) 
             f"cannot write {out.name!r}: unsupported suffix {out.suffix!r}; "
             f"use one of {', '.join(SUFFIXES)}"
         )
-    check_planar(assembly)
+    check_dimension(assembly)
     if isinstance(fps, bool) or not isinstance(fps, int) or fps <= 0:
         raise InputError(f"fps must be a positive whole number; got {fps!r}")
     for name, value in (("seconds", seconds), ("dpi", dpi)):
@@ -100,14 +123,43 @@ def _check(assembly: Assembly, out: Path, fps: int, seconds: float, dpi: float) 
     return suffix
 
 
-def _limits(outlines: dict[str, Outline], frames: list[Frame]) -> np.ndarray:
-    poses = [(f.offsets, arrow_starts(outlines, f.offsets, f.arrows)) for f in frames]
-    return scene_limits(outlines, poses)
+@dataclass(frozen=True)
+class _View:
+    """What every picture of one animation shares: the fixed limits and, in 3D, the camera."""
+
+    limits: np.ndarray  # (2, D)
+    camera: tuple[float, float]
+    content: np.ndarray | None = None  # 3D: (n, 3) points every picture must show
+
+    @property
+    def aspect(self) -> float:
+        """Height over width of the drawing (in 3D as the camera sees it)."""
+        if self.content is not None:
+            return float(np.clip(projected_aspect(self.content, self.camera), 0.5, 1.3))
+        width, height = self.limits[1] - self.limits[0]
+        return float(np.clip(height / width, 0.3, 1.6))
 
 
-def _aspect(limits: np.ndarray) -> float:
-    width, height = limits[1] - limits[0]
-    return float(np.clip(height / width, 0.3, 1.6))
+def _view(shapes: Shapes, frames: list[Frame], camera: tuple[float, float]) -> _View:
+    poses = [(f.offsets, arrow_starts(shapes, f.offsets, f.arrows)) for f in frames]
+    if all(isinstance(s, Solid) for s in shapes.values()):
+        content = content_points(cast("dict[str, Solid]", shapes), poses)
+        return _View(fit_limits(content, camera), camera, content)
+    return _View(scene_limits(shapes, poses), camera)
+
+
+def _scene(ax: Any, assembly: Assembly, fontsize: float, shapes: Shapes, view: _View) -> Any:
+    """A planar or 3D scene of ``assembly`` on ``ax`` (its limits still to be set)."""
+    if assembly.dimension == 3:
+        return Scene3D(ax, assembly, fontsize, cast("dict[str, Solid]", shapes), view.camera)
+    return Scene(ax, assembly, fontsize, cast("dict[str, Outline]", shapes))
+
+
+def _set_limits(scene: Any, view: _View) -> None:
+    if isinstance(scene, Scene3D):
+        scene.set_limits(view.limits, view.content)
+    else:
+        scene.set_limits(view.limits)
 
 
 def _even_inches(inches: float, dpi: float) -> float:
@@ -118,8 +170,8 @@ def _even_inches(inches: float, dpi: float) -> float:
 def _write_animation(
     assembly: Assembly,
     timeline: Timeline,
-    outlines: dict[str, Outline],
-    limits: np.ndarray,
+    shapes: Shapes,
+    view: _View,
     out: Path,
     suffix: str,
     fps: int,
@@ -136,14 +188,20 @@ def _write_animation(
     else:
         writer = animation.FFMpegWriter(fps=fps, codec="h264")  # yuv420p, even size
     width = _even_inches(ANIMATION_WIDTH, dpi)
-    drawing = width * _aspect(limits)
+    drawing = width * view.aspect
     height = _even_inches(drawing + TITLE_SPACE, dpi)
     fig = new_figure(width, height, dpi)
-    ax = fig.add_axes((0.02, 0.02, 0.96, 1 - (TITLE_SPACE + 0.04) / height))
+    if assembly.dimension == 3:
+        top = height - TITLE_SPACE
+        ax = add_axes3d(fig, (0.02, 0.02, width - 0.04, top - 0.02))
+        title = fig.text(0.5, (top + 0.06) / height, "", ha="center", va="bottom", fontsize=9)
+    else:
+        ax = fig.add_axes((0.02, 0.02, 0.96, 1 - (TITLE_SPACE + 0.04) / height))
     fig.suptitle(assembly.name, fontsize=11, y=1 - 0.08 / height, va="top")
-    scene = Scene(ax, assembly, fontsize=8.5, outlines=outlines)
-    scene.set_limits(limits)
-    title = ax.set_title("", fontsize=9)
+    scene = _scene(ax, assembly, 8.5, shapes, view)
+    _set_limits(scene, view)
+    if assembly.dimension != 3:
+        title = ax.set_title("", fontsize=9)
     with writer.saving(fig, os.fspath(out), dpi):
         for frame in timeline.frames():
             scene.update(frame.offsets, frame.faded, frame.arrows)
@@ -154,8 +212,8 @@ def _write_animation(
 def _write_storyboard(
     assembly: Assembly,
     timeline: Timeline,
-    outlines: dict[str, Outline],
-    limits: np.ndarray,
+    shapes: Shapes,
+    view: _View,
     out: Path,
     dpi: float,
 ) -> None:
@@ -163,19 +221,38 @@ def _write_storyboard(
     n = len(keys)
     ncols = n if n <= 4 else math.ceil(n / 2)
     nrows = math.ceil(n / ncols)
-    panel_h = PANEL_WIDTH * _aspect(limits) + 0.45
+    drawing = PANEL_WIDTH * view.aspect
+    panel_h = drawing + 0.45
     fig = new_figure(ncols * PANEL_WIDTH, nrows * panel_h + 0.4, dpi)
+    if assembly.dimension == 3:  # mplot3d's square boxes: placed by hand, not by a layout
+        fig_w, fig_h = fig.get_figwidth(), fig.get_figheight()
+        fig.suptitle(assembly.name, fontsize=10, y=1 - 0.06 / fig_h, va="top")
+        for k, frame in enumerate(keys):
+            row, col = divmod(k, ncols)
+            left, bottom = col * PANEL_WIDTH, (nrows - 1 - row) * panel_h
+            ax = add_axes3d(fig, (left + 0.05, bottom + 0.03, PANEL_WIDTH - 0.1, drawing))
+            scene = _scene(ax, assembly, 5.5, shapes, view)
+            scene.update(frame.offsets, frame.faded, frame.arrows)
+            _set_limits(scene, view)
+            x, y = (left + PANEL_WIDTH / 2) / fig_w, (bottom + panel_h - 0.05) / fig_h
+            fig.text(x, y, _panel_title(frame), ha="center", va="top", fontsize=6.5)
+        fig.savefig(os.fspath(out), dpi=dpi)
+        return
     fig.set_layout_engine("constrained")
     fig.suptitle(assembly.name, fontsize=10)
     axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
     for ax, frame in zip(axes, keys, strict=False):
-        scene = Scene(ax, assembly, fontsize=5.5, outlines=outlines)
+        scene = _scene(ax, assembly, 5.5, shapes, view)
         scene.update(frame.offsets, frame.faded, frame.arrows)
-        scene.set_limits(limits)
-        ax.set_title(f"t = {frame.time:.2f} s\n{frame.label}", fontsize=6.5)
+        _set_limits(scene, view)
+        ax.set_title(_panel_title(frame), fontsize=6.5)
     for ax in axes[n:]:
         ax.set_axis_off()
     fig.savefig(os.fspath(out), dpi=dpi)
+
+
+def _panel_title(frame: Frame) -> str:
+    return f"t = {frame.time:.2f} s\n{frame.label}"
 
 
 def animate(
@@ -186,13 +263,14 @@ def animate(
     fps: int = 20,
     seconds: float = 4.0,
     dpi: float = 100,
+    view: tuple[float, float] = VIEW,
 ) -> Path:
     """Write an animation (``.gif``, ``.mp4``) or a storyboard (``.png``) of a plan.
 
     Parameters
     ----------
     assembly : Assembly
-        A planar assembly.
+        A planar or 3D assembly.
     plan : Plan
         A plan of ``assembly``; one without a tree (nothing separates) gives still pictures.
     out_path : str or path-like
@@ -206,6 +284,9 @@ def animate(
         three frames); the storyboard's times are those of the same animation.
     dpi : float
         Pixels per inch. An animation is ``6 * dpi`` pixels wide; a storyboard panel 2.4 inches.
+    view : (float, float)
+        Elevation and azimuth of the camera in degrees, for a 3D assembly (checked, but not
+        used, for a planar one).
 
     Returns
     -------
@@ -215,21 +296,27 @@ def animate(
     Raises
     ------
     InputError
-        An unsupported suffix, a 3D assembly, ``.mp4`` without ffmpeg, a missing folder,
-        ``fps`` not a positive integer, non-positive ``seconds`` or ``dpi``, or a plan naming
-        parts the assembly does not have.
+        An unsupported suffix, an assembly neither 2D nor 3D, ``.mp4`` without ffmpeg, a
+        missing folder, ``fps`` not a positive integer, non-positive ``seconds`` or ``dpi``, a
+        ``view`` that is not two finite numbers, a flat 3D piece, or a plan naming parts the
+        assembly does not have.
     ImportError
         matplotlib or Pillow is missing (install the ``viz`` extra).
     """
     out = Path(out_path)
     suffix = _check(assembly, out, fps, seconds, dpi)
+    camera = check_view(view)
     require_matplotlib()
     timeline = make_timeline(assembly, plan, fps=fps, seconds=seconds)
-    outlines = {p.name: outline(p) for p in assembly.parts}
-    frames = timeline.frames()
-    limits = _limits(outlines, frames + timeline.key_frames())
-    if suffix == ".png":
-        _write_storyboard(assembly, timeline, outlines, limits, out, dpi)
+    shapes: Shapes
+    if assembly.dimension == 3:
+        shapes = {p.name: solid(p) for p in assembly.parts}
     else:
-        _write_animation(assembly, timeline, outlines, limits, out, suffix, fps, dpi)
+        shapes = {p.name: outline(p) for p in assembly.parts}
+    frames = timeline.frames()
+    shown = _view(shapes, frames + timeline.key_frames(), camera)
+    if suffix == ".png":
+        _write_storyboard(assembly, timeline, shapes, shown, out, dpi)
+    else:
+        _write_animation(assembly, timeline, shapes, shown, out, suffix, fps, dpi)
     return out

@@ -1,8 +1,11 @@
-"""Drawing a planar assembly with matplotlib: coloured parts with holes, the base, labels, arrows.
+"""Drawing an assembly with matplotlib: coloured parts with holes, the base, labels, arrows.
 
-Each part is one ``PathPatch`` (its polygons and their holes in one compound path), coloured
-from the ``tab20`` cycle (dark shades first, so neighbours in the input differ strongly), with
-its name at its label point. The base (the part held fixed) is drawn with a dark hatch and
+This module draws planar assemblies and holds what both kinds of picture share (colours,
+limits, arrow positions); 3D assemblies are drawn by :mod:`assemblyplan.viz.draw3d`, and
+:func:`draw_assembly` picks by the assembly's dimension. Each planar part is one
+``PathPatch`` (its polygons and their holes in one compound path), coloured from the
+``tab20`` cycle (dark shades first, so neighbours in the input differ strongly), with its name
+at its label point. The base (the part held fixed) is drawn with a dark hatch and
 labelled ``"<name> (base)"``. A :class:`Scene` keeps the artists so that an animation moves
 them by changing their transforms instead of redrawing the figure from scratch.
 
@@ -20,6 +23,11 @@ Examples
 ['A (base)', 'B']
 >>> bool(ax.get_xlim()[1] > 2.5)
 True
+>>> from assemblyplan.problem import Assembly
+>>> draw_assembly(Assembly("line", 1, asm.parts, "A"))
+Traceback (most recent call last):
+...
+assemblyplan.errors.InputError: pictures are made of 2D and 3D assemblies; 'line' is 1D
 """
 
 from __future__ import annotations
@@ -37,7 +45,17 @@ from assemblyplan.viz.shapes import Outline, outline
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["INSTALL_HINT", "Scene", "arrow_starts", "draw_assembly", "new_figure", "part_colours"]
+    from assemblyplan.viz.solids import Solid
+
+__all__ = [
+    "INSTALL_HINT",
+    "Scene",
+    "arrow_starts",
+    "check_dimension",
+    "draw_assembly",
+    "new_figure",
+    "part_colours",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -55,10 +73,20 @@ def require_matplotlib() -> None:
         raise ImportError(INSTALL_HINT) from exc
 
 
+def check_dimension(assembly: Assembly) -> None:
+    """Raise :class:`InputError` unless ``assembly`` is 2D or 3D (the pictures that exist)."""
+    if assembly.dimension not in (2, 3):
+        raise InputError(
+            f"pictures are made of 2D and 3D assemblies; {assembly.name!r} is {assembly.dimension}D"
+        )
+
+
 def check_planar(assembly: Assembly) -> None:
-    """Raise :class:`InputError` for a 3D assembly (only planar pictures exist yet)."""
+    """Raise :class:`InputError` unless ``assembly`` is planar (for the planar :class:`Scene`)."""
     if assembly.dimension != 2:
-        raise InputError("3D pictures are not supported yet")
+        raise InputError(
+            f"{assembly.name!r} is {assembly.dimension}D; a planar Scene draws 2D assemblies"
+        )
 
 
 def new_figure(width: float, height: float, dpi: float) -> Any:
@@ -102,19 +130,20 @@ def _path(outline_: Outline) -> Any:
 
 
 def scene_limits(
-    outlines: Mapping[str, Outline],
+    outlines: Mapping[str, Outline | Solid],
     poses: Sequence[tuple[Mapping[str, FloatArray], Sequence[tuple[FloatArray, FloatArray]]]],
     margin: float = 0.06,
 ) -> FloatArray:
-    """``(2, 2)`` box holding every part at every pose and every arrow, with a margin.
+    """``(2, D)`` box holding every part at every pose and every arrow, with a margin.
 
-    ``poses`` lists ``(offsets, [(arrow start, arrow vector), ...])``; the margin is a fraction
-    of the box's larger side.
+    ``outlines`` are the parts' planar outlines or 3D solids (only their ``bounds`` are
+    read); ``poses`` lists ``(offsets, [(arrow start, arrow vector), ...])``; the margin is a
+    fraction of the box's largest side.
     """
     lows, highs = [], []
     for offsets, arrows in poses:
         for name, o in outlines.items():
-            off = np.asarray(offsets.get(name, np.zeros(2)), dtype=np.float64)
+            off = np.asarray(offsets.get(name, np.zeros(o.bounds.shape[1])), dtype=np.float64)
             lows.append(o.bounds[0] + off)
             highs.append(o.bounds[1] + off)
         for origin, vec in arrows:
@@ -126,20 +155,22 @@ def scene_limits(
 
 
 def arrow_starts(
-    outlines: Mapping[str, Outline],
+    outlines: Mapping[str, Outline | Solid],
     offsets: Mapping[str, FloatArray],
     arrows: Sequence[tuple[Sequence[str], FloatArray]],
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``(start, vector)`` of every arrow drawn for ``arrows`` (group, vector).
 
     A group's vector is drawn once for each of its parts, from the part's label point (the
-    centroid of a group can lie outside all of its parts).
+    centroid of a group can lie outside all of its parts); ``outlines`` are planar outlines or
+    3D solids.
     """
     out = []
     for group, vec in arrows:
         for name in group:
-            off = np.asarray(offsets.get(name, (0.0, 0.0)), dtype=np.float64)
-            out.append((outlines[name].label_point + off, vec))
+            point = outlines[name].label_point
+            off = np.asarray(offsets.get(name, np.zeros_like(point)), dtype=np.float64)
+            out.append((point + off, vec))
     return out
 
 
@@ -258,44 +289,66 @@ def draw_assembly(
     offsets: Mapping[str, Sequence[float]] | None = None,
     *,
     faded: Collection[str] = (),
+    view: tuple[float, float] | None = None,
 ) -> Axes:
-    """Draw one snapshot of a planar assembly.
+    """Draw one snapshot of a planar or 3D assembly.
 
     Parameters
     ----------
     assembly : Assembly
-        A planar assembly.
+        A 2D or 3D assembly.
     ax : matplotlib.axes.Axes or None
-        Where to draw; a new figure on an Agg canvas when ``None`` (save it with
-        ``ax.figure.savefig(path)``).
-    offsets : mapping of str to (2,) sequence or None
+        Where to draw (for a 3D assembly an Axes made with ``projection="3d"``); a new figure
+        on an Agg canvas when ``None`` (save it with ``ax.figure.savefig(path)``).
+    offsets : mapping of str to (D,) sequence or None
         Each part's offset from its input placement (missing parts stay at 0).
     faded : collection of str
         Parts drawn faded.
+    view : (float, float) or None
+        Elevation and azimuth of the camera in degrees (used in 3D, checked always); ``None``
+        is :data:`assemblyplan.viz.draw3d.VIEW`.
 
     Returns
     -------
     matplotlib.axes.Axes
-        With fixed limits around the drawn parts, equal aspect and no ticks.
+        With fixed limits around the drawn parts, equal aspect and no ticks (in 3D the
+        limits have the parts' ranges, centred on the drawing as the camera sees it; see
+        :func:`assemblyplan.viz.draw3d.fit_limits`).
 
     Raises
     ------
     InputError
-        For a 3D assembly, or offsets naming unknown parts.
+        For an assembly neither 2D nor 3D, offsets naming unknown parts or of the wrong
+        length, a bad ``view``, or a 3D assembly with a planar ``ax``.
     ImportError
         When matplotlib is not installed.
     """
-    check_planar(assembly)
+    check_dimension(assembly)
     require_matplotlib()
     unknown = sorted(set(offsets or {}) - set(assembly.names))
     if unknown:
         raise InputError(f"offsets name parts the assembly does not have: {unknown}")
     moved = {n: np.asarray(v, dtype=np.float64) for n, v in (offsets or {}).items()}
-    if ax is None:
-        ax = new_figure(5.0, 4.0, 100).add_subplot()
-        assert ax is not None
-    scene = Scene(ax, assembly)
-    scene.update(moved, faded)
-    scene.set_limits(scene_limits(scene.outlines, [(moved, [])]))
+    wrong = sorted(n for n, v in moved.items() if v.shape != (assembly.dimension,))
+    if wrong:
+        raise InputError(f"offsets of {wrong} must have {assembly.dimension} numbers each")
+    from assemblyplan.viz.draw3d import VIEW, Scene3D, check_view, content_points, fit_limits
+
+    camera = check_view(VIEW if view is None else view)
+    if assembly.dimension == 3:
+        if ax is None:
+            ax = new_figure(5.0, 4.0, 100).add_subplot(projection="3d")
+            assert ax is not None
+        scene3d = Scene3D(ax, assembly, view=camera)
+        scene3d.update(moved, faded)
+        content = content_points(scene3d.solids, [(moved, [])])
+        scene3d.set_limits(fit_limits(content, camera), content)
+    else:
+        if ax is None:
+            ax = new_figure(5.0, 4.0, 100).add_subplot()
+            assert ax is not None
+        scene = Scene(ax, assembly)
+        scene.update(moved, faded)
+        scene.set_limits(scene_limits(scene.outlines, [(moved, [])]))
     ax.set_title(assembly.name)
     return ax

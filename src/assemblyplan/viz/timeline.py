@@ -13,6 +13,9 @@ not change the relative motion). While a child plays, the parts outside it stay 
 positions and are drawn faded. Should a child not start where its parent's path ended, a
 ``"reposition"`` segment joins the two.
 
+Nothing here depends on the dimension D of the assembly (2 or 3): offsets, velocities and
+bounding boxes are D-vectors and ``(2, D)`` boxes.
+
 Frames are allocated to segments in proportion to the length of their motion (the largest
 displacement of any part) with a minimum per segment, after a still "start" hold and before a
 still "end" hold in which nothing is faded.
@@ -78,11 +81,11 @@ class Segment:
         not start where its parent ended) or ``"stuck"`` (a node without escape; no motion).
     label : str
         Short description, e.g. ``"move B+C"`` or ``"B+C: separate B | C"``.
-    start, end : dict of str to (2,) float array
+    start, end : dict of str to (D,) float array
         Displayed offset of every part of the assembly at both ends.
     active : frozenset of str
         Parts of the plan node being taken apart; the others are drawn faded.
-    arrows : tuple of (group, (2,) float array)
+    arrows : tuple of (group, (D,) float array)
         Each moving group (its parts in plan order) and its direction of motion (displacement
         or escape velocity), scaled so that the longest is :data:`ARROW_LENGTH` times the
         assembly size.
@@ -113,9 +116,9 @@ class Frame:
 
     Attributes
     ----------
-    offsets : dict of str to (2,) float array
+    offsets : dict of str to (D,) float array
     faded : frozenset of str
-    arrows : tuple of (group, (2,) float array)
+    arrows : tuple of (group, (D,) float array)
     label : str
         The step, e.g. ``"step 2/3: separate A | B+C"``, ``"start"`` or ``"end"``.
     time : float
@@ -157,6 +160,9 @@ def escape_time(
     0.25
     >>> escape_time([unit], [np.zeros(2)], 0.5)
     0.0
+    >>> cube = np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]])  # any dimension
+    >>> escape_time([cube, cube], [np.zeros(3), np.array([0.0, 0.0, 1.0])], 0.5)
+    1.5
     """
     worst = 0.0
     for i in range(len(boxes)):
@@ -336,7 +342,7 @@ class Timeline:
     hold : int
         Frames of the still start and end pictures.
     fps : float
-    initial : dict of str to (2,) float array
+    initial : dict of str to (D,) float array
         Offsets before the first segment.
     """
 

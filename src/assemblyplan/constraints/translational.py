@@ -1,0 +1,186 @@
+"""Configuration-space constraints of translational planning (paper §4.1, §4.3; DESIGN.md §2).
+
+Every part but the base translates by an offset ``p_i`` (``D`` coordinates); the base stays at
+its start offset. For convex pieces ``A`` of part ``i`` and ``B`` of part ``j`` the obstacle
+``K = B (+) (-A) = {y : N y <= c}`` (:func:`assemblyplan.geometry.obstacles.obstacle_halfspaces`)
+holds the relative offsets ``y = p_i - p_j`` at which their interiors overlap. Outside ``K`` is
+the disjunction over its facets ``f`` of ``n_f . (p_i - p_j) >= c_f``; embedded in the compound
+space that is a row with ``2 D`` nonzeros (``D`` at the base). A *cell* chooses one facet of
+some obstacles; its region is the intersection of the chosen half-spaces.
+
+Coordinates are normalised: the assembly is centred and scaled to unit size, so one tolerance
+serves every model; :meth:`TranslationalSystem.offsets` maps a point back to the user's units.
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.constraints.translational import compile_translational
+>>> sq = lambda x, y: [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]
+>>> asm = make_assembly("two", 2, [planar_part("A", sq(0, 0)), planar_part("B", sq(1, 0))])
+>>> s = compile_translational(asm)
+>>> s.d, len(s.obstacles), s.obstacles[0].normals.shape
+(2, 1, (4, 2))
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.geometry.obstacles import obstacle_halfspaces
+from assemblyplan.problem import Assembly
+
+__all__ = ["Obstacle", "TranslationalSystem", "compile_translational"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class Obstacle:
+    """One convex configuration-space obstacle, with its facets as rows of the compound space.
+
+    Attributes
+    ----------
+    id : int
+        Position in :attr:`TranslationalSystem.obstacles`.
+    i, j : int
+        The parts (``p_i - p_j`` inside means overlap); ``i < j``.
+    piece_i, piece_j : int
+        The pieces of those parts.
+    normals : (f, D) float array
+        Unit outer normals of ``K``.
+    offsets : (f,) float array
+        ``K = {y : normals @ y <= offsets}`` (normalised units).
+    rows : (f, d) float array
+        Facet ``f`` outside as ``rows[f] @ x >= rhs[f]``.
+    rhs : (f,) float array
+        Right-hand sides (the base's fixed offset folded in).
+    """
+
+    id: int
+    i: int
+    j: int
+    piece_i: int
+    piece_j: int
+    normals: FloatArray
+    offsets: FloatArray
+    rows: FloatArray
+    rhs: FloatArray
+
+
+@dataclass(frozen=True, eq=False)
+class TranslationalSystem:
+    """Compiled translational constraints of an assembly in a given placement.
+
+    Attributes
+    ----------
+    names : tuple of str
+    base : int
+        The fixed part.
+    dimension : int
+        ``D``, 2 or 3.
+    columns : dict of int to int
+        First column of each free part's offset.
+    d : int
+        ``D (k - 1)``.
+    obstacles : tuple of Obstacle
+    start : (d,) float array
+        The start configuration (normalised units).
+    fixed : (D,) float array
+        The base's offset (normalised units).
+    scale : float
+        User units per normalised unit.
+    """
+
+    names: tuple[str, ...]
+    base: int
+    dimension: int
+    columns: dict[int, int]
+    d: int
+    obstacles: tuple[Obstacle, ...]
+    start: FloatArray
+    fixed: FloatArray
+    scale: float
+
+    def offsets(self, x: FloatArray) -> FloatArray:
+        """``(k, D)`` offsets of all parts in the user's units at configuration ``x``."""
+        D = self.dimension
+        out = np.zeros((len(self.names), D))
+        out[self.base] = self.fixed
+        for part, c in self.columns.items():
+            out[part] = x[c : c + D]
+        return out * self.scale
+
+    def velocities(self, u: FloatArray) -> FloatArray:
+        """``(k, D)`` velocities of all parts for a direction ``u`` (the base's is 0)."""
+        D = self.dimension
+        out = np.zeros((len(self.names), D))
+        for part, c in self.columns.items():
+            out[part] = u[c : c + D]
+        return out
+
+
+def compile_translational(
+    assembly: Assembly, offsets: Mapping[str, Sequence[float]] | None = None
+) -> TranslationalSystem:
+    """Compile the obstacles of every pair of pieces of an assembly.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    offsets : mapping of part name to offset, or None
+        Where the parts are now (user units; missing parts at 0). The start configuration.
+
+    Returns
+    -------
+    TranslationalSystem
+    """
+    D = assembly.dimension
+    k = len(assembly.parts)
+    base = assembly.index(assembly.base)
+    columns: dict[int, int] = {}
+    for idx in range(k):
+        if idx != base:
+            columns[idx] = D * len(columns)
+    d = D * (k - 1)
+    scale = assembly.scale
+    lo, hi = assembly.bounds
+    centre = (lo + hi) / 2
+    pieces = [[(p - centre) / scale for p in part.pieces] for part in assembly.parts]
+    off = np.zeros((k, D))
+    for name, v in (offsets or {}).items():
+        off[assembly.index(name)] = np.asarray(v, dtype=np.float64) / scale
+    start = np.zeros(d)
+    for part, c in columns.items():
+        start[c : c + D] = off[part]
+    fixed = off[base].copy()
+    obstacles: list[Obstacle] = []
+    for i in range(k):
+        for j in range(i + 1, k):
+            for a, A in enumerate(pieces[i]):
+                for b, B in enumerate(pieces[j]):
+                    N, cf = obstacle_halfspaces(A, B)
+                    rows = np.zeros((len(N), d))
+                    rhs = np.array(cf, dtype=np.float64)
+                    if i in columns:
+                        rows[:, columns[i] : columns[i] + D] += N
+                    else:
+                        rhs -= N @ fixed
+                    if j in columns:
+                        rows[:, columns[j] : columns[j] + D] -= N
+                    else:
+                        rhs += N @ fixed
+                    rows.setflags(write=False)
+                    rhs.setflags(write=False)
+                    obstacles.append(
+                        Obstacle(
+                            len(obstacles), i, j, a, b, np.asarray(N), np.asarray(cf), rows, rhs
+                        )
+                    )
+    start.setflags(write=False)
+    return TranslationalSystem(
+        assembly.names, base, D, columns, d, tuple(obstacles), start, fixed, scale
+    )

@@ -1,0 +1,221 @@
+"""Complete translational disassembly (paper §5.3): search, separate, recurse, backtrack.
+
+The D-node search (:mod:`assemblyplan.planners.translational`) finds a path to an unbounded
+cell; along its direction the parts of equal velocity form groups that come apart. Each group of
+more than one part is then a new assembly in its current (displaced) placement and is solved the
+same way. When a group gets stuck, the search of its parent goes on to the next unbounded cell
+with a different separation (neither the paper nor BurrTools does this); when no separation lets
+every group come apart, the first one found is kept and the stuck groups are reported.
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.planners.complete import disassemble
+>>> sq = lambda x, y: [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]
+>>> asm = make_assembly("row", 2, [planar_part(n, sq(i, 0)) for i, n in enumerate("ABC")])
+>>> out = disassemble(asm)
+>>> out.node.groups(), [c.parts for c in out.node.children], out.stuck
+([['A', 'B'], ['C']], [('A', 'B')], [])
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.constraints.translational import TranslationalSystem, compile_translational
+from assemblyplan.plan import PlanNode
+from assemblyplan.planners.translational import SearchResult, search
+from assemblyplan.problem import Assembly
+
+__all__ = ["Disassembly", "disassemble", "simplify_path"]
+
+FloatArray = NDArray[np.float64]
+GROUP_RTOL = 1e-7
+
+
+@dataclass
+class Disassembly:
+    """A plan tree with what it cost."""
+
+    node: PlanNode
+    stuck: list[tuple[str, ...]]
+    root: SearchResult
+    stats: dict[str, Any] = field(default_factory=dict)
+
+
+def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, list[list[int]]]:
+    """Velocities (top speed 1) snapped to exactly equal vectors per group, and the groups."""
+    v = system.velocities(u)
+    top = float(np.abs(v).max(initial=0.0))
+    v = v / top if top > 0 else v
+    v[np.abs(v) <= 1e-12] = 0.0
+    reps: list[FloatArray] = [np.zeros(system.dimension)]
+    members: list[list[int]] = [[]]
+    for idx in range(len(v)):
+        if idx == system.base:
+            members[0].append(idx)
+            continue
+        for g, rep in enumerate(reps):
+            if float(np.abs(v[idx] - rep).max()) <= GROUP_RTOL:
+                members[g].append(idx)
+                break
+        else:
+            reps.append(v[idx].copy())
+            members.append([idx])
+    snapped = v.copy()
+    for g, idxs in enumerate(members):
+        for idx in idxs:
+            snapped[idx] = reps[g]
+    return snapped, [m for m in members if m]
+
+
+def simplify_path(points: list[FloatArray], atol: float = 1e-12) -> list[FloatArray]:
+    """Drop repeated waypoints and merge consecutive segments of the same direction.
+
+    The motion is unchanged (a waypoint between two collinear segments of one direction lies on
+    the straight segment that replaces them), so the plan stays collision-free.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pts = [np.array(p, dtype=float) for p in ([0, 0], [0, 0], [1, 0], [3, 0], [3, 2])]
+    >>> [p.tolist() for p in simplify_path(pts)]
+    [[0.0, 0.0], [3.0, 0.0], [3.0, 2.0]]
+    """
+    out: list[FloatArray] = []
+    for p in points:
+        if out and float(np.abs(p - out[-1]).max()) <= atol:
+            continue
+        if len(out) >= 2:
+            a, b = out[-1] - out[-2], p - out[-1]
+            na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+            if na > 0 and nb > 0 and float(np.abs(a / na - b / nb).max()) <= 1e-9:
+                out[-1] = p
+                continue
+        out.append(p)
+    return out
+
+
+def _vec(x: FloatArray) -> tuple[float, ...]:
+    return tuple(float(t) for t in x)
+
+
+def disassemble(
+    assembly: Assembly,
+    offsets: Mapping[str, Sequence[float]] | None = None,
+    *,
+    reduction: bool = True,
+    time_limit: float | None = None,
+    budget_cells: int | None = None,
+    max_separations: int = 8,
+    progress: Callable[[dict[str, Any]], None] | None = None,
+    _deadline: float | None = None,
+) -> Disassembly:
+    """Take an assembly apart completely, as far as translations allow.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    offsets : mapping or None
+        Current offsets of the parts from their input placement (user units).
+    reduction : bool
+        D-node reduction.
+    time_limit : float or None
+        Seconds for everything; when it runs out, what is left is "unknown" (listed as stuck,
+        and the root's verdict says "unknown" if the root itself was not decided).
+    budget_cells : int or None
+        Most D-nodes per search.
+    max_separations : int
+        How many separations of one subassembly to try when a group gets stuck.
+    progress : callable or None
+        Passed to the search.
+
+    Returns
+    -------
+    Disassembly
+    """
+    t0 = time.perf_counter()
+    deadline = _deadline
+    if deadline is None and time_limit is not None:
+        deadline = t0 + time_limit
+    names = assembly.names
+    start = {
+        n: tuple(float(t) for t in (offsets or {}).get(n, (0.0,) * assembly.dimension))
+        for n in names
+    }
+    system = compile_translational(assembly, start)
+    totals: dict[str, Any] = {"nodes": 0, "utests": 0, "lp_calls": 0, "searches": 0}
+    tried: list[tuple[frozenset[frozenset[str]], PlanNode, list[tuple[str, ...]]]] = []
+
+    def add(stats: Mapping[str, Any]) -> None:
+        for key in ("nodes", "utests", "lp_calls"):
+            totals[key] += int(stats.get(key, 0))
+
+    def accept(u: FloatArray) -> bool:
+        _, members = _groups(system, u)
+        key = frozenset(frozenset(names[i] for i in g) for g in members)
+        return all(key != t[0] for t in tried)
+
+    first: SearchResult | None = None
+    while len(tried) < max_separations:
+        remaining = None if deadline is None else max(deadline - time.perf_counter(), 0.0)
+        r = search(
+            system,
+            reduction=reduction,
+            time_limit=remaining,
+            budget_cells=budget_cells,
+            progress=progress,
+            accept=accept,
+        )
+        totals["searches"] += 1
+        add(r.stats)
+        if first is None:
+            first = r
+        if r.verdict != "disassemblable":
+            break
+        assert r.direction is not None
+        vel, members = _groups(system, r.direction)
+        path = tuple(
+            {n: _vec(o) for n, o in zip(names, system.offsets(p), strict=True)}
+            for p in simplify_path(r.path)
+        )
+        escape = {n: _vec(vel[i]) for i, n in enumerate(names)}
+        children = []
+        stuck: list[tuple[str, ...]] = []
+        last = path[-1]
+        for g in members:
+            if len(g) < 2:
+                continue
+            group = [names[i] for i in g]
+            sub = disassemble(
+                assembly.subassembly(group),
+                {n: last[n] for n in group},
+                reduction=reduction,
+                budget_cells=budget_cells,
+                max_separations=max_separations,
+                progress=progress,
+                _deadline=deadline,
+            )
+            add(sub.stats)
+            totals["searches"] += sub.stats.get("searches", 0)
+            children.append(sub.node)
+            stuck.extend(sub.stuck)
+        node = PlanNode(tuple(names), path, escape, tuple(children))
+        key = frozenset(frozenset(names[i] for i in g) for g in members)
+        tried.append((key, node, stuck))
+        if not stuck:
+            break
+    assert first is not None
+    totals["seconds"] = time.perf_counter() - t0
+    if not tried:  # the search itself found nothing: this subassembly is stuck (or unknown)
+        zero = {n: start[n] for n in names}
+        node = PlanNode(tuple(names), (zero,))
+        return Disassembly(node, [tuple(names)], first, totals)
+    best = min(tried, key=lambda t: len(t[2]))
+    return Disassembly(replace(best[1]), best[2], first, totals)

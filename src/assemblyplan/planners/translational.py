@@ -1,0 +1,324 @@
+"""General translational disassembly: search over reduced D-nodes (paper §4.3, DESIGN.md §2).
+
+A **D-node** chooses one facet for each *active* obstacle; its cell is the intersection of the
+chosen half-spaces and lies in free space by the **reduction invariant** (§4.3.5): the cell meets
+the interior of no inactive obstacle. The start node is built by constraint generation around
+the start configuration (the paper's "D-node containing a given configuration"): begin with no
+constraint, add every obstacle whose interior the cell meets, with a facet the start satisfies,
+until none is met; then drop every constraint whose removal keeps the cell clear of *every*
+inactive obstacle (checked against all of them, not just the dropped one: a larger cell can meet
+obstacles dropped earlier).
+
+A **successor** (§4.3.4) switches one active obstacle to another of its facets when the *door
+cell* (the current cell with the new facet) is nonempty; the obstacles whose interiors the
+switched cell then meets are added back with each facet the door admits (one successor per
+combination), and the result is reduced. Any two intersecting cells are connected by single
+switches, so breadth-first search over these nodes (keyed by their constraint sets) is complete:
+when it ends without an unbounded cell, no cell reachable from the start is unbounded and the
+parts are interlocked. Every visited cell gets the unboundedness test (§3); an unbounded one
+gives a direction along which the parts of distinct velocities separate.
+
+The path is a sequence of points, one in each door (the intersection of consecutive cells), so
+every straight segment lies in one convex free cell.
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.constraints.translational import compile_translational
+>>> from assemblyplan.planners.translational import search
+>>> frame = [[0, 0], [4, 0], [4, 4], [3, 4], [3, 1], [1, 1], [1, 2], [2, 2], [2, 4], [0, 4]]
+>>> asm = make_assembly("l", 2, [planar_part("F", frame),
+...                              planar_part("B", [[1, 1], [2, 1], [2, 2], [1, 2]])])
+>>> r = search(compile_translational(asm))
+>>> r.verdict, len(r.path) - 1  # slide right, then out upwards
+('disassemblable', 1)
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
+from assemblyplan.lp.feasibility import feasible_point
+from assemblyplan.lp.highs import HighsBackend, default_backend
+from assemblyplan.lp.outcome import UStatus
+from assemblyplan.lp.status import LPStatus
+from assemblyplan.lp.unboundedness import unboundedness_test
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+
+__all__ = ["SearchResult", "search"]
+
+FloatArray = NDArray[np.float64]
+Node = frozenset[tuple[int, int]]
+INTERIOR_MARGIN = 1e-9
+"""Depth (normalised units) by which a cell must reach into an obstacle to "meet its interior"."""
+
+
+class _Undecided(Exception):
+    """An LP could not be decided: the search cannot claim exhaustiveness."""
+
+
+@dataclass
+class SearchResult:
+    """Outcome of :func:`search`.
+
+    Attributes
+    ----------
+    verdict : str
+        ``"disassemblable"``, ``"interlocked"`` (exhaustive) or ``"unknown"``.
+    path : list of (d,) float arrays
+        Waypoints (normalised configurations) from the start to a point of the unbounded cell.
+    direction : (d,) float array or None
+        The unbounded direction of the last cell.
+    stats : dict
+        ``nodes`` (D-nodes visited), ``utests``, ``lp_calls``, ``frontier``, ``seconds``,
+        ``start_active`` (obstacles active in the reduced start node) and ``obstacles``.
+    """
+
+    verdict: str
+    path: list[FloatArray] = field(default_factory=list)
+    direction: FloatArray | None = None
+    stats: dict[str, Any] = field(default_factory=dict)
+
+
+class _Cells:
+    """LP questions about cells, with counters."""
+
+    def __init__(self, system: TranslationalSystem, tol: Tolerance, backend: HighsBackend):
+        self.system, self.tol, self.backend = system, tol, backend
+        self.lp_calls = 0
+        self.utests = 0
+
+    def rows(self, node: Node) -> tuple[FloatArray, FloatArray]:
+        obs = self.system.obstacles
+        if not node:
+            return np.zeros((0, self.system.d)), np.zeros(0)
+        items = sorted(node)
+        A = np.array([obs[o].rows[f] for o, f in items])
+        b = np.array([obs[o].rhs[f] for o, f in items])
+        return A, b
+
+    def point(self, A: FloatArray, b: FloatArray) -> FloatArray | None:
+        """A point of ``{A x >= b}``, ``None`` if empty; raises when undecided."""
+        if len(A) == 0:
+            return self.system.start.copy()
+        self.lp_calls += 1
+        r = feasible_point(A, b, tol=self.tol, backend=self.backend)
+        if r.status is LPStatus.FEASIBLE:
+            assert r.point is not None
+            return r.point
+        if r.status is LPStatus.INFEASIBLE:
+            return None
+        raise _Undecided()
+
+    def meets_interior(self, A: FloatArray, b: FloatArray, ob: Obstacle) -> bool:
+        """Whether ``{A x >= b}`` reaches into the interior of ``ob`` by the margin."""
+        A2 = np.vstack([A, -ob.rows]) if len(A) else -ob.rows
+        b2 = np.concatenate([b, -ob.rhs + INTERIOR_MARGIN])
+        return self.point(A2, b2) is not None
+
+    def unbounded(self, A: FloatArray) -> FloatArray | None:
+        self.utests += 1
+        if len(A) == 0:
+            u = np.zeros(self.system.d)
+            u[0] = 1.0
+            return u
+        r = unboundedness_test(A, tol=self.tol, backend=self.backend)
+        if r.status is UStatus.UNBOUNDED:
+            return r.direction
+        if r.status is UStatus.BOUNDED:
+            return None
+        raise _Undecided()
+
+
+def _satisfied_facets(ob: Obstacle, x: FloatArray, slack: float = 1e-12) -> list[int]:
+    vals = ob.rows @ x - ob.rhs
+    order = np.argsort(-vals)
+    return [int(f) for f in order if vals[f] >= -slack]
+
+
+def _generate(
+    cells: _Cells,
+    node: Node,
+    anchor_rows: tuple[FloatArray, FloatArray],
+    budget: Callable[[], None],
+) -> Iterator[Node]:
+    """Complete ``node`` by constraint generation: add met inactive obstacles, branching over
+    the facets that keep the anchor (a door or the start point) nonempty."""
+    system = cells.system
+    A, b = cells.rows(node)
+    active = {o for o, _ in node}
+    for ob in system.obstacles:
+        if ob.id in active:
+            continue
+        budget()
+        if cells.meets_interior(A, b, ob):
+            aA, ab = anchor_rows
+            for f in range(len(ob.rhs)):
+                door_A = np.vstack([aA, A, ob.rows[f : f + 1]])
+                door_b = np.concatenate([ab, b, ob.rhs[f : f + 1]])
+                if cells.point(door_A, door_b) is not None:
+                    yield from _generate(cells, node | {(ob.id, f)}, anchor_rows, budget)
+            return
+    yield node
+
+
+def _reduce(cells: _Cells, node: Node, budget: Callable[[], None]) -> Node:
+    """Drop every active constraint whose removal keeps the cell clear of all inactive obstacles."""
+    system = cells.system
+    current = set(node)
+    for item in sorted(node, key=lambda t: (-t[0], t[1])):
+        trial = frozenset(current - {item})
+        A, b = cells.rows(trial)
+        active = {o for o, _ in trial}
+        clear = True
+        for ob in system.obstacles:
+            if ob.id in active:
+                continue
+            budget()
+            if cells.meets_interior(A, b, ob):
+                clear = False
+                break
+        if clear:
+            current.discard(item)
+    return frozenset(current)
+
+
+def search(
+    system: TranslationalSystem,
+    *,
+    reduction: bool = True,
+    time_limit: float | None = None,
+    budget_cells: int | None = None,
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    backend: HighsBackend | None = None,
+    progress: Callable[[dict[str, Any]], None] | None = None,
+    accept: Callable[[FloatArray], bool] | None = None,
+) -> SearchResult:
+    """Breadth-first search of reduced D-nodes from the start configuration.
+
+    Parameters
+    ----------
+    system : TranslationalSystem
+    reduction : bool
+        D-node reduction (§4.3.5). Without it every obstacle stays active.
+    time_limit : float or None
+        Seconds; running out gives "unknown".
+    budget_cells : int or None
+        Most D-nodes visited; running out gives "unknown".
+    tol : Tolerance
+    backend : HighsBackend or None
+    progress : callable or None
+        Called now and then with the statistics so far.
+    accept : callable or None
+        Called with the direction of each unbounded cell found; the search ends at the first
+        one accepted (default: the first one) and goes on past the others.
+
+    Returns
+    -------
+    SearchResult
+    """
+    be = backend if backend is not None else default_backend()
+    cells = _Cells(system, tol, be)
+    t0 = time.perf_counter()
+    deadline = None if time_limit is None else t0 + time_limit
+    calls0 = be.calls
+    stats: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles)}
+
+    def budget() -> None:
+        if deadline is not None and time.perf_counter() > deadline:
+            raise TimeoutError
+
+    def finish(verdict: str, **kw: Any) -> SearchResult:
+        stats.update(
+            utests=cells.utests, lp_calls=be.calls - calls0, seconds=time.perf_counter() - t0
+        )
+        return SearchResult(verdict, stats=stats, **kw)
+
+    start = system.start
+    # anchor of the start node: the start point itself, as the box x = start
+    eye = np.eye(system.d)
+    anchor = (np.vstack([eye, -eye]), np.concatenate([start, -start]))
+    try:
+        if reduction:
+            first = next(_generate(cells, frozenset(), anchor, budget))
+            first = _reduce(cells, first, budget)
+        else:
+            items = []
+            for ob in system.obstacles:
+                fs = _satisfied_facets(ob, start)
+                items.append((ob.id, fs[0]))
+            first = frozenset(items)
+        stats["start_active"] = len(first)
+        parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
+        queue: deque[Node] = deque([first])
+        while queue:
+            budget()
+            node = queue.popleft()
+            stats["nodes"] += 1
+            if budget_cells is not None and stats["nodes"] > budget_cells:
+                stats["frontier"] = len(queue)
+                return finish("unknown", direction=None)
+            if progress is not None and stats["nodes"] % 25 == 0:
+                progress({**stats, "frontier": len(queue), "utests": cells.utests})
+            A, _ = cells.rows(node)
+            u = cells.unbounded(A)
+            if u is not None and (accept is None or accept(u)):
+                path = []
+                cur: Node | None = node
+                while cur is not None:
+                    prev, point = parent[cur]
+                    path.append(point)
+                    cur = prev
+                path.reverse()
+                stats["frontier"] = len(queue)
+                return finish("disassemblable", path=path, direction=u)
+            for succ, door in _successors(cells, node, reduction, budget):
+                if succ not in parent:
+                    parent[succ] = (node, door)
+                    queue.append(succ)
+        stats["frontier"] = 0
+        return finish("interlocked")
+    except TimeoutError:
+        stats["frontier"] = -1
+        return finish("unknown")
+    except _Undecided:
+        stats["undecided"] = True
+        return finish("unknown")
+
+
+def _successors(
+    cells: _Cells, node: Node, reduction: bool, budget: Callable[[], None]
+) -> Iterator[tuple[Node, FloatArray]]:
+    system = cells.system
+    A, b = cells.rows(node)
+    for o, f in sorted(node):
+        ob = system.obstacles[o]
+        for g in range(len(ob.rhs)):
+            if g == f:
+                continue
+            budget()
+            door_A = np.vstack([A, ob.rows[g : g + 1]])
+            door_b = np.concatenate([b, ob.rhs[g : g + 1]])
+            if cells.point(door_A, door_b) is None:
+                continue
+            switched = (node - {(o, f)}) | {(o, g)}
+            if not reduction:
+                succs = [switched]
+            else:
+                succs = [
+                    _reduce(cells, s, budget)
+                    for s in _generate(cells, switched, (door_A, door_b), budget)
+                ]
+            for s in succs:
+                sA, sb = cells.rows(s)
+                door = cells.point(np.vstack([door_A, sA]), np.concatenate([door_b, sb]))
+                if door is not None:
+                    yield s, door

@@ -1,0 +1,354 @@
+"""Drawing a 3D assembly with mplot3d: see-through coloured parts, the base, labels, arrows.
+
+Every part is drawn as the boundary faces of its convex pieces
+(:func:`assemblyplan.viz.solids.solid`): planar polygons, semi-transparent with dark edges, so
+that parts inside a shell stay visible (:data:`FACE_ALPHA` for the faces turned towards the
+camera, the lower :data:`BACK_ALPHA` for those seen through them). All faces of
+the assembly are one ``Poly3DCollection``, so mplot3d's painter's algorithm orders them face by
+face across parts (separate collections would be ordered part by part, which goes wrong for a
+part inside another). Colours come from the same ``tab20`` cycle as the planar pictures, shaded
+by a fixed light so that the sides of a box differ; the base (the part held fixed) is a darker
+shade of its colour with near-black edges and labelled ``"<name> (base)"``. Labels are written
+at the parts' label points on top of the faces, arrows (``Axes3D.quiver``) above the faces and
+below the labels. The camera is orthographic at a fixed elevation and azimuth (:data:`VIEW`),
+with equal scale on the three axes (``set_box_aspect`` from the limits), no axes, and the
+drawing zoomed to fill its Axes (:meth:`Scene3D.set_limits`, :func:`fit_limits`).
+
+matplotlib is an optional dependency (extra ``viz``), imported inside the functions; only the
+Agg canvas is used.
+
+Examples
+--------
+>>> import numpy as np
+>>> from assemblyplan.problem import Part, make_assembly
+>>> from assemblyplan.viz import draw_assembly
+>>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+>>> asm = make_assembly("cubes", 3, [Part("A", 3, (cube,)), Part("B", 3, (cube + [1, 0, 0],))])
+>>> ax = draw_assembly(asm, offsets={"B": (0.5, 0.0, 0.0)})
+>>> ax.name, [t.get_text() for t in ax.texts]
+('3d', ['A (base)', 'B'])
+>>> ax.figure.canvas.draw()  # mplot3d projects the faces when drawing
+>>> len(ax.collections[0].get_paths())  # six quadrilaterals per cube
+12
+>>> bool(ax.get_xlim()[1] > 2.5), ax.elev, ax.azim
+(True, 25.0, -60.0)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.errors import InputError
+from assemblyplan.problem import Assembly
+from assemblyplan.viz.draw import DARK, arrow_starts, part_colours
+from assemblyplan.viz.solids import Solid, solid
+
+__all__ = [
+    "BACK_ALPHA",
+    "FACE_ALPHA",
+    "VIEW",
+    "Scene3D",
+    "add_axes3d",
+    "check_view",
+    "content_points",
+    "fit_limits",
+    "projected_aspect",
+]
+
+FloatArray = NDArray[np.float64]
+
+VIEW = (25.0, -60.0)
+"""Default camera: elevation and azimuth in degrees (matplotlib's ``view_init``)."""
+
+FACE_ALPHA = 0.55
+"""Opacity of the faces turned towards the camera (edges are opaque)."""
+
+BACK_ALPHA = 0.15
+"""Opacity of the faces turned away from the camera (seen through the part's front faces)."""
+
+FADED_FACE_ALPHA = 0.08
+FADED_EDGE_ALPHA = 0.25
+BASE_SHADE = 0.78
+"""The base's colour is its palette colour times this (darker), its edges near black."""
+
+BASE_EDGE = (0.0, 0.0, 0.0)
+EDGE = (0.2, 0.2, 0.2)
+LIGHT = np.array([-0.2, -0.5, 0.85]) / math.sqrt(1.0125)
+"""Direction towards the light that shades the faces: brightness ``0.7 + 0.3 cos``."""
+
+FILL = 0.92
+"""Fraction of its square Axes that the drawing fills (in its longer direction)."""
+
+
+def check_view(view: Any) -> tuple[float, float]:
+    """``view`` as ``(elevation, azimuth)`` floats, or :class:`InputError`.
+
+    Examples
+    --------
+    >>> check_view((30, -45))
+    (30.0, -45.0)
+    >>> check_view((30,))
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: view must be (elevation, azimuth) in degrees; got (30,)
+    """
+    try:
+        elev, azim = (float(v) for v in view)
+    except (TypeError, ValueError):
+        elev = azim = math.nan
+    if not (math.isfinite(elev) and math.isfinite(azim)) or isinstance(view, str):
+        raise InputError(f"view must be (elevation, azimuth) in degrees; got {view!r}")
+    return elev, azim
+
+
+def _screen(view: tuple[float, float]) -> FloatArray:
+    """Rows: the screen's right and up directions and the direction towards the camera."""
+    elev, azim = np.radians(view)
+    return np.array(
+        [
+            [-np.sin(azim), np.cos(azim), 0.0],
+            [-np.sin(elev) * np.cos(azim), -np.sin(elev) * np.sin(azim), np.cos(elev)],
+            [np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)],
+        ]
+    )
+
+
+def projected_aspect(points: FloatArray, view: tuple[float, float]) -> float:
+    """Height over width of the ``(n, 3)`` ``points`` seen orthographically from ``view``.
+
+    Examples
+    --------
+    >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    >>> round(projected_aspect(cube, (90.0, -90.0)), 6)  # from above: a square
+    1.0
+    >>> round(projected_aspect(cube * [1, 1, 2], (0.0, -90.0)), 6)  # from the front
+    2.0
+    """
+    right, up, _ = _screen(view) @ np.asarray(points, dtype=np.float64).T
+    width = float(np.ptp(right))
+    return float(np.ptp(up)) / width if width > 0 else 1.0
+
+
+def content_points(
+    solids: Mapping[str, Solid],
+    poses: Sequence[tuple[Mapping[str, FloatArray], Sequence[tuple[FloatArray, FloatArray]]]],
+) -> FloatArray:
+    """``(n, 3)`` points a picture must show: every part's vertices at every pose, every arrow.
+
+    ``poses`` lists ``(offsets, [(arrow start, arrow vector), ...])`` as for
+    :func:`~assemblyplan.viz.draw.scene_limits`.
+    """
+    corners = {n: np.vstack([np.vstack(f) for f in s.faces]) for n, s in solids.items()}
+    points = []
+    for offsets, arrows in poses:
+        for name, verts in corners.items():
+            points.append(verts + np.asarray(offsets.get(name, np.zeros(3)), dtype=np.float64))
+        for start, vec in arrows:
+            points.append(np.array([start, start + vec]))
+    return np.vstack(points)
+
+
+def fit_limits(points: FloatArray, view: tuple[float, float], margin: float = 0.06) -> FloatArray:
+    """``(2, 3)`` axis limits for a drawing of ``points`` seen from ``view``.
+
+    The limits have the points' ranges plus ``margin`` times the largest range on each side
+    (so equal scale keeps the drawing's proportions), centred where the middle of the points
+    as seen on the screen is (mplot3d centres the limits' box in its Axes). The box therefore
+    need not contain the points (the axes are hidden, and nothing is clipped to them).
+
+    Examples
+    --------
+    >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    >>> (fit_limits(cube, VIEW, margin=0.0).round(6) + 0.0).tolist()
+    [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    largest = float(max(hi - lo))
+    half = (hi - lo) / 2 + (margin * largest if largest > 0 else 0.5)
+    screen = _screen(view)
+    seen = pts @ screen.T
+    middle = ((seen.min(axis=0) + seen.max(axis=0)) / 2) @ screen
+    return np.array([middle - half, middle + half])
+
+
+def add_axes3d(fig: Any, region: tuple[float, float, float, float]) -> Any:
+    """A 3D Axes whose drawing fills ``region`` (left, bottom, width, height in inches).
+
+    mplot3d draws in a square box; the box is centred on ``region`` with the region's longer
+    side, so that a drawing of the region's aspect (:meth:`Scene3D.set_limits` fills the box in
+    the drawing's longer direction) fills it. The background is transparent, so boxes of
+    neighbouring regions may overlap.
+    """
+    fig_w, fig_h = fig.get_size_inches()
+    left, bottom, width, height = region
+    side = max(width, height)
+    rect = (
+        (left + (width - side) / 2) / fig_w,
+        (bottom + (height - side) / 2) / fig_h,
+        side / fig_w,
+        side / fig_h,
+    )
+    ax = fig.add_axes(rect, projection="3d")
+    ax.patch.set_visible(False)
+    return ax
+
+
+def _codes(face: tuple[FloatArray, ...]) -> tuple[FloatArray, NDArray[np.uint8]]:
+    """A face's rings as one vertex array (each ring closed) and its path codes."""
+    from matplotlib.path import Path
+
+    verts, codes = [], []
+    for ring in face:
+        verts.append(np.vstack([ring, ring[:1]]))
+        codes.extend([Path.MOVETO, *[Path.LINETO] * (len(ring) - 1), Path.CLOSEPOLY])
+    return np.vstack(verts), np.array(codes, dtype=np.uint8)
+
+
+class Scene3D:
+    """The artists of one 3D assembly on one 3D Axes, moved by :meth:`update`.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        An Axes made with ``projection="3d"``.
+    assembly : Assembly
+        A 3D assembly.
+    fontsize : float
+        Size of the part labels in points.
+    solids : mapping of str to Solid or None
+        The parts' faces when already computed (:func:`assemblyplan.viz.solids.solid`).
+    view : (float, float)
+        Elevation and azimuth of the camera in degrees.
+    """
+
+    def __init__(
+        self,
+        ax: Any,
+        assembly: Assembly,
+        fontsize: float = 7.0,
+        solids: Mapping[str, Solid] | None = None,
+        view: tuple[float, float] = VIEW,
+    ) -> None:
+        from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
+
+        if assembly.dimension != 3:
+            raise InputError(f"{assembly.name!r} is {assembly.dimension}D; Scene3D draws 3D ones")
+        if getattr(ax, "name", "") != "3d":
+            raise InputError("a 3D assembly is drawn on a 3D Axes (add_subplot(projection='3d'))")
+        self.ax = ax
+        self.assembly = assembly
+        self.solids = dict(solids) if solids else {p.name: solid(p) for p in assembly.parts}
+        self.labels: dict[str, Any] = {}
+        self._arrows: Any = None
+        owner, faces, codes, faces_rgb, edges_rgb, alphas = [], [], [], [], [], []
+        colours = part_colours(len(assembly.parts))
+        eye = _screen(view)[2]
+        for colour, part in zip(colours, assembly.parts, strict=True):
+            s = self.solids[part.name]
+            base = part.name == assembly.base
+            rgb = np.array(colour[:3]) * (BASE_SHADE if base else 1.0)
+            shade = 0.7 + 0.3 * (s.normals @ LIGHT)
+            front = s.normals @ eye > 0
+            for face, light, facing in zip(s.faces, shade, front, strict=True):
+                verts, code = _codes(face)
+                owner.append(part.name)
+                faces.append(verts)
+                codes.append(code)
+                faces_rgb.append(rgb * light)
+                edges_rgb.append(BASE_EDGE if base else EDGE)
+                alphas.append(FACE_ALPHA if facing else BACK_ALPHA)
+            self.labels[part.name] = self.ax.text(
+                *s.label_point.tolist(),
+                f"{part.name} (base)" if base else part.name,
+                ha="center",
+                va="center",
+                fontsize=fontsize,
+                zorder=6,
+                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.75},
+            )
+        self._owner = np.array(owner, dtype=object)
+        self._faces = faces
+        self._codes = codes
+        self._face_rgb = np.array(faces_rgb, dtype=np.float64).reshape(-1, 3)
+        self._edge_rgb = np.array(edges_rgb, dtype=np.float64).reshape(-1, 3)
+        self._alpha = np.array(alphas, dtype=np.float64)
+        self.faces = Poly3DCollection([], linewidths=0.8, zorder=2)
+        self.faces.set_verts_and_codes(faces, codes)
+        ax.add_collection(self.faces)
+        self.ax.computed_zorder = False  # faces, then arrows, then labels
+        self.ax.set_proj_type("ortho")
+        self.ax.view_init(elev=view[0], azim=view[1])
+        self.ax.set_axis_off()
+        self.update()
+
+    def set_limits(self, limits: FloatArray, content: FloatArray | None = None) -> None:
+        """Fix the view to the ``(2, 3)`` box ``limits``, with equal scale on every axis.
+
+        The drawing is zoomed so that ``content`` (``(n, 3)`` points; the corners of
+        ``limits`` when ``None``), as the camera sees it, fills :data:`FILL` of the Axes'
+        square in its longer direction (see :func:`fit_limits` for limits centred on it).
+        """
+        from mpl_toolkits.mplot3d import proj3d  # type: ignore[import-untyped]
+
+        self.ax.set_xlim3d(limits[0, 0], limits[1, 0])
+        self.ax.set_ylim3d(limits[0, 1], limits[1, 1])
+        self.ax.set_zlim3d(limits[0, 2], limits[1, 2])
+        aspect = tuple(float(r) for r in limits[1] - limits[0])
+        self.ax.set_box_aspect(aspect)
+        if content is None:
+            content = np.array(
+                [[x, y, z] for x in limits[:, 0] for y in limits[:, 1] for z in limits[:, 2]]
+            )
+        xs, ys, _ = proj3d.proj_transform(*np.asarray(content).T, self.ax.get_proj())
+        (x0, y0), (x1, y1) = self.ax.viewLim.get_points()
+        reach_x = float(np.max(np.abs(xs))) or 1.0
+        reach_y = float(np.max(np.abs(ys))) or 1.0
+        zoom = FILL * min(min(-x0, x1) / reach_x, min(-y0, y1) / reach_y)
+        self.ax.set_box_aspect(aspect, zoom=zoom)
+
+    def arrow_starts(
+        self, offsets: Mapping[str, FloatArray], arrows: Sequence[tuple[Sequence[str], FloatArray]]
+    ) -> list[tuple[FloatArray, FloatArray]]:
+        """``(start, vector)`` of the arrows drawn (see :func:`~.draw.arrow_starts`)."""
+        return arrow_starts(self.solids, offsets, arrows)
+
+    def update(
+        self,
+        offsets: Mapping[str, Any] | None = None,
+        faded: Collection[str] = (),
+        arrows: Sequence[tuple[Sequence[str], FloatArray]] = (),
+    ) -> None:
+        """Move every part to its offset, fade ``faded`` and draw ``arrows`` (group, vector)."""
+        offsets = offsets or {}
+        moved = {n: np.asarray(offsets.get(n, np.zeros(3)), dtype=np.float64) for n in self.solids}
+        shifted = [v + moved[n] for v, n in zip(self._faces, self._owner, strict=True)]
+        self.faces.set_verts_and_codes(shifted, self._codes)
+        dimmed = np.array([n in faded for n in self._owner], dtype=bool)
+        face_alpha = np.where(dimmed, FADED_FACE_ALPHA, self._alpha)
+        edge_alpha = np.where(dimmed, FADED_EDGE_ALPHA, 1.0)
+        self.faces.set_facecolor(np.column_stack([self._face_rgb, face_alpha]))
+        self.faces.set_edgecolor(np.column_stack([self._edge_rgb, edge_alpha]))
+        for name, text in self.labels.items():
+            text.set_position_3d(self.solids[name].label_point + moved[name])
+            text.set_alpha(0.4 if name in faded else 1.0)
+        if self._arrows is not None:
+            self._arrows.remove()
+            self._arrows = None
+        starts = self.arrow_starts(moved, arrows)
+        if starts:
+            xyz = np.array([s for s, _ in starts])
+            uvw = np.array([v for _, v in starts])
+            self._arrows = self.ax.quiver(
+                *xyz.T,
+                *uvw.T,
+                arrow_length_ratio=0.3,
+                color=DARK,
+                linewidth=1.6,
+                zorder=5,
+            )

@@ -1,0 +1,184 @@
+"""The translational planner (paper §4.3): verdicts against a brute-force lattice search,
+reduced against unreduced search, invariances, complete disassembly, verified plans."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from assemblyplan.api import plan
+from assemblyplan.constraints.translational import compile_translational
+from assemblyplan.errors import InputError
+from assemblyplan.planners.translational import search
+from assemblyplan.problem import make_assembly, planar_part
+from lattice_oracle import lattice_separable
+
+
+def sq(x, y, w=1.0, h=1.0):
+    return [[x, y], [x + w, y], [x + w, y + h], [x, y + h]]
+
+
+def polyomino_part(name, cells, shift=(0, 0), scale=1.0):
+    shape = shapely.union_all([shapely.box(x, y, x + 1, y + 1) for x, y in cells])
+    shape = shapely.simplify(shape, 0)
+    if shape.geom_type != "Polygon":
+        raise InputError("not one polygon")
+
+    def tr(ring):
+        return [[(px + shift[0]) * scale, (py + shift[1]) * scale] for px, py in ring[:-1]]
+
+    return planar_part(
+        name, tr(list(shape.exterior.coords)), [tr(list(h.coords)) for h in shape.interiors]
+    )
+
+
+@st.composite
+def framed_assembly(draw):
+    """A frame (the base, part 0) around a small rectangle cut into 1-3 polyominoes, with 0-2
+    openings in the frame: interlocked and separable cases both occur, some needing several
+    moves through an opening."""
+    w, h = draw(st.integers(1, 3)), draw(st.integers(1, 3))
+    inner = [(x, y) for x in range(1, w + 1) for y in range(1, h + 1)]
+    border = [(x, y) for x in range(w + 2) for y in range(h + 2) if (x, y) not in inner]
+    corners = {(0, 0), (w + 1, 0), (0, h + 1), (w + 1, h + 1)}
+    sides = [c for c in border if c not in corners]
+    opens = draw(st.lists(st.sampled_from(sides), max_size=2, unique=True))
+    frame = frozenset(c for c in border if c not in opens)
+    k = min(draw(st.integers(1, 3)), len(inner))
+    seeds = draw(st.lists(st.sampled_from(inner), min_size=k, max_size=k, unique=True))
+    owner = {c: i for i, c in enumerate(seeds)}
+    rnd = draw(st.randoms(use_true_random=False))
+    frontier = list(seeds)
+    while frontier:
+        c = frontier.pop(rnd.randrange(len(frontier)))
+        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            n = (c[0] + dx, c[1] + dy)
+            if n in inner and n not in owner and rnd.random() < 0.7:
+                owner[n] = owner[c]
+                frontier.append(n)
+    return [frame] + [frozenset(c for c, o in owner.items() if o == i) for i in range(k)]
+
+
+@st.composite
+def polyomino_assembly(draw):
+    w = draw(st.integers(2, 4))
+    h = draw(st.integers(2, 3))
+    k = draw(st.integers(2, 3))
+    cells = [(x, y) for x in range(w) for y in range(h)]
+    seeds = draw(st.lists(st.sampled_from(cells), min_size=k, max_size=k, unique=True))
+    owner = {c: i for i, c in enumerate(seeds)}
+    rnd = draw(st.randoms(use_true_random=False))
+    frontier = list(seeds)
+    while frontier:
+        c = frontier.pop(rnd.randrange(len(frontier)))
+        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            n = (c[0] + dx, c[1] + dy)
+            if n in cells and n not in owner and rnd.random() < 0.8:
+                owner[n] = owner[c]
+                frontier.append(n)
+    parts = [frozenset(c for c, o in owner.items() if o == i) for i in range(k)]
+    return parts
+
+
+def _assembly(parts, **kw):
+    try:
+        built = [polyomino_part(f"P{i}", p, **kw) for i, p in enumerate(parts)]
+        return make_assembly("poly", 2, built)
+    except InputError:
+        return None
+
+
+@settings(max_examples=60)
+@given(st.one_of(framed_assembly(), polyomino_assembly()))
+def test_first_separation_agrees_with_lattice_search(parts):
+    asm = _assembly(parts)
+    assume(asm is not None)
+    try:
+        expected = lattice_separable(parts, reach=7)
+    except RuntimeError:  # the oracle itself gave up
+        assume(False)
+    r = search(compile_translational(asm), time_limit=60)
+    assert r.verdict != "unknown"
+    assert (r.verdict == "disassemblable") == expected
+
+
+@settings(max_examples=15)
+@given(st.one_of(framed_assembly(), polyomino_assembly()))
+def test_reduced_and_unreduced_search_agree(parts):
+    asm = _assembly(parts)
+    assume(asm is not None)
+    a = search(compile_translational(asm), reduction=True, time_limit=30)
+    b = search(compile_translational(asm), reduction=False, time_limit=30)
+    if "unknown" not in (a.verdict, b.verdict):
+        assert a.verdict == b.verdict
+
+
+@settings(max_examples=10)
+@given(
+    polyomino_assembly(), st.integers(-7, 7), st.integers(-7, 7), st.sampled_from([1.0, 0.25, 40.0])
+)
+def test_translation_scaling_and_relabelling_keep_the_verdict(parts, dx, dy, scale):
+    asm = _assembly(parts)
+    assume(asm is not None)
+    base = search(compile_translational(asm), time_limit=30).verdict
+    moved = _assembly(parts, shift=(dx, dy), scale=scale)
+    assert search(compile_translational(moved), time_limit=30).verdict == base
+    flipped = _assembly(list(reversed(parts)))
+    if flipped is not None:
+        assert search(compile_translational(flipped), time_limit=30).verdict == base
+
+
+L_FRAME = [[0, 0], [4, 0], [4, 4], [3, 4], [3, 1], [1, 1], [1, 2], [2, 2], [2, 4], [0, 4]]
+
+
+def test_l_pocket_needs_two_moves_and_the_plan_verifies():
+    asm = make_assembly("l", 2, [planar_part("F", L_FRAME), planar_part("B", sq(1, 1))])
+    p = plan(asm)
+    assert p.verdict == "disassemblable" and p.verified
+    assert p.extra["moves"] == 1  # one waypoint move (right), then the escape (up)
+    last = p.tree.path[-1]["B"]
+    assert last[0] == pytest.approx(1.0) and abs(last[1]) < 1e-9
+    assert p.tree.escape["B"][1] > 0
+
+
+def test_closed_pocket_is_interlocked_exhaustively():
+    hole = [[1, 1], [4, 1], [4, 4], [3, 4], [3, 2], [1, 2]]
+    asm = make_assembly(
+        "closed", 2, [planar_part("F", sq(0, 0, 5, 5), [hole]), planar_part("B", sq(1, 1, 2, 1))]
+    )
+    p = plan(asm)
+    assert p.verdict == "interlocked" and p.stuck == (("F", "B"),)
+    assert p.stats["frontier"] == 0
+
+
+def test_complete_disassembly_of_a_row():
+    asm = make_assembly("row", 2, [planar_part(n, sq(i, 0)) for i, n in enumerate("ABCD")])
+    p = plan(asm)
+    assert p.verdict == "disassemblable" and p.verified and not p.stuck
+
+    def leaves(node):
+        if not node.children:
+            return sum(len(g) == 1 for g in node.groups())
+        return sum(len(g) == 1 for g in node.groups()) + sum(leaves(c) for c in node.children)
+
+    assert leaves(p.tree) == 4
+
+
+def test_budget_gives_unknown():
+    hole = [[1, 1], [4, 1], [4, 4], [3, 4], [3, 2], [1, 2]]
+    asm = make_assembly(
+        "closed", 2, [planar_part("F", sq(0, 0, 5, 5), [hole]), planar_part("B", sq(1, 1, 2, 1))]
+    )
+    r = search(compile_translational(asm), budget_cells=1)
+    assert r.verdict == "unknown"
+    p = plan(asm, budget_cells=1)
+    assert p.verdict == "unknown" and not p.stuck
+
+
+def test_offsets_map_back_to_user_units():
+    asm = make_assembly("l", 2, [planar_part("F", L_FRAME), planar_part("B", sq(1, 1))])
+    s = compile_translational(asm, {"B": (0.5, 0.0)})
+    assert np.allclose(s.offsets(s.start)[asm.index("B")], [0.5, 0.0])
