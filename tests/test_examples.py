@@ -43,6 +43,8 @@ KEYS = {
     "projection_settles",
     "max_cells_tested",
     "decided_by",
+    "moves",
+    "translational",
     "notes",
 }
 """Keys an expected-answer file may state (anything else is a typo)."""
@@ -114,6 +116,16 @@ def test_example_matches_expected(path: Path) -> None:
         assert p.stats["cells_tested"] <= exp["max_cells_tested"]
     if "projection_settles" in exp:
         assert _projection_settles(asm) == exp["projection_settles"]
+    if "moves" in exp:
+        assert p.extra["moves"] == exp["moves"]
+    if "translational" in exp:  # the same assembly under the general planner (§4.3)
+        other = exp["translational"]
+        q = plan(asm, "translational")
+        assert q.verdict == other["verdict"]
+        if q.verdict == "disassemblable":
+            assert q.verified is True
+        if "moves" in other:
+            assert q.extra["moves"] == other["moves"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -171,6 +183,15 @@ def test_fig9b_reduction_against_the_plain_normal_form() -> None:
     # without the heuristic and with the paper's cell-by-cell search it needs one cell here.
     slow = plan(asm, "mhanded", search="dnf", heuristic=False, budget_cells=200)
     assert slow.verdict == "interlocked" and slow.stats["cells_tested"] == 1
+    # In the paper's order (no convex cell first) the heuristic settles all 14 disjunctions and
+    # one cell decides; without the heuristic the normal form outlasts a budget of 200 cells.
+    paper = plan(asm, "mhanded", search="dnf", convex_first=False)
+    assert paper.verdict == "interlocked"
+    assert paper.stats["heuristic_settled"] == 14 and paper.stats["cells_tested"] == 1
+    baseline = plan(
+        asm, "mhanded", search="dnf", heuristic=False, convex_first=False, budget_cells=200
+    )
+    assert baseline.verdict == "unknown" and baseline.stats["cells_tested"] == 200
     # The paper's baseline without reductions walks the disjunctive normal form: 2^14 cells,
     # one per choice of a cone for each separated pair, every one bounded. The first 200:
     system = compile_mhanded(asm)

@@ -96,6 +96,7 @@ def _translational(
     time_limit: float | None,
     budget_cells: int | None,
     progress: Any,
+    unbounded_test: str,
 ) -> Plan:
     from assemblyplan.planners.complete import disassemble
 
@@ -105,6 +106,7 @@ def _translational(
         time_limit=time_limit,
         budget_cells=budget_cells,
         progress=progress,
+        unbounded_test=unbounded_test,
     )
     root = out.root
     verdict = root.verdict
@@ -191,7 +193,9 @@ def plan(
         raise InputError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
     t0 = time.perf_counter()
     if method == "translational":
-        result = _translational(assembly, reduction, time_limit, budget_cells, progress)
+        result = _translational(
+            assembly, reduction, time_limit, budget_cells, progress, unbounded_test
+        )
         return _checked(assembly, result, t0)
     totals: dict[str, Any] = {
         "cells_tested": 0,

@@ -115,6 +115,7 @@ def disassemble(
     budget_cells: int | None = None,
     max_separations: int = 8,
     progress: Callable[[dict[str, Any]], None] | None = None,
+    unbounded_test: str = "new",
     _deadline: float | None = None,
 ) -> Disassembly:
     """Take an assembly apart completely, as far as translations allow.
@@ -134,6 +135,8 @@ def disassemble(
     max_separations : int
         How many separations of one subassembly to try when a group gets stuck.
     progress : callable or None
+        Passed to the search.
+    unbounded_test : {"new", "simple"}
         Passed to the search.
 
     Returns
@@ -172,6 +175,7 @@ def disassemble(
             budget_cells=budget_cells,
             progress=progress,
             accept=accept,
+            unbounded_test=unbounded_test,
         )
         totals["searches"] += 1
         add(r.stats)
@@ -200,6 +204,7 @@ def disassemble(
                 budget_cells=budget_cells,
                 max_separations=max_separations,
                 progress=progress,
+                unbounded_test=unbounded_test,
                 _deadline=deadline,
             )
             add(sub.stats)

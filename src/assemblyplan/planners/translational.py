@@ -91,8 +91,14 @@ class SearchResult:
 class _Cells:
     """LP questions about cells, with counters."""
 
-    def __init__(self, system: TranslationalSystem, tol: Tolerance, backend: HighsBackend):
-        self.system, self.tol, self.backend = system, tol, backend
+    def __init__(
+        self,
+        system: TranslationalSystem,
+        tol: Tolerance,
+        backend: HighsBackend,
+        method: str = "new",
+    ) -> None:
+        self.system, self.tol, self.backend, self.method = system, tol, backend, method
         self.lp_calls = 0
         self.utests = 0
 
@@ -130,7 +136,7 @@ class _Cells:
             u = np.zeros(self.system.d)
             u[0] = 1.0
             return u
-        r = unboundedness_test(A, tol=self.tol, backend=self.backend)
+        r = unboundedness_test(A, method=self.method, tol=self.tol, backend=self.backend)
         if r.status is UStatus.UNBOUNDED:
             return r.direction
         if r.status is UStatus.BOUNDED:
@@ -201,6 +207,7 @@ def search(
     backend: HighsBackend | None = None,
     progress: Callable[[dict[str, Any]], None] | None = None,
     accept: Callable[[FloatArray], bool] | None = None,
+    unbounded_test: str = "new",
 ) -> SearchResult:
     """Breadth-first search of reduced D-nodes from the start configuration.
 
@@ -220,13 +227,15 @@ def search(
     accept : callable or None
         Called with the direction of each unbounded cell found; the search ends at the first
         one accepted (default: the first one) and goes on past the others.
+    unbounded_test : {"new", "simple"}
+        The unboundedness test run on every visited cell (§3.3 or §3.2).
 
     Returns
     -------
     SearchResult
     """
     be = backend if backend is not None else default_backend()
-    cells = _Cells(system, tol, be)
+    cells = _Cells(system, tol, be, unbounded_test)
     t0 = time.perf_counter()
     deadline = None if time_limit is None else t0 + time_limit
     calls0 = be.calls
