@@ -166,6 +166,9 @@ def test_coplanar_and_collinear_points_are_not_vertices():
     # a point off a face by much less than the merge tolerance is merged into it
     P = make_polytope([*CUBE, [0.5, 0.5, 1 + 1e-13]])
     assert len(P.normals) == 6 and len(P.vertices) == 8
+    # a point much closer to a corner than the merge tolerance is a duplicate of it
+    P = make_polytope([*CUBE, [1e-12, 1, 1 - 1e-12]])
+    np.testing.assert_array_equal(P.vertices, np.array(CUBE, dtype=float))
     # a point off the face by a visible amount is a corner (a flat pyramid on top)
     P = make_polytope([*CUBE, [0.5, 0.5, 1.01]])
     assert len(P.vertices) == 9 and len(P.normals) == 9
@@ -194,7 +197,8 @@ def test_planar_polytopes():
         ([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]], "only 1 distinct point;"),
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, math.nan]], "NaN or infinite"),
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, -math.inf]], "NaN or infinite"),
-        ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1e-12, 1e-12]], "lie on one plane"),
+        ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.5, 0.5, 1e-12]], "lie on one plane"),
+        ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1e-12, 1e-12]], "only 3 distinct points"),
         ([[0, 0], [1, 1], [2, 2]], "lie on one line (zero area)"),
         ([[0, 0], [1, 1]], "a 2D piece needs 3"),
         ([[0, 0, 0, 0]] * 5, "got shape (5, 4)"),
