@@ -44,6 +44,8 @@ KEYS = {
     "max_cells_tested",
     "decided_by",
     "moves",
+    "max_cells_visited",
+    "start_active_pairs",
     "translational",
     "notes",
 }
@@ -118,6 +120,10 @@ def test_example_matches_expected(path: Path) -> None:
         assert _projection_settles(asm) == exp["projection_settles"]
     if "moves" in exp:
         assert p.extra["moves"] == exp["moves"]
+    if "max_cells_visited" in exp:
+        assert p.stats["cells_visited"] <= exp["max_cells_visited"]
+    if "start_active_pairs" in exp:
+        assert p.stats["start_active_pairs"] == exp["start_active_pairs"]
     if "translational" in exp:  # the same assembly under the general planner (§4.3)
         other = exp["translational"]
         q = plan(asm, "translational")
@@ -214,11 +220,19 @@ def test_fig9b_reduction_against_the_plain_normal_form() -> None:
 
 
 def _transformed(doc: dict[str, Any], f: Any) -> dict[str, Any]:
+    """Apply a planar map ``f`` to (x, y); in 3D to (x, y) of every box corner, z unchanged."""
     out = json.loads(json.dumps(doc))
     for part in out["parts"]:
-        part["polygon"] = [list(f(x, y)) for x, y in part["polygon"]]
-        if "holes" in part:
-            part["holes"] = [[list(f(x, y)) for x, y in h] for h in part["holes"]]
+        if "polygon" in part:
+            part["polygon"] = [list(f(x, y)) for x, y in part["polygon"]]
+            if "holes" in part:
+                part["holes"] = [[list(f(x, y)) for x, y in h] for h in part["holes"]]
+        if "boxes" in part:
+            boxes = []
+            for x0, y0, z0, x1, y1, z1 in part["boxes"]:
+                (ax, ay), (bx, by) = f(x0, y0), f(x1, y1)
+                boxes.append([min(ax, bx), min(ay, by), z0, max(ax, bx), max(ay, by), z1])
+            part["boxes"] = boxes
     return out
 
 

@@ -199,6 +199,7 @@ def test_planar_polytopes():
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, -math.inf]], "NaN or infinite"),
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.5, 0.5, 1e-12]], "lie on one plane"),
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1e-12, 1e-12]], "only 3 distinct points"),
+        (np.array(CUBE) * [1, 1, 1e-12], "lie on one plane"),  # a flat box
         ([[0, 0], [1, 1], [2, 2]], "lie on one line (zero area)"),
         ([[0, 0], [1, 1]], "a 2D piece needs 3"),
         ([[0, 0, 0, 0]] * 5, "got shape (5, 4)"),

@@ -117,6 +117,7 @@ def _translational(
         "lp_calls": root.stats.get("lp_calls", 0),
         "frontier": root.stats.get("frontier", 0),
         "start_active_obstacles": root.stats.get("start_active"),
+        "start_active_pairs": root.stats.get("start_pairs"),
         "obstacles": root.stats.get("obstacles"),
         "total": {k: v for k, v in out.stats.items() if k != "seconds"},
         "seconds": {

@@ -371,6 +371,7 @@ def make_polytope(points: Any, what: str = "piece", *, rtol: float = MERGE_RTOL)
     Returns
     -------
     ConvexPolytope
+        The corners of an axis-aligned box give exactly :func:`box_polytope`.
 
     Raises
     ------
@@ -412,6 +413,12 @@ def make_polytope(points: Any, what: str = "piece", *, rtol: float = MERGE_RTOL)
     ValueError: piece: a coordinate is NaN or infinite
     """
     pts = _clean_points(points, what)
+    d = pts.shape[1]
+    if len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d)):
+        # the 2^D distinct corners of an axis-aligned box: exact, and without qhull
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        if np.min(hi - lo) > rtol * math.hypot(*(hi - lo).tolist()):
+            return box_polytope(lo, hi, what)
     pts, diameter = _check_full_dimensional(pts, what, rtol)
     if pts.shape[1] == 2:
         return _polygon(convex_hull_2d(pts), what, rtol)

@@ -266,6 +266,9 @@ def search(
                 items.append((ob.id, fs[0]))
             first = frozenset(items)
         stats["start_active"] = len(first)
+        obs = system.obstacles
+        pairs = sorted({(obs[o].i, obs[o].j) for o, _ in first})
+        stats["start_pairs"] = [[system.names[i], system.names[j]] for i, j in pairs]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
         queue: deque[Node] = deque([first])
         while queue:
