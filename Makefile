@@ -19,6 +19,10 @@ run: $(STAMP)
 	$(VENV)/bin/assemblyplan plan $(EXAMPLE) --method mhanded --min-hands -o build/fig8-plan.json
 	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.gif
 	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.png
+	$(VENV)/bin/assemblyplan plan examples/maze-three-turns.json -o build/maze-plan.json
+	$(VENV)/bin/assemblyplan animate examples/maze-three-turns.json build/maze-plan.json -o build/maze.gif
+	$(VENV)/bin/assemblyplan plan examples/shell-window.json -o build/shell-plan.json
+	$(VENV)/bin/assemblyplan animate examples/shell-window.json build/shell-plan.json -o build/shell.png
 
 bench-unbounded: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(VENV)/bin/assemblyplan bench unbounded --quick
