@@ -73,6 +73,7 @@ def main() -> None:
         "container",
         {
             "method": "translational",
+            "engine": "dnodes",
             "parts": 5,
             "verdict": "interlocked",
             "max_cells_visited": 1,

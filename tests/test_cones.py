@@ -122,7 +122,7 @@ def test_cones_agree_with_sampled_rays(a, b, angle, gap):
         if near_end:
             continue
         swept = shapely.convex_hull(shapely.MultiPoint(np.vstack([a, a + 50 * v])))
-        hits = swept.intersection(shapely.Polygon(b)).area > 1e-9
+        hits = swept.intersection(shapely.Polygon(b)).area > 1e-14  # slivers count
         assert allowed(d, v) == (not hits), (th, d.arcs)
 
 

@@ -46,6 +46,7 @@ KEYS = {
     "moves",
     "max_cells_visited",
     "start_active_pairs",
+    "engine",
     "translational",
     "notes",
 }
@@ -102,6 +103,8 @@ def test_example_matches_expected(path: Path) -> None:
     asm = load(str(path))
     method = exp.get("method", "mhanded")
     kwargs: dict[str, Any] = {"min_hands": True} if "min_hands" in exp else {}
+    if "engine" in exp:
+        kwargs["engine"] = exp["engine"]
     p = plan(asm, method, **kwargs)
     if "parts" in exp:
         assert len(asm.parts) == exp["parts"]

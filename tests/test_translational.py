@@ -3,15 +3,18 @@ reduced against unreduced search, invariances, complete disassembly, verified pl
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from assemblyplan.api import plan
+from assemblyplan.api import load, plan
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.errors import InputError
+from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.translational import search
 from assemblyplan.problem import make_assembly, planar_part
 from lattice_oracle import lattice_separable
@@ -100,9 +103,13 @@ def test_first_separation_agrees_with_lattice_search(parts):
         expected = lattice_separable(parts, reach=7)
     except RuntimeError:  # the oracle itself gave up
         assume(False)
-    r = search(compile_translational(asm), time_limit=60)
+    system = compile_translational(asm)
+    r = search(system, time_limit=60)
     assert r.verdict != "unknown"
     assert (r.verdict == "disassemblable") == expected
+    assert is_orthogonal(system)  # polyominoes are cut into rectangles
+    m = search_moves(system, time_limit=60)
+    assert m.verdict == r.verdict
 
 
 @settings(max_examples=15)
@@ -167,15 +174,27 @@ def test_complete_disassembly_of_a_row():
     assert leaves(p.tree) == 4
 
 
-def test_budget_gives_unknown():
-    hole = [[1, 1], [4, 1], [4, 4], [3, 4], [3, 2], [1, 2]]
-    asm = make_assembly(
-        "closed", 2, [planar_part("F", sq(0, 0, 5, 5), [hole]), planar_part("B", sq(1, 1, 2, 1))]
-    )
-    r = search(compile_translational(asm), budget_cells=1)
-    assert r.verdict == "unknown"
-    p = plan(asm, budget_cells=1)
+MAZE = Path(__file__).resolve().parents[1] / "examples" / "maze-three-turns.json"
+
+
+@pytest.mark.parametrize("engine", ["dnodes", "moves"])
+def test_budget_gives_unknown(engine):
+    asm = load(str(MAZE))
+    p = plan(asm, budget_cells=1, engine=engine)
     assert p.verdict == "unknown" and not p.stuck
+    assert plan(asm, engine=engine).verdict == "disassemblable"
+
+
+def test_engines_agree_on_the_examples():
+    """The group-move search (orthogonal) and the D-node search give the same verdicts."""
+    for name in ("maze-three-turns", "shell-closed", "shell-window", "peg-in-hole"):
+        asm = load(str(MAZE.with_name(f"{name}.json")))
+        a = plan(asm, engine="dnodes")
+        b = plan(asm, engine="moves")
+        assert a.verdict == b.verdict, name
+        assert a.verified == b.verified
+    # the moves are the fewest: three turns in the maze
+    assert plan(load(str(MAZE)), engine="moves").extra["moves"] == 3
 
 
 def test_offsets_map_back_to_user_units():

@@ -97,6 +97,7 @@ def _translational(
     budget_cells: int | None,
     progress: Any,
     unbounded_test: str,
+    engine: str,
 ) -> Plan:
     from assemblyplan.planners.complete import disassemble
 
@@ -107,11 +108,16 @@ def _translational(
         budget_cells=budget_cells,
         progress=progress,
         unbounded_test=unbounded_test,
+        engine=engine,
     )
     root = out.root
     verdict = root.verdict
+    moves = out.stats.get("engine") == "moves"
     stats: dict[str, Any] = {
-        "decided_by": "D-node search" + ("" if reduction else " without reduction"),
+        "decided_by": "group moves along the axes (orthogonal)"
+        if moves
+        else "D-node search" + ("" if reduction else " without reduction"),
+        "engine": out.stats.get("engine"),
         "cells_visited": root.stats.get("nodes", 0),
         "unboundedness_tests": root.stats.get("utests", 0),
         "lp_calls": root.stats.get("lp_calls", 0),
@@ -149,6 +155,7 @@ def plan(
     unbounded_test: str = "new",
     progress: Any = None,
     convex_first: bool = True,
+    engine: str = "auto",
     tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Plan:
     """Plan the disassembly of an assembly and verify the plan.
@@ -176,6 +183,9 @@ def plan(
         translational: called with search statistics now and then.
     convex_first : bool
         m-handed: test the convex cell first (off: the paper's order, for comparisons).
+    engine : {"auto", "dnodes", "moves"}
+        translational: the D-node search (§4.3), group moves along the axes (exact for
+        orthogonal assemblies), or the moves whenever the assembly is orthogonal (default).
     tol : Tolerance
 
     Returns
@@ -195,7 +205,7 @@ def plan(
     t0 = time.perf_counter()
     if method == "translational":
         result = _translational(
-            assembly, reduction, time_limit, budget_cells, progress, unbounded_test
+            assembly, reduction, time_limit, budget_cells, progress, unbounded_test, engine
         )
         return _checked(assembly, result, t0)
     totals: dict[str, Any] = {

@@ -57,6 +57,13 @@ def _parser() -> argparse.ArgumentParser:
         "simultaneous one-shot motion per step (paper §4.2)",
     )
     pl.add_argument(
+        "--engine",
+        default="auto",
+        choices=["auto", "dnodes", "moves"],
+        help="translational: D-node search (any polytopes), group moves along the axes "
+        "(orthogonal assemblies, exact and fast), or auto (moves when orthogonal; default)",
+    )
+    pl.add_argument(
         "--no-reduction",
         action="store_true",
         help="translational: keep every obstacle in every D-node (paper §4.3.5, to compare)",
@@ -327,8 +334,9 @@ def _summary_translational(asm: Any, plan: Any) -> str:
     if plan.verdict == "disassemblable":
         lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
     sec = stats.get("seconds", {})
+    unit = "configurations" if stats.get("engine") == "moves" else "cells"
     lines.append(
-        f"  first separation: {stats.get('cells_visited', 0)} cells, "
+        f"  first separation ({stats.get('engine')}): {stats.get('cells_visited', 0)} {unit}, "
         f"{stats.get('unboundedness_tests', 0)} U-tests, {stats.get('lp_calls', 0)} LPs; "
         f"total {sec.get('total', 0.0):.3f} s"
     )
@@ -351,6 +359,7 @@ def _plan(args: argparse.Namespace) -> int:
         min_hands=args.min_hands,
         unbounded_test=args.unbounded_test,
         progress=bar,
+        engine=args.engine,
     )
     if bar is not None:
         bar.close()

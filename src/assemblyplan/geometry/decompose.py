@@ -4,7 +4,9 @@ A constrained Delaunay triangulation of the polygon (shapely / GEOS) is merged g
 convex pieces (Hertel-Mehlhorn): a diagonal is removed whenever the union of the two pieces it
 separates is still convex. The result has at most four times the minimum number of pieces and is
 exact in the sense that the pieces tile the polygon (their union is the polygon, interiors are
-disjoint), which the tests check with shapely.
+disjoint), which the tests check with shapely. Rectilinear polygons (every edge parallel to an
+axis) are cut into axis-aligned rectangles instead, so that their obstacles are boxes and the
+orthogonal planner applies.
 
 Examples
 --------
@@ -20,12 +22,14 @@ Examples
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.geometry.polygon import PolygonWithHoles, ring_area
 
-__all__ = ["convex_pieces", "is_convex", "simplify_convex"]
+__all__ = ["convex_pieces", "is_convex", "is_rectilinear", "rectangles", "simplify_convex"]
 
 FloatArray = NDArray[np.float64]
 
@@ -98,6 +102,70 @@ def _merge(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> list |
     return None
 
 
+def is_rectilinear(poly: PolygonWithHoles) -> bool:
+    """Whether every edge of the polygon (holes included) is parallel to an axis.
+
+    Examples
+    --------
+    >>> from assemblyplan.geometry.polygon import make_polygon
+    >>> is_rectilinear(make_polygon([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]))
+    True
+    >>> is_rectilinear(make_polygon([[0, 0], [1, 0], [0, 1]]))
+    False
+    """
+    for ring in (poly.exterior, *poly.holes):
+        e = np.roll(ring, -1, axis=0) - ring
+        if np.any((e[:, 0] != 0) & (e[:, 1] != 0)):
+            return False
+    return True
+
+
+def rectangles(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
+    """Axis-aligned rectangles tiling a rectilinear polygon (vertical slabs, merged along x).
+
+    The polygon is cut at every vertex x-coordinate into slabs; each slab is a union of
+    y-intervals; rectangles of neighbouring slabs with the same y-interval are merged. Exact on
+    the given coordinates.
+
+    Examples
+    --------
+    >>> from assemblyplan.geometry.polygon import make_polygon
+    >>> L = make_polygon([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]])
+    >>> for r in rectangles(L):
+    ...     print(r.tolist())
+    [[0.0, 0.0], [1.0, 0.0], [1.0, 2.0], [0.0, 2.0]]
+    [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]]
+    """
+    rings = (poly.exterior, *poly.holes)
+    xs = np.unique(np.concatenate([r[:, 0] for r in rings]))
+    open_rects: dict[tuple[float, float], float] = {}  # (y0, y1) -> x where it started
+    done: list[tuple[float, float, float, float]] = []
+    edges = []
+    for ring in rings:
+        nxt = np.roll(ring, -1, axis=0)
+        for p, q in zip(ring, nxt, strict=True):
+            if p[0] == q[0]:
+                continue  # vertical edges do not bound slabs from above or below
+            edges.append((min(p[0], q[0]), max(p[0], q[0]), p[1]))
+    for x0, x1 in itertools.pairwise(xs):
+        xm = 0.5 * (x0 + x1)
+        ys = sorted(y for a, b, y in edges if a < xm < b)
+        intervals = {(float(ys[t]), float(ys[t + 1])) for t in range(0, len(ys) - 1, 2)}
+        for iv in list(open_rects):
+            if iv not in intervals:
+                done.append((open_rects.pop(iv), float(x0), *iv))
+        for iv in intervals:
+            open_rects.setdefault(iv, float(x0))
+    for iv, start in open_rects.items():
+        done.append((start, float(xs[-1]), *iv))
+    out = []
+    for x0, x1, y0, y1 in sorted(done):
+        r = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=np.float64)
+        r.setflags(write=False)
+        out.append(r)
+    return tuple(out)
+
+
 def convex_pieces(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
     """Convex pieces (ccw ``(m, 2)`` read-only arrays) that tile ``poly``.
 
@@ -112,6 +180,8 @@ def convex_pieces(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
     """
     if not poly.holes and is_convex(poly.exterior):
         return (simplify_convex(poly.exterior),)
+    if is_rectilinear(poly):  # rectangles: fewer pieces, and axis-aligned obstacles
+        return rectangles(poly)
     pieces = _triangles(poly)
     merged = True
     while merged:

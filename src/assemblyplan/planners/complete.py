@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.constraints.translational import TranslationalSystem, compile_translational
 from assemblyplan.plan import PlanNode
+from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.translational import SearchResult, search
 from assemblyplan.problem import Assembly
 
@@ -116,6 +117,7 @@ def disassemble(
     max_separations: int = 8,
     progress: Callable[[dict[str, Any]], None] | None = None,
     unbounded_test: str = "new",
+    engine: str = "auto",
     _deadline: float | None = None,
 ) -> Disassembly:
     """Take an assembly apart completely, as far as translations allow.
@@ -137,7 +139,11 @@ def disassemble(
     progress : callable or None
         Passed to the search.
     unbounded_test : {"new", "simple"}
-        Passed to the search.
+        Passed to the D-node search.
+    engine : {"auto", "dnodes", "moves"}
+        ``"dnodes"``: the D-node search (§4.3, any polytopes); ``"moves"``: group moves along
+        the axes (:mod:`assemblyplan.planners.moves`, orthogonal assemblies only); ``"auto"``:
+        moves when the subassembly is orthogonal, D-nodes otherwise.
 
     Returns
     -------
@@ -165,18 +171,31 @@ def disassemble(
         key = frozenset(frozenset(names[i] for i in g) for g in members)
         return all(key != t[0] for t in tried)
 
+    if engine not in ("auto", "dnodes", "moves"):
+        raise ValueError(f"engine must be 'auto', 'dnodes' or 'moves'; got {engine!r}")
+    use_moves = engine == "moves" or (engine == "auto" and is_orthogonal(system))
+    totals["engine"] = "moves" if use_moves else "dnodes"
     first: SearchResult | None = None
     while len(tried) < max_separations:
         remaining = None if deadline is None else max(deadline - time.perf_counter(), 0.0)
-        r = search(
-            system,
-            reduction=reduction,
-            time_limit=remaining,
-            budget_cells=budget_cells,
-            progress=progress,
-            accept=accept,
-            unbounded_test=unbounded_test,
-        )
+        if use_moves:
+            r = search_moves(
+                system,
+                time_limit=remaining,
+                budget_states=budget_cells,
+                progress=progress,
+                accept=accept,
+            )
+        else:
+            r = search(
+                system,
+                reduction=reduction,
+                time_limit=remaining,
+                budget_cells=budget_cells,
+                progress=progress,
+                accept=accept,
+                unbounded_test=unbounded_test,
+            )
         totals["searches"] += 1
         add(r.stats)
         if first is None:
@@ -205,6 +224,7 @@ def disassemble(
                 max_separations=max_separations,
                 progress=progress,
                 unbounded_test=unbounded_test,
+                engine=engine,
                 _deadline=deadline,
             )
             add(sub.stats)

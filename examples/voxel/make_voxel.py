@@ -1,0 +1,518 @@
+"""Generate voxel (unit-cube) test puzzles whose first separation needs 5-25 BurrTools moves.
+
+Run from the repository root::
+
+    .venv/bin/python examples/voxel/make_voxel.py            # search with fixed seeds, write files
+    .venv/bin/python examples/voxel/make_voxel.py --check F  # moves of a BurrTools .xmpuzzle file
+
+Self-contained (numpy and the standard library only; nothing of ``assemblyplan`` is imported).
+
+The move model is BurrTools' (see ``README.md`` beside this file): a state is the integer offset
+of every piece, the base (piece 0) fixed at the origin. One move slides one nonempty set of
+non-base pieces by ``k >= 1`` whole units along one of the six axis directions, every unit step
+collision-free (a set holding the base is the same as its complement sliding the other way). The
+first separation is the first move that slides a set away to infinity. ``burr_moves`` counts the
+moves up to and including that removing move, as BurrTools' "level" does (its separation lists
+``states - 1`` moves, the last state holding the removed pieces at +-20000/30000): a piece that can
+be pulled out at once has 1 move. The breadth-first search finds the fewest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import bisect
+import gzip
+import json
+import random
+import sys
+import time
+import xml.etree.ElementTree as ET
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+INF = 1 << 30
+# direction index d = 2 * axis + (0 for +, 1 for -)
+DIRS = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+DIR_NAMES = ["+x", "-x", "+y", "-y", "+z", "-z"]
+Voxel = tuple[int, int, int]
+
+
+# ---------------------------------------------------------------------------------------------
+# the move search
+
+
+class PairTable:
+    """Free sliding distances of piece A relative to piece B, by relative offset.
+
+    ``A`` and ``B`` are voxel sets in their start frames; ``r = off_A - off_B``. Piece A shifted
+    by ``r + t e`` meets B iff ``b - a = r + t e`` for some voxels: the differences ``b - a`` are
+    grouped per axis into sorted lines, so each free distance is one bisection.
+    """
+
+    __slots__ = ("lines", "cache")
+
+    def __init__(self, a: np.ndarray, b: np.ndarray) -> None:
+        diff = (b[None, :, :] - a[:, None, :]).reshape(-1, 3)
+        diff = np.unique(diff, axis=0)
+        self.lines: list[dict[tuple[int, int], list[int]]] = []
+        for axis in range(3):
+            o1, o2 = [k for k in range(3) if k != axis]
+            lines: dict[tuple[int, int], list[int]] = {}
+            for row in diff.tolist():
+                lines.setdefault((row[o1], row[o2]), []).append(row[axis])
+            for v in lines.values():
+                v.sort()
+            self.lines.append(lines)
+        self.cache: dict[tuple[int, int, int], tuple[int, ...] | None] = {}
+
+    def dist(self, r: tuple[int, int, int]) -> tuple[int, ...] | None:
+        """Six free distances of A (``+x, -x, +y, -y, +z, -z``), or None when A and B overlap."""
+        got = self.cache.get(r, False)
+        if got is not False:
+            return got  # type: ignore[return-value]
+        out: list[int] = []
+        overlap = False
+        for axis, (o1, o2) in enumerate(((1, 2), (0, 2), (0, 1))):
+            line = self.lines[axis].get((r[o1], r[o2]))
+            if not line:
+                out += [INF, INF]
+                continue
+            v = r[axis]
+            hi = bisect.bisect_right(line, v)
+            lo = bisect.bisect_left(line, v)
+            if hi != lo:
+                overlap = True
+            out.append(line[hi] - v - 1 if hi < len(line) else INF)
+            out.append(v - line[lo - 1] - 1 if lo > 0 else INF)
+        res = None if overlap else tuple(out)
+        self.cache[r] = res
+        return res
+
+
+class SearchResult:
+    """The outcome of :func:`first_separation`.
+
+    ``status``: ``"separated"`` (``moves`` is the BurrTools move count, removal included),
+    ``"stuck"`` (every reachable state within the bounds explored, no separation) or ``"capped"``
+    (``max_states`` reached: no answer). ``states`` is the number of distinct states at move
+    distance ``<= moves - 1`` (the BFS levels searched; independent of the order of expansion)
+    or, when not separated, all states seen. ``path`` is the list of states from the start to the
+    state the removing move leaves from, ``steps`` the moves between them, ``split`` the removed
+    set (bitmask over the pieces) and ``direction`` its direction index.
+    """
+
+    def __init__(self, status, moves=None, states=0, path=None, steps=None, split=None,
+                 direction=None, pruned=False):
+        self.status = status
+        self.moves = moves
+        self.states = states
+        self.path = path or []
+        self.steps = steps or []
+        self.split = split
+        self.direction = direction
+        self.pruned = pruned
+
+    def __repr__(self) -> str:
+        return f"SearchResult({self.status}, moves={self.moves}, states={self.states})"
+
+
+def _as_arrays(pieces: list[set[Voxel]]) -> list[np.ndarray]:
+    return [np.array(sorted(p), dtype=np.int64).reshape(-1, 3) for p in pieces]
+
+
+def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin: int = 2,
+                     max_moves: int | None = None) -> SearchResult:
+    """Breadth-first search for the fewest BurrTools moves to the first separation.
+
+    ``pieces[0]`` is the base (fixed). Offsets of the other pieces are kept within the bounding
+    box of the puzzle's size plus ``margin`` on every side (a state outside is pruned, and
+    ``pruned`` reports that it happened); ``max_states`` caps the number of states; the search
+    also stops (status ``"capped"``) past ``max_moves`` levels when that is given.
+    """
+    n = len(pieces)
+    arrs = _as_arrays(pieces)
+    allv = np.concatenate(arrs)
+    size = (allv.max(axis=0) - allv.min(axis=0) + 1).tolist()
+    bound = [s + margin for s in size]
+    tables = {(j, i): PairTable(arrs[j], arrs[i]) for j in range(n) for i in range(j + 1, n)}
+    pairs = sorted(tables)
+    full = (1 << n) - 1
+    start = (0,) * (3 * n)
+    parent: dict[tuple[int, ...], tuple[tuple[int, ...], tuple[int, int, int]] | None] = {
+        start: None}
+    frontier = [start]
+    depth = 0
+    pruned = False
+    while frontier:
+        if max_moves is not None and depth >= max_moves:
+            return SearchResult("capped", states=len(parent), pruned=pruned)
+        seen_before_level = len(parent)
+        nxt: list[tuple[int, ...]] = []
+        for state in frontier:
+            # free distances D[d][j][i]: piece j sliding along d relative to piece i
+            dd = [[[INF] * n for _ in range(n)] for _ in range(6)]
+            for (j, i) in pairs:
+                r = (state[3 * j] - state[3 * i], state[3 * j + 1] - state[3 * i + 1],
+                     state[3 * j + 2] - state[3 * i + 2])
+                t = tables[(j, i)].dist(r)
+                if t is None:
+                    raise AssertionError(f"pieces {j} and {i} overlap in a reached state")
+                for d in range(6):
+                    dd[d][j][i] = t[d]
+                    dd[d ^ 1][i][j] = t[d]
+            for d in range(6):
+                D = dd[d]
+                blk = [0] * n
+                for j in range(n):
+                    row = D[j]
+                    m = 0
+                    for i in range(n):
+                        if i != j and row[i] == 0:
+                            m |= 1 << i
+                    blk[j] = m
+                # closed sets (a moving piece takes every piece it pushes): unions of closures
+                closures = []
+                for j in range(1, n):
+                    c = 1 << j
+                    todo = c
+                    while todo:
+                        low = todo & -todo
+                        todo ^= low
+                        k = low.bit_length() - 1
+                        add = blk[k] & ~c
+                        c |= add
+                        todo |= add
+                    if not c & 1 and c not in closures:
+                        closures.append(c)
+                sets = {0}
+                for c in closures:
+                    sets |= {s | c for s in sets}
+                sets.discard(0)
+                axis, sign = d >> 1, (1 if d % 2 == 0 else -1)
+                for s in sorted(sets):
+                    rest = full & ~s
+                    kmax = INF
+                    members = [j for j in range(n) if s >> j & 1]
+                    others = [i for i in range(n) if rest >> i & 1]
+                    for j in members:
+                        row = D[j]
+                        for i in others:
+                            if row[i] < kmax:
+                                kmax = row[i]
+                    if kmax >= INF:
+                        path, steps = _trace(parent, state)
+                        return SearchResult("separated", moves=depth + 1,
+                                            states=seen_before_level, path=path, steps=steps,
+                                            split=s, direction=d, pruned=pruned)
+                    for k in range(1, kmax + 1):
+                        new = list(state)
+                        ok = True
+                        for j in members:
+                            v = new[3 * j + axis] + sign * k
+                            if abs(v) > bound[axis]:
+                                ok = False
+                                break
+                            new[3 * j + axis] = v
+                        if not ok:
+                            pruned = True
+                            break
+                        tn = tuple(new)
+                        if tn not in parent:
+                            parent[tn] = (state, (s, d, k))
+                            nxt.append(tn)
+                            if len(parent) >= max_states:
+                                return SearchResult("capped", states=len(parent), pruned=pruned)
+        frontier = nxt
+        depth += 1
+    return SearchResult("stuck", states=len(parent), pruned=pruned)
+
+
+def _trace(parent, state):
+    path = [state]
+    steps = []
+    while parent[path[-1]] is not None:
+        prev, step = parent[path[-1]]
+        steps.append(step)
+        path.append(prev)
+    path.reverse()
+    steps.reverse()
+    return path, steps
+
+
+def place(pieces: list[set[Voxel]], state: tuple[int, ...]) -> list[set[Voxel]]:
+    """The pieces moved by the offsets of ``state``."""
+    out = []
+    for j, p in enumerate(pieces):
+        ox, oy, oz = state[3 * j: 3 * j + 3]
+        out.append({(x + ox, y + oy, z + oz) for x, y, z in p})
+    return out
+
+
+def full_disassembly(pieces: list[set[Voxel]], max_states: int = 300_000):
+    """BurrTools-style complete disassembly (first separation, then each side, no backtracking).
+
+    Returns ``(ok, levels, states)``: ``ok`` is True when every subassembly comes apart, ``levels``
+    the move counts of the separations in prefix order (the side holding the base first), and
+    ``states`` the states searched in all. ``ok`` is None when a search was capped.
+    """
+    if len(pieces) < 2:
+        return True, [], 0
+    res = first_separation(pieces, max_states=max_states)
+    if res.status != "separated":
+        return (None if res.status == "capped" else False), [], res.states
+    placed = place(pieces, res.path[-1])
+    moved = [p for j, p in enumerate(placed) if res.split >> j & 1]
+    kept = [p for j, p in enumerate(placed) if not res.split >> j & 1]
+    levels = [res.moves]
+    total = res.states
+    for side in (kept, moved):
+        ok, lv, st = full_disassembly(side, max_states)
+        total += st
+        if ok is not True:
+            return ok, levels + lv, total
+        levels += lv
+    return True, levels, total
+
+
+# ---------------------------------------------------------------------------------------------
+# boxes
+
+
+def merge_boxes(vox: set[Voxel]) -> list[list[int]]:
+    """Cover a voxel set by disjoint boxes ``[x0, y0, z0, x1, y1, z1]`` (greedy maximal boxes).
+
+    Voxels are taken in (z, y, x) order; from the first uncovered one a box is grown along x as
+    far as possible, then along y while whole rows are free, then along z while whole layers are.
+    """
+    left = set(vox)
+    boxes = []
+    for v in sorted(vox, key=lambda p: (p[2], p[1], p[0])):
+        if v not in left:
+            continue
+        x0, y0, z0 = v
+        x1 = x0 + 1
+        while (x1, y0, z0) in left:
+            x1 += 1
+        y1 = y0 + 1
+        while all((x, y1, z0) in left for x in range(x0, x1)):
+            y1 += 1
+        z1 = z0 + 1
+        while all((x, y, z1) in left for x in range(x0, x1) for y in range(y0, y1)):
+            z1 += 1
+        for x in range(x0, x1):
+            for y in range(y0, y1):
+                for z in range(z0, z1):
+                    left.discard((x, y, z))
+        boxes.append([x0, y0, z0, x1, y1, z1])
+    return boxes
+
+
+# ---------------------------------------------------------------------------------------------
+# BurrTools files (for checking the move count against BurrTools' stored disassemblies)
+
+
+def read_xmpuzzle(path: str | Path):
+    """Pieces (voxel sets, placed as in the first stored assembly) and the stored root moves."""
+    raw = Path(path).read_bytes()
+    try:
+        raw = gzip.decompress(raw)
+    except OSError:
+        pass
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        text = raw.decode("latin-1")
+    root = ET.fromstring(text)
+    orient = json.loads((Path("/work/shared/formats/burrtools-orientations.json")).read_text())
+    mats = [np.array(m) for m in orient["matrices"]]
+    shapes = []
+    for v in root.find("shapes").findall("voxel"):
+        X, Y, Z = int(v.get("x")), int(v.get("y")), int(v.get("z"))
+        hot = np.array([int(v.get(k, 0)) for k in ("hx", "hy", "hz")])
+        cells = []
+        i = 0
+        for ch in v.text or "":
+            if ch in "#+_":
+                if ch == "#":
+                    cells.append((i % X, (i // X) % Y, i // (X * Y)))
+                i += 1
+        shapes.append((np.array(cells).reshape(-1, 3), hot))
+    prob = root.find("problems").find("problem")
+    ids = []
+    for s in prob.find("shapes").findall("shape"):
+        cnt = int(s.get("count") or s.get("max"))
+        ids += [int(s.get("id"))] * cnt
+    sol = prob.find("solutions").find("solution")
+    nums = [int(t) for t in sol.find("assembly").text.split()]
+    pieces = []
+    for k, sid in enumerate(ids):
+        x, y, z, t = nums[4 * k: 4 * k + 4]
+        cells, hot = shapes[sid]
+        placed = (mats[t] @ (cells - hot).T).T + np.array([x, y, z])
+        pieces.append({tuple(int(c) for c in row) for row in placed})
+    sep = sol.find("separation")
+    stored = None
+    if sep is not None:
+        stored = len(sep.findall("state")) - 1
+    return pieces, stored
+
+
+# ---------------------------------------------------------------------------------------------
+# generation
+
+NEIGH = DIRS
+
+
+def connected(vox: set[Voxel]) -> bool:
+    """Whether the voxel set is face-connected (the empty set is not)."""
+    if not vox:
+        return False
+    start = next(iter(vox))
+    seen = {start}
+    todo = [start]
+    while todo:
+        x, y, z = todo.pop()
+        for dx, dy, dz in NEIGH:
+            w = (x + dx, y + dy, z + dz)
+            if w in vox and w not in seen:
+                seen.add(w)
+                todo.append(w)
+    return len(seen) == len(vox)
+
+
+def box_voxels(x0, y0, z0, x1, y1, z1) -> set[Voxel]:
+    return {(x, y, z) for x in range(x0, x1) for y in range(y0, y1) for z in range(z0, z1)}
+
+
+class Design:
+    """A puzzle being searched: a fixed base and labels (0 empty, 1..p a piece) on free cells."""
+
+    def __init__(self, base: set[Voxel], cells: list[Voxel], labels: dict[Voxel, int], p: int,
+                 min_size: int = 2, max_empty: int = 99, min_empty: int = 1,
+                 fixed: dict[Voxel, int] | None = None) -> None:
+        self.base = base
+        self.cells = cells
+        self.labels = labels
+        self.p = p
+        self.min_size = min_size
+        self.max_empty = max_empty
+        self.min_empty = min_empty
+        self.fixed = fixed or {}  # cells every piece must keep (e.g. burr stick ends)
+
+    def pieces(self) -> list[set[Voxel]]:
+        out: list[set[Voxel]] = [set(self.base)] + [set() for _ in range(self.p)]
+        for v, lab in self.labels.items():
+            if lab:
+                out[lab].add(v)
+        return out
+
+    def valid(self) -> bool:
+        ps = self.pieces()
+        if not all(len(q) >= self.min_size and connected(q) for q in ps[1:]):
+            return False
+        empty = sum(1 for v in self.cells if self.labels[v] == 0)
+        return self.min_empty <= empty <= self.max_empty
+
+    def mutate(self, rng: random.Random):
+        """Relabel one free cell to empty or to a neighbouring piece; returns an undo record."""
+        for _ in range(100):
+            v = rng.choice(self.cells)
+            old = self.labels[v]
+            x, y, z = v
+            opts = {0}
+            for dx, dy, dz in NEIGH:
+                lab = self.labels.get((x + dx, y + dy, z + dz))
+                if lab:
+                    opts.add(lab)
+            opts.discard(old)
+            allowed = self.allowed.get(v) if hasattr(self, "allowed") else None
+            if allowed is not None:
+                opts &= allowed
+            if not opts:
+                continue
+            new = rng.choice(sorted(opts))
+            self.labels[v] = new
+            if self.valid():
+                return (v, old)
+            self.labels[v] = old
+        return None
+
+    def undo(self, rec) -> None:
+        v, old = rec
+        self.labels[v] = old
+
+
+def evaluate(pieces: list[set[Voxel]], max_states: int):
+    """(score, first-separation result, levels, states): score = moves when fully disassemblable."""
+    res = first_separation(pieces, max_states=max_states)
+    if res.status != "separated":
+        return -1 if res.status == "capped" else 0, res, None, res.states
+    ok, levels, states = full_disassembly(pieces, max_states=max_states)
+    if ok is not True:
+        return 0, res, None, states
+    return res.moves, res, levels, states
+
+
+def climb(design: Design, rng: random.Random, target: int, hi: int, iters: int,
+          max_states: int, log=None):
+    """Hill climbing on (moves, states): accept a mutation unless it lowers the score.
+
+    The score of a puzzle that comes apart completely is its move count; of one that does not,
+    0 (a capped search: -1). Ties are broken by the number of states reached, which rewards
+    freedom of movement while the pieces are still stuck. A lower score is accepted with
+    probability 0.02 (to leave plateaus). Stops as soon as the first separation needs
+    ``target..hi`` moves; returns ``(pieces, result, levels, iterations)`` or None.
+    """
+    score, res, levels, states = evaluate(design.pieces(), max_states)
+    key = (score, states)
+    best = score
+    for it in range(iters):
+        if target <= score <= hi:
+            return design.pieces(), res, levels, it
+        rec = design.mutate(rng)
+        if rec is None:
+            return None
+        s2, r2, l2, st2 = evaluate(design.pieces(), max_states)
+        k2 = (s2, st2)
+        if s2 > hi or (k2 < key and rng.random() >= 0.02):
+            design.undo(rec)
+            continue
+        score, res, levels, key = s2, r2, l2, k2
+        if score > best:
+            best = score
+            if log:
+                log(f"    it {it}: {score} moves, {key[1]} states")
+    return None
+
+
+def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random) -> dict[Voxel, int]:
+    """Random connected polycubes: p seeds grown one neighbouring cell at a time."""
+    cellset = set(cells)
+    labels = {v: 0 for v in cells}
+    for lab, v in enumerate(rng.sample(cells, p), start=1):
+        labels[v] = lab
+    count = p
+    while count < filled:
+        lab = rng.randint(1, p)
+        front = sorted({(x + dx, y + dy, z + dz)
+                        for (x, y, z), l2 in labels.items() if l2 == lab
+                        for dx, dy, dz in NEIGH} & cellset)
+        front = [w for w in front if labels[w] == 0]
+        if not front:
+            continue
+        labels[rng.choice(front)] = lab
+        count += 1
+    return labels
+
+
+def cage(cavity: tuple[int, int, int], openings: list[set[Voxel]]):
+    """A box with walls 1 thick around a cavity at (1..cx, 1..cy, 1..cz), minus the openings."""
+    cx, cy, cz = cavity
+    shell = box_voxels(0, 0, 0, cx + 2, cy + 2, cz + 2) - box_voxels(1, 1, 1, cx + 1, cy + 1, cz + 1)
+    for o in openings:
+        shell -= o
+    cells = sorted(box_voxels(1, 1, 1, cx + 1, cy + 1, cz + 1))
+    return shell, cells
