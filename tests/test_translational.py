@@ -201,3 +201,15 @@ def test_offsets_map_back_to_user_units():
     asm = make_assembly("l", 2, [planar_part("F", L_FRAME), planar_part("B", sq(1, 1))])
     s = compile_translational(asm, {"B": (0.5, 0.0)})
     assert np.allclose(s.offsets(s.start)[asm.index("B")], [0.5, 0.0])
+
+
+def test_groups_of_the_file_may_stay_together():
+    parts = [planar_part(n, sq(i, 0)) for i, n in enumerate("ABCD")]
+    free = plan(make_assembly("row", 2, parts))
+    kept = plan(make_assembly("row", 2, parts, groups=[["A", "B", "C"]]))
+    assert free.verified and kept.verified and not kept.stuck
+
+    def count(node):
+        return 1 + sum(count(c) for c in node.children)
+
+    assert count(kept.tree) < count(free.tree)

@@ -4,7 +4,8 @@ A plan (DESIGN.md §4) is a tree of nodes; a node takes apart its ``parts`` alon
 waypoints (each part's offset from its input placement, consecutive waypoints joined by
 straight-line simultaneous motion) and then lets every part move on forever with its ``escape``
 velocity; parts of exactly equal velocity form the groups that come apart, and every group of
-more than one part is taken apart by a child (or listed in ``plan.stuck``).
+more than one part is taken apart by a child (or listed in ``plan.stuck``, or lies inside one of
+the assembly's ``groups``, the sets of parts that may stay together).
 
 The verifier re-checks all of it from the input geometry alone: it never uses the constraint or
 planner code. For a straight-line step, the motion of part ``i`` relative to part ``j`` is a
@@ -1000,7 +1001,8 @@ def _node(
         cstart = np.array([last[pos[p]] for p in names]) if inside else None
         _node(run, child, parts, cstart)
     for cset, m in big.items():
-        if cset not in covered and cset not in run.stuck:
+        kept = any(cset <= frozenset(g) for g in run.assembly.groups)  # may stay together
+        if cset not in covered and cset not in run.stuck and not kept:
             run.failures.append(
                 f"{name}: group ({', '.join(m)}) has no child and is not listed in plan.stuck"
             )

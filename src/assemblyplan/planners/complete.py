@@ -3,7 +3,8 @@
 The D-node search (:mod:`assemblyplan.planners.translational`) finds a path to an unbounded
 cell; along its direction the parts of equal velocity form groups that come apart. Each group of
 more than one part is then a new assembly in its current (displaced) placement and is solved the
-same way. When a group gets stuck, the search of its parent goes on to the next unbounded cell
+same way, unless the assembly's ``groups`` allow its parts to stay together. When a group gets
+stuck, the search of its parent goes on to the next unbounded cell
 with a different separation (neither the paper nor BurrTools does this); when no separation lets
 every group come apart, the first one found is kept and the stuck groups are reported.
 
@@ -216,6 +217,8 @@ def disassemble(
             if len(g) < 2:
                 continue
             group = [names[i] for i in g]
+            if any(set(group) <= set(allowed) for allowed in assembly.groups):
+                continue  # the file allows these parts to stay together
             sub = disassemble(
                 assembly.subassembly(group),
                 {n: last[n] for n in group},
