@@ -156,7 +156,54 @@ def _parser() -> argparse.ArgumentParser:
         metavar="N",
         help="cells the baseline without the heuristic may test (default 2^14 + 1)",
     )
+    tb = bsub.add_parser(
+        "translational",
+        help="translational examples: engines and D-node reduction (paper §4.3, §5.3)",
+        description="Per translational example: verdict, moves to the first separation, "
+        "nodes, unboundedness tests, LPs and seconds, with the default engine, the D-node "
+        "search, and the D-node search without reduction.",
+    )
+    tb.add_argument(
+        "paths", nargs="*", default=["examples", "examples/voxel"], help="files or folders"
+    )
+    tb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    tb.add_argument(
+        "--time-limit", type=float, default=30.0, metavar="S", help="seconds per run (30)"
+    )
+    tb.add_argument(
+        "--runs",
+        default="auto,dnodes,no-reduction",
+        help="comma-separated runs among auto, dnodes, no-reduction",
+    )
     return p
+
+
+def _bench_translational(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from assemblyplan.bench.translational import format_translational, run_translational
+
+    paths = [p for p in args.paths if Path(p).exists()] or args.paths
+    rows = run_translational(
+        paths,
+        time_limit=args.time_limit,
+        runs=tuple(r.strip() for r in args.runs.split(",")),
+        progress=_progress,
+    )
+    if not rows:
+        print("assemblyplan: no translational examples with expected answers", file=sys.stderr)
+        return EXIT_USAGE
+    print(format_translational(rows))
+    if args.json:
+        try:
+            with open(args.json, "w", encoding="utf-8") as fh:
+                json.dump({"translational": rows}, fh, indent=2)
+                fh.write("\n")
+        except OSError as exc:
+            print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"wrote {args.json}")
+    return EXIT_OK
 
 
 def _bench_mhanded(args: argparse.Namespace) -> int:
@@ -443,6 +490,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _bench_unbounded(args)
         if args.command == "bench" and args.bench == "mhanded":
             return _bench_mhanded(args)
+        if args.command == "bench" and args.bench == "translational":
+            return _bench_translational(args)
         parser.print_help()
         return EXIT_USAGE
     except InputError as exc:
