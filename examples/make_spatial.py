@@ -60,8 +60,8 @@ def main() -> None:
             "notes": "The same box with a 2 x 2 window in one wall: the cube leaves through it.",
         },
     )
-    # Fig. 7: a container with four separate closed compartments, one box in each
-    boxes = [[0, 0, 0, 9, 4, 1], [0, 0, 3, 9, 4, 4], [0, 0, 1, 9, 1, 3], [0, 3, 1, 9, 4, 3]]
+    # Fig. 7: a container with four separate slots, open at the top, one box in each
+    boxes = [[0, 0, 0, 9, 4, 1], [0, 0, 1, 9, 1, 3], [0, 3, 1, 9, 4, 3]]
     boxes += [[x, 1, 1, x + 1, 3, 3] for x in (0, 2, 4, 6, 8)]
     parts = [{"name": "container", "boxes": boxes}] + [
         {"name": f"box{i + 1}", "boxes": [[x, 1, 1, x + 1, 3, 3]]}
@@ -75,17 +75,20 @@ def main() -> None:
             "method": "translational",
             "engine": "dnodes",
             "parts": 5,
-            "verdict": "interlocked",
+            "verdict": "disassemblable",
             "max_cells_visited": 1,
+            "max_unboundedness_tests": 4,
             "start_active_pairs": [
                 ["container", "box1"],
                 ["container", "box2"],
                 ["container", "box3"],
                 ["container", "box4"],
             ],
-            "notes": "The paper's Fig. 7: four boxes in four separate compartments. The reduced "
-            "initial D-node holds only the four container-box pairs and has no successors; "
-            "without reduction every box-box pair stays in the D-node.",
+            "notes": "The paper's Fig. 7: four boxes in four separate slots of a container. The "
+            "reduced initial D-node holds only the four container-box pairs and needs no "
+            "successor: its cell is unbounded (a box lifts out); complete disassembly takes one "
+            "unboundedness test per box. Without reduction every box-box pair stays in every "
+            "D-node.",
         },
     )
     # peg in hole: a block with a square hole along z, a peg sticking out of it

@@ -45,6 +45,7 @@ KEYS = {
     "decided_by",
     "moves",
     "max_cells_visited",
+    "max_unboundedness_tests",
     "start_active_pairs",
     "engine",
     "translational",
@@ -125,6 +126,8 @@ def test_example_matches_expected(path: Path) -> None:
         assert p.extra["moves"] == exp["moves"]
     if "max_cells_visited" in exp:
         assert p.stats["cells_visited"] <= exp["max_cells_visited"]
+    if "max_unboundedness_tests" in exp:  # over the whole complete disassembly
+        assert p.stats["total"]["utests"] <= exp["max_unboundedness_tests"]
     if "start_active_pairs" in exp:
         assert p.stats["start_active_pairs"] == exp["start_active_pairs"]
     if "translational" in exp:  # the same assembly under the general planner (§4.3)
