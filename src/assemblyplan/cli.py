@@ -178,6 +178,21 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _write_json(path: str | None, data: Any) -> int:
+    """Write ``data`` to ``path`` (if given) and say so; the exit code."""
+    if not path:
+        return EXIT_OK
+    try:
+        with open(path, "w", encoding="utf-8") as fh:
+            json.dump(data, fh, indent=2)
+            fh.write("\n")
+    except OSError as exc:
+        print(f"assemblyplan: cannot write {path}: {exc.strerror}", file=sys.stderr)
+        return EXIT_USAGE
+    print(f"wrote {path}")
+    return EXIT_OK
+
+
 def _bench_translational(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -194,16 +209,7 @@ def _bench_translational(args: argparse.Namespace) -> int:
         print("assemblyplan: no translational examples with expected answers", file=sys.stderr)
         return EXIT_USAGE
     print(format_translational(rows))
-    if args.json:
-        try:
-            with open(args.json, "w", encoding="utf-8") as fh:
-                json.dump({"translational": rows}, fh, indent=2)
-                fh.write("\n")
-        except OSError as exc:
-            print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
-            return EXIT_USAGE
-        print(f"wrote {args.json}")
-    return EXIT_OK
+    return _write_json(args.json, {"translational": rows})
 
 
 def _bench_mhanded(args: argparse.Namespace) -> int:
@@ -214,16 +220,7 @@ def _bench_mhanded(args: argparse.Namespace) -> int:
         print("assemblyplan: no m-handed examples with expected answers found", file=sys.stderr)
         return EXIT_USAGE
     print(format_mhanded(rows))
-    if args.json:
-        try:
-            with open(args.json, "w", encoding="utf-8") as fh:
-                json.dump({"mhanded": rows}, fh, indent=2)
-                fh.write("\n")
-        except OSError as exc:
-            print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
-            return EXIT_USAGE
-        print(f"wrote {args.json}")
-    return EXIT_OK
+    return _write_json(args.json, {"mhanded": rows})
 
 
 def _positive_float(text: str) -> float:

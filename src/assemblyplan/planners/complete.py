@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.constraints.translational import TranslationalSystem, compile_translational
 from assemblyplan.plan import PlanNode
+from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.translational import SearchResult, search
 from assemblyplan.problem import Assembly
@@ -38,7 +39,6 @@ from assemblyplan.problem import Assembly
 __all__ = ["Disassembly", "disassemble", "simplify_path"]
 
 FloatArray = NDArray[np.float64]
-GROUP_RTOL = 1e-7
 
 
 @dataclass
@@ -57,24 +57,13 @@ def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, lis
     top = float(np.abs(v).max(initial=0.0))
     v = v / top if top > 0 else v
     v[np.abs(v) <= 1e-12] = 0.0
-    reps: list[FloatArray] = [np.zeros(system.dimension)]
-    members: list[list[int]] = [[]]
-    for idx in range(len(v)):
-        if idx == system.base:
-            members[0].append(idx)
-            continue
-        for g, rep in enumerate(reps):
-            if float(np.abs(v[idx] - rep).max()) <= GROUP_RTOL:
-                members[g].append(idx)
-                break
-        else:
-            reps.append(v[idx].copy())
-            members.append([idx])
+    members = velocity_groups(v, system.base)
     snapped = v.copy()
-    for g, idxs in enumerate(members):
+    for idxs in members:
+        rep = np.zeros(system.dimension) if system.base in idxs else v[idxs[0]]
         for idx in idxs:
-            snapped[idx] = reps[g]
-    return snapped, [m for m in members if m]
+            snapped[idx] = rep
+    return snapped, members
 
 
 def simplify_path(points: list[FloatArray], atol: float = 1e-12) -> list[FloatArray]:

@@ -56,14 +56,13 @@ from assemblyplan.lp.implied import implied_inequality
 from assemblyplan.lp.outcome import UStatus
 from assemblyplan.lp.unboundedness import unboundedness_test
 from assemblyplan.plan import PlanNode
+from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["SEARCHES", "MHandedResult", "min_hands_search", "plan_mhanded", "to_node"]
 
 FloatArray = NDArray[np.float64]
 SEARCHES = ("backtrack", "dnf")
-GROUP_RTOL = 1e-7
-"""Velocities closer than this (relative to the fastest part) are one group."""
 
 
 @dataclass
@@ -131,24 +130,6 @@ def _satisfies(system: MHandedSystem, pair: PairConstraint, x: FloatArray, tol: 
     if pair.kind == "blocked":
         return float(np.abs(rel).max()) <= tol * scale
     return any(bool(np.all(c @ rel >= -tol * scale)) for c in pair.rel_cones)
-
-
-def _groups(system: MHandedSystem, v: FloatArray) -> list[list[int]]:
-    speed = float(np.abs(v).max(initial=0.0))
-    reps: list[FloatArray] = [np.zeros(2)]
-    members: list[list[int]] = [[]]
-    for idx in range(len(v)):
-        if idx == system.base:
-            members[0].append(idx)
-            continue
-        for g, rep in enumerate(reps):
-            if float(np.abs(v[idx] - rep).max()) <= GROUP_RTOL * speed:
-                members[g].append(idx)
-                break
-        else:
-            reps.append(v[idx].copy())
-            members.append([idx])
-    return members
 
 
 class _Tester:
@@ -281,7 +262,7 @@ def _finish(
     if speed > 0:
         v = v / speed
     v[np.abs(v) <= 1e-12] = 0.0  # round-off of the LP, not motion
-    members = _groups(system, v)
+    members = velocity_groups(v, system.base)
     snapped = v.copy()
     for g, idxs in enumerate(members):
         rep = np.zeros(2) if g == 0 else v[idxs[0]]
