@@ -112,6 +112,17 @@ def test_first_separation_agrees_with_lattice_search(parts):
     assert m.verdict == r.verdict
 
 
+@settings(max_examples=10)
+@given(st.one_of(framed_assembly(), polyomino_assembly()))
+def test_breadth_and_best_first_agree(parts):
+    asm = _assembly(parts)
+    assume(asm is not None)
+    a = search(compile_translational(asm), order="breadth", time_limit=30)
+    b = search(compile_translational(asm), order="best", time_limit=30)
+    if "unknown" not in (a.verdict, b.verdict):
+        assert a.verdict == b.verdict
+
+
 @settings(max_examples=15)
 @given(st.one_of(framed_assembly(), polyomino_assembly()))
 def test_reduced_and_unreduced_search_agree(parts):

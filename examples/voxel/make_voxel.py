@@ -48,24 +48,16 @@ class PairTable:
     """Free sliding distances of piece A relative to piece B, by relative offset.
 
     ``A`` and ``B`` are voxel sets in their start frames; ``r = off_A - off_B``. Piece A shifted
-    by ``r + t e`` meets B iff ``b - a = r + t e`` for some voxels: the differences ``b - a`` are
-    grouped per axis into sorted lines, so each free distance is one bisection.
+    by ``r + t e`` meets B iff ``r + t e`` is a difference ``b - a`` of voxels, so the table keeps
+    the set of differences and walks along each axis within its extent.
     """
 
-    __slots__ = ("lines", "cache")
+    __slots__ = ("diff", "lo", "hi", "cache")
 
-    def __init__(self, a: np.ndarray, b: np.ndarray) -> None:
-        diff = (b[None, :, :] - a[:, None, :]).reshape(-1, 3)
-        diff = np.unique(diff, axis=0)
-        self.lines: list[dict[tuple[int, int], list[int]]] = []
-        for axis in range(3):
-            o1, o2 = [k for k in range(3) if k != axis]
-            lines: dict[tuple[int, int], list[int]] = {}
-            for row in diff.tolist():
-                lines.setdefault((row[o1], row[o2]), []).append(row[axis])
-            for v in lines.values():
-                v.sort()
-            self.lines.append(lines)
+    def __init__(self, a: set[Voxel], b: set[Voxel]) -> None:
+        self.diff = {(bx - ax, by - ay, bz - az) for ax, ay, az in a for bx, by, bz in b}
+        self.lo = [min(d[k] for d in self.diff) for k in range(3)]
+        self.hi = [max(d[k] for d in self.diff) for k in range(3)]
         self.cache: dict[tuple[int, int, int], tuple[int, ...] | None] = {}
 
     def dist(self, r: tuple[int, int, int]) -> tuple[int, ...] | None:
@@ -73,23 +65,45 @@ class PairTable:
         got = self.cache.get(r, False)
         if got is not False:
             return got  # type: ignore[return-value]
+        diff = self.diff
+        if r in diff:
+            self.cache[r] = None
+            return None
         out: list[int] = []
-        overlap = False
-        for axis, (o1, o2) in enumerate(((1, 2), (0, 2), (0, 1))):
-            line = self.lines[axis].get((r[o1], r[o2]))
-            if not line:
-                out += [INF, INF]
-                continue
+        for axis in range(3):
+            q = list(r)
             v = r[axis]
-            hi = bisect.bisect_right(line, v)
-            lo = bisect.bisect_left(line, v)
-            if hi != lo:
-                overlap = True
-            out.append(line[hi] - v - 1 if hi < len(line) else INF)
-            out.append(v - line[lo - 1] - 1 if lo > 0 else INF)
-        res = None if overlap else tuple(out)
-        self.cache[r] = res
-        return res
+            res = INF
+            for w in range(v + 1, self.hi[axis] + 1):
+                q[axis] = w
+                if tuple(q) in diff:
+                    res = w - v - 1
+                    break
+            out.append(res)
+            res = INF
+            for w in range(v - 1, self.lo[axis] - 1, -1):
+                q[axis] = w
+                if tuple(q) in diff:
+                    res = v - w - 1
+                    break
+            out.append(res)
+        res_t = tuple(out)
+        self.cache[r] = res_t
+        return res_t
+
+
+_TABLES: dict[tuple[frozenset, frozenset], PairTable] = {}
+
+
+def pair_table(a: frozenset, b: frozenset) -> PairTable:
+    """A :class:`PairTable`, shared between searches on the same two voxel sets."""
+    key = (a, b)
+    t = _TABLES.get(key)
+    if t is None:
+        if len(_TABLES) > 20000:
+            _TABLES.clear()
+        t = _TABLES[key] = PairTable(a, b)
+    return t
 
 
 class SearchResult:
@@ -119,10 +133,6 @@ class SearchResult:
         return f"SearchResult({self.status}, moves={self.moves}, states={self.states})"
 
 
-def _as_arrays(pieces: list[set[Voxel]]) -> list[np.ndarray]:
-    return [np.array(sorted(p), dtype=np.int64).reshape(-1, 3) for p in pieces]
-
-
 def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin: int = 2,
                      max_moves: int | None = None) -> SearchResult:
     """Breadth-first search for the fewest BurrTools moves to the first separation.
@@ -133,11 +143,11 @@ def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin
     also stops (status ``"capped"``) past ``max_moves`` levels when that is given.
     """
     n = len(pieces)
-    arrs = _as_arrays(pieces)
-    allv = np.concatenate(arrs)
+    allv = np.array([v for p in pieces for v in p])
     size = (allv.max(axis=0) - allv.min(axis=0) + 1).tolist()
     bound = [s + margin for s in size]
-    tables = {(j, i): PairTable(arrs[j], arrs[i]) for j in range(n) for i in range(j + 1, n)}
+    fs = [frozenset(p) for p in pieces]
+    tables = {(j, i): pair_table(fs[j], fs[i]) for j in range(n) for i in range(j + 1, n)}
     pairs = sorted(tables)
     full = (1 << n) - 1
     start = (0,) * (3 * n)
@@ -251,7 +261,7 @@ def place(pieces: list[set[Voxel]], state: tuple[int, ...]) -> list[set[Voxel]]:
     return out
 
 
-def full_disassembly(pieces: list[set[Voxel]], max_states: int = 300_000):
+def full_disassembly(pieces: list[set[Voxel]], max_states: int = 300_000, first=None):
     """BurrTools-style complete disassembly (first separation, then each side, no backtracking).
 
     Returns ``(ok, levels, states)``: ``ok`` is True when every subassembly comes apart, ``levels``
@@ -260,7 +270,7 @@ def full_disassembly(pieces: list[set[Voxel]], max_states: int = 300_000):
     """
     if len(pieces) < 2:
         return True, [], 0
-    res = first_separation(pieces, max_states=max_states)
+    res = first or first_separation(pieces, max_states=max_states)
     if res.status != "separated":
         return (None if res.status == "capped" else False), [], res.states
     placed = place(pieces, res.path[-1])
@@ -364,6 +374,7 @@ def read_xmpuzzle(path: str | Path):
 # generation
 
 NEIGH = DIRS
+BASE = 99  # the label of a free cell given to the base
 
 
 def connected(vox: set[Voxel]) -> bool:
@@ -388,11 +399,22 @@ def box_voxels(x0, y0, z0, x1, y1, z1) -> set[Voxel]:
 
 
 class Design:
-    """A puzzle being searched: a fixed base and labels (0 empty, 1..p a piece) on free cells."""
+    """A puzzle being searched: labels (0 empty, 1..p a piece) on the free cells.
+
+    ``base`` is a fixed piece put first (a cage), or empty when piece 1 is the base (a burr).
+    ``fixed`` maps cells that always belong to a piece (burr stick ends) to its label. A free
+    cell takes any label of ``allowed[cell]`` when given (0 included), otherwise 0 or the label
+    of a face neighbour; with ``grow_base`` the base's label :data:`BASE` is one of them (the
+    cage grows into the cavity, making a maze).
+    """
 
     def __init__(self, base: set[Voxel], cells: list[Voxel], labels: dict[Voxel, int], p: int,
-                 min_size: int = 2, max_empty: int = 99, min_empty: int = 1,
-                 fixed: dict[Voxel, int] | None = None) -> None:
+                 min_size: int = 2, max_empty: int = 999, min_empty: int = 0,
+                 fixed: dict[Voxel, int] | None = None,
+                 allowed: dict[Voxel, tuple[int, ...]] | None = None,
+                 grow_base: bool = False, max_base_cells: int = 0) -> None:
+        self.grow_base = grow_base
+        self.max_base_cells = max_base_cells
         self.base = base
         self.cells = cells
         self.labels = labels
@@ -400,41 +422,62 @@ class Design:
         self.min_size = min_size
         self.max_empty = max_empty
         self.min_empty = min_empty
-        self.fixed = fixed or {}  # cells every piece must keep (e.g. burr stick ends)
+        self.fixed = fixed or {}
+        self.allowed = allowed
 
     def pieces(self) -> list[set[Voxel]]:
-        out: list[set[Voxel]] = [set(self.base)] + [set() for _ in range(self.p)]
+        out: list[set[Voxel]] = [set() for _ in range(self.p + 1)]
+        for v, lab in self.fixed.items():
+            out[lab].add(v)
+        base = set(self.base)
         for v, lab in self.labels.items():
-            if lab:
+            if lab == BASE:
+                base.add(v)
+            elif lab:
                 out[lab].add(v)
-        return out
+        if self.base:
+            out[0] = base
+            return out
+        return out[1:]
 
     def valid(self) -> bool:
         ps = self.pieces()
-        if not all(len(q) >= self.min_size and connected(q) for q in ps[1:]):
+        movable = ps[1:] if self.base else ps
+        if not all(len(q) >= self.min_size and connected(q) for q in movable):
             return False
         empty = sum(1 for v in self.cells if self.labels[v] == 0)
-        return self.min_empty <= empty <= self.max_empty
+        if not self.min_empty <= empty <= self.max_empty:
+            return False
+        if self.grow_base:
+            grown = sum(1 for v in self.cells if self.labels[v] == BASE)
+            return grown <= self.max_base_cells and connected(ps[0])
+        return True
+
+    def options(self, v: Voxel) -> list[int]:
+        old = self.labels[v]
+        if self.allowed is not None:
+            return [lab for lab in self.allowed[v] if lab != old]
+        x, y, z = v
+        opts = {0}
+        for dx, dy, dz in NEIGH:
+            w = (x + dx, y + dy, z + dz)
+            lab = self.labels.get(w, self.fixed.get(w))
+            if lab and lab != BASE:
+                opts.add(lab)
+            elif self.grow_base and (lab == BASE or w in self.base):
+                opts.add(BASE)
+        opts.discard(old)
+        return sorted(opts)
 
     def mutate(self, rng: random.Random):
-        """Relabel one free cell to empty or to a neighbouring piece; returns an undo record."""
-        for _ in range(100):
+        """Relabel one free cell (keeping every piece connected); returns an undo record."""
+        for _ in range(200):
             v = rng.choice(self.cells)
-            old = self.labels[v]
-            x, y, z = v
-            opts = {0}
-            for dx, dy, dz in NEIGH:
-                lab = self.labels.get((x + dx, y + dy, z + dz))
-                if lab:
-                    opts.add(lab)
-            opts.discard(old)
-            allowed = self.allowed.get(v) if hasattr(self, "allowed") else None
-            if allowed is not None:
-                opts &= allowed
+            opts = self.options(v)
             if not opts:
                 continue
-            new = rng.choice(sorted(opts))
-            self.labels[v] = new
+            old = self.labels[v]
+            self.labels[v] = rng.choice(opts)
             if self.valid():
                 return (v, old)
             self.labels[v] = old
@@ -450,7 +493,7 @@ def evaluate(pieces: list[set[Voxel]], max_states: int):
     res = first_separation(pieces, max_states=max_states)
     if res.status != "separated":
         return -1 if res.status == "capped" else 0, res, None, res.states
-    ok, levels, states = full_disassembly(pieces, max_states=max_states)
+    ok, levels, states = full_disassembly(pieces, max_states=max_states, first=res)
     if ok is not True:
         return 0, res, None, states
     return res.moves, res, levels, states
@@ -516,3 +559,37 @@ def cage(cavity: tuple[int, int, int], openings: list[set[Voxel]]):
         shell -= o
     cells = sorted(box_voxels(1, 1, 1, cx + 1, cy + 1, cz + 1))
     return shell, cells
+
+
+def burr_regions(length: int = 6) -> list[set[Voxel]]:
+    """The six stick regions of a 6-piece burr (2 x 2 x length sticks, three parallel pairs)."""
+    L = length
+    c = L // 2 - 1  # the pairs meet around the centre
+    regs = []
+    for axis in range(3):
+        a1, a2 = (axis + 1) % 3, (axis + 2) % 3
+        for half in (0, 1):
+            lo = [0, 0, 0]
+            hi = [0, 0, 0]
+            lo[axis], hi[axis] = 0, L
+            lo[a1], hi[a1] = c, c + 2
+            lo[a2], hi[a2] = c - 1 + 2 * half, c + 1 + 2 * half
+            regs.append(box_voxels(*lo, *hi))
+    return regs
+
+
+def burr_design(rng: random.Random, length: int = 6, keep: float = 0.6) -> Design:
+    """A random 6-piece burr: each contested cell goes to one of its sticks or stays empty."""
+    regs = burr_regions(length)
+    owners: dict[Voxel, list[int]] = {}
+    for lab, r in enumerate(regs, start=1):
+        for v in r:
+            owners.setdefault(v, []).append(lab)
+    fixed = {v: o[0] for v, o in owners.items() if len(o) == 1}
+    cells = sorted(v for v, o in owners.items() if len(o) > 1)
+    allowed = {v: tuple([0] + owners[v]) for v in cells}
+    while True:
+        labels = {v: (rng.choice(owners[v]) if rng.random() < keep else 0) for v in cells}
+        d = Design(set(), cells, labels, 6, min_size=1, fixed=fixed, allowed=allowed)
+        if d.valid():
+            return d

@@ -98,6 +98,7 @@ def _translational(
     progress: Any,
     unbounded_test: str,
     engine: str,
+    order: str,
 ) -> Plan:
     from assemblyplan.planners.complete import disassemble
 
@@ -109,6 +110,7 @@ def _translational(
         progress=progress,
         unbounded_test=unbounded_test,
         engine=engine,
+        order=order,
     )
     root = out.root
     verdict = root.verdict
@@ -156,6 +158,7 @@ def plan(
     progress: Any = None,
     convex_first: bool = True,
     engine: str = "auto",
+    order: str = "breadth",
     tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Plan:
     """Plan the disassembly of an assembly and verify the plan.
@@ -186,6 +189,8 @@ def plan(
     engine : {"auto", "dnodes", "moves"}
         translational: the D-node search (§4.3), group moves along the axes (exact for
         orthogonal assemblies), or the moves whenever the assembly is orthogonal (default).
+    order : {"breadth", "best"}
+        translational: breadth-first D-node search (fewest cell changes) or best first.
     tol : Tolerance
 
     Returns
@@ -205,7 +210,7 @@ def plan(
     t0 = time.perf_counter()
     if method == "translational":
         result = _translational(
-            assembly, reduction, time_limit, budget_cells, progress, unbounded_test, engine
+            assembly, reduction, time_limit, budget_cells, progress, unbounded_test, engine, order
         )
         return _checked(assembly, result, t0)
     totals: dict[str, Any] = {

@@ -64,6 +64,11 @@ def _parser() -> argparse.ArgumentParser:
         "(orthogonal assemblies, exact and fast), or auto (moves when orthogonal; default)",
     )
     pl.add_argument(
+        "--best-first",
+        action="store_true",
+        help="translational: take the most open D-node first instead of breadth first",
+    )
+    pl.add_argument(
         "--no-reduction",
         action="store_true",
         help="translational: keep every obstacle in every D-node (paper §4.3.5, to compare)",
@@ -404,6 +409,7 @@ def _plan(args: argparse.Namespace) -> int:
         unbounded_test=args.unbounded_test,
         progress=bar,
         engine=args.engine,
+        order="best" if args.best_first else "breadth",
     )
     if bar is not None:
         bar.close()

@@ -108,6 +108,7 @@ def disassemble(
     progress: Callable[[dict[str, Any]], None] | None = None,
     unbounded_test: str = "new",
     engine: str = "auto",
+    order: str = "breadth",
     _deadline: float | None = None,
 ) -> Disassembly:
     """Take an assembly apart completely, as far as translations allow.
@@ -134,6 +135,8 @@ def disassemble(
         ``"dnodes"``: the D-node search (§4.3, any polytopes); ``"moves"``: group moves along
         the axes (:mod:`assemblyplan.planners.moves`, orthogonal assemblies only); ``"auto"``:
         moves when the subassembly is orthogonal, D-nodes otherwise.
+    order : {"breadth", "best"}
+        Order of the D-node search.
 
     Returns
     -------
@@ -185,6 +188,7 @@ def disassemble(
                 progress=progress,
                 accept=accept,
                 unbounded_test=unbounded_test,
+                order=order,
             )
         totals["searches"] += 1
         add(r.stats)
@@ -217,6 +221,7 @@ def disassemble(
                 progress=progress,
                 unbounded_test=unbounded_test,
                 engine=engine,
+                order=order,
                 _deadline=deadline,
             )
             add(sub.stats)

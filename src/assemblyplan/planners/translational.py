@@ -36,6 +36,7 @@ Examples
 
 from __future__ import annotations
 
+import heapq
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
@@ -59,6 +60,34 @@ FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
 INTERIOR_MARGIN = 1e-9
 """Depth (normalised units) by which a cell must reach into an obstacle to "meet its interior"."""
+
+
+class _Frontier:
+    """The open D-nodes: a FIFO queue (breadth first) or a priority queue (best first)."""
+
+    def __init__(self, order: str) -> None:
+        if order not in ("breadth", "best"):
+            raise ValueError(f"order must be 'breadth' or 'best'; got {order!r}")
+        self.best = order == "best"
+        self.fifo: deque[tuple[Node, int]] = deque()
+        self.heap: list[tuple[int, int, int, Node]] = []
+        self.count = 0
+
+    def push(self, node: Node, depth: int) -> None:
+        if self.best:
+            heapq.heappush(self.heap, (len(node), depth, self.count, node))
+            self.count += 1
+        else:
+            self.fifo.append((node, depth))
+
+    def pop(self) -> tuple[Node, int]:
+        if self.best:
+            _, depth, _, node = heapq.heappop(self.heap)
+            return node, depth
+        return self.fifo.popleft()
+
+    def __len__(self) -> int:
+        return len(self.heap) if self.best else len(self.fifo)
 
 
 class _Undecided(Exception):
@@ -208,6 +237,7 @@ def search(
     progress: Callable[[dict[str, Any]], None] | None = None,
     accept: Callable[[FloatArray], bool] | None = None,
     unbounded_test: str = "new",
+    order: str = "breadth",
 ) -> SearchResult:
     """Breadth-first search of reduced D-nodes from the start configuration.
 
@@ -229,6 +259,10 @@ def search(
         one accepted (default: the first one) and goes on past the others.
     unbounded_test : {"new", "simple"}
         The unboundedness test run on every visited cell (§3.3 or §3.2).
+    order : {"breadth", "best"}
+        Breadth first (fewest cell changes, the default) or best first: the node with the
+        fewest active constraints (the most open cell) first, ties by depth. Both are
+        exhaustive; only the order in which the frontier is taken differs.
 
     Returns
     -------
@@ -270,10 +304,11 @@ def search(
         pairs = sorted({(obs[o].i, obs[o].j) for o, _ in first})
         stats["start_pairs"] = [[system.names[i], system.names[j]] for i, j in pairs]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
-        queue: deque[Node] = deque([first])
+        queue = _Frontier(order)
+        queue.push(first, 0)
         while queue:
             budget()
-            node = queue.popleft()
+            node, depth = queue.pop()
             stats["nodes"] += 1
             if budget_cells is not None and stats["nodes"] > budget_cells:
                 stats["frontier"] = len(queue)
@@ -295,7 +330,7 @@ def search(
             for succ, door in _successors(cells, node, reduction, budget):
                 if succ not in parent:
                     parent[succ] = (node, door)
-                    queue.append(succ)
+                    queue.push(succ, depth + 1)
         stats["frontier"] = 0
         return finish("interlocked")
     except TimeoutError:
