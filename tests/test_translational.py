@@ -16,7 +16,7 @@ from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.errors import InputError
 from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.translational import search
-from assemblyplan.problem import make_assembly, planar_part
+from assemblyplan.problem import make_assembly, planar_part, spatial_part
 from lattice_oracle import lattice_separable
 
 
@@ -224,3 +224,74 @@ def test_groups_of_the_file_may_stay_together():
         return 1 + sum(count(c) for c in node.children)
 
     assert count(kept.tree) < count(free.tree)
+
+
+@st.composite
+def framed_polycubes(draw):
+    """A cage (the base) around a small cavity with 0-2 openings, 1-3 polycubes inside."""
+    w, h, t = draw(st.integers(1, 2)), draw(st.integers(1, 2)), draw(st.integers(1, 2))
+    inner = [(x, y, z) for x in range(1, w + 1) for y in range(1, h + 1) for z in range(1, t + 1)]
+    cage = [
+        (x, y, z)
+        for x in range(w + 2)
+        for y in range(h + 2)
+        for z in range(t + 2)
+        if (x, y, z) not in inner
+    ]
+    faces = [c for c in cage if sum(v in (0, m + 1) for v, m in zip(c, (w, h, t))) == 1]
+    opens = draw(st.lists(st.sampled_from(faces), max_size=2, unique=True))
+    cage = [c for c in cage if c not in opens]
+    k = min(draw(st.integers(1, 3)), len(inner))
+    seeds = draw(st.lists(st.sampled_from(inner), min_size=k, max_size=k, unique=True))
+    owner = {c: i for i, c in enumerate(seeds)}
+    rnd = draw(st.randoms(use_true_random=False))
+    frontier = list(seeds)
+    while frontier:
+        c = frontier.pop(rnd.randrange(len(frontier)))
+        for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
+            n = (c[0] + d[0], c[1] + d[1], c[2] + d[2])
+            if n in inner and n not in owner and rnd.random() < 0.7:
+                owner[n] = owner[c]
+                frontier.append(n)
+    pieces = [cage] + [[c for c, o in owner.items() if o == i] for i in range(k)]
+
+    def boxes(cells):
+        """Voxels merged into runs along x (fewer pieces, fewer obstacles)."""
+        out, todo = [], set(cells)
+        for c in sorted(cells):
+            if c not in todo:
+                continue
+            x1 = c[0]
+            while (x1 + 1, c[1], c[2]) in todo:
+                x1 += 1
+            for x in range(c[0], x1 + 1):
+                todo.discard((x, c[1], c[2]))
+            out.append([c[0], c[1], c[2], x1 + 1, c[1] + 1, c[2] + 1])
+        return out
+
+    parts = [spatial_part(f"P{i}", boxes=boxes(p)) for i, p in enumerate(pieces)]
+    return make_assembly("cage", 3, parts)
+
+
+@settings(max_examples=25)
+@given(framed_polycubes())
+def test_3d_moves_plans_verify(asm):
+    """Caged polycube puzzles in 3D: the moves engine decides, and every plan verifies."""
+    system = compile_translational(asm)
+    assert is_orthogonal(system)
+    m = search_moves(system, time_limit=30)
+    assert m.verdict != "unknown"
+    if m.verdict == "disassemblable":
+        assert plan(asm, engine="moves").verified
+
+
+@settings(max_examples=5)
+@given(framed_polycubes())
+def test_3d_engines_agree(asm):
+    """Both complete engines agree in 3D (the D-node search is slow here: few, small cases)."""
+    system = compile_translational(asm)
+    assume(len(system.obstacles) <= 30)
+    m = search_moves(system, time_limit=5)
+    d = search(system, time_limit=5)
+    if "unknown" not in (m.verdict, d.verdict):
+        assert m.verdict == d.verdict

@@ -133,6 +133,102 @@ class SearchResult:
         return f"SearchResult({self.status}, moves={self.moves}, states={self.states})"
 
 
+class Mover:
+    """The BurrTools moves of one puzzle: the successors of a state (``pieces[0]`` fixed).
+
+    A state is the flat tuple of the pieces' offsets (``3 n`` integers, the base's zero).
+    Offsets are kept within the puzzle's size plus ``margin`` of the start on every axis; a
+    successor outside is dropped and ``pruned`` set.
+    """
+
+    def __init__(self, pieces: list[set[Voxel]], margin: int = 2) -> None:
+        n = self.n = len(pieces)
+        allv = np.array([v for p in pieces for v in p])
+        size = (allv.max(axis=0) - allv.min(axis=0) + 1).tolist()
+        self.bound = [s + margin for s in size]
+        fs = [frozenset(p) for p in pieces]
+        self.tables = {(j, i): pair_table(fs[j], fs[i]) for j in range(n) for i in range(j + 1, n)}
+        self.pairs = sorted(self.tables)
+        self.pruned = False
+
+    def expand(self, state: tuple[int, ...]):
+        """``(split, direction, [])`` when a set can leave to infinity, else ``(None, None, moves)``.
+
+        ``moves`` lists ``(new_state, (set bitmask, direction, units))`` for every set that can
+        slide, every distance it can slide.
+        """
+        n = self.n
+        full = (1 << n) - 1
+        bound = self.bound
+        # free distances dd[d][j][i]: piece j sliding along d relative to piece i
+        dd = [[[INF] * n for _ in range(n)] for _ in range(6)]
+        for (j, i) in self.pairs:
+            r = (state[3 * j] - state[3 * i], state[3 * j + 1] - state[3 * i + 1],
+                 state[3 * j + 2] - state[3 * i + 2])
+            t = self.tables[(j, i)].dist(r)
+            if t is None:
+                raise AssertionError(f"pieces {j} and {i} overlap in a reached state")
+            for d in range(6):
+                dd[d][j][i] = t[d]
+                dd[d ^ 1][i][j] = t[d]
+        out = []
+        for d in range(6):
+            D = dd[d]
+            blk = [0] * n
+            for j in range(n):
+                row = D[j]
+                m = 0
+                for i in range(n):
+                    if i != j and row[i] == 0:
+                        m |= 1 << i
+                blk[j] = m
+            # closed sets (a moving piece takes every piece it pushes): unions of closures
+            closures = []
+            for j in range(1, n):
+                c = 1 << j
+                todo = c
+                while todo:
+                    low = todo & -todo
+                    todo ^= low
+                    k = low.bit_length() - 1
+                    add = blk[k] & ~c
+                    c |= add
+                    todo |= add
+                if not c & 1 and c not in closures:
+                    closures.append(c)
+            sets = {0}
+            for c in closures:
+                sets |= {s | c for s in sets}
+            sets.discard(0)
+            axis, sign = d >> 1, (1 if d % 2 == 0 else -1)
+            for s in sorted(sets):
+                rest = full & ~s
+                kmax = INF
+                members = [j for j in range(n) if s >> j & 1]
+                others = [i for i in range(n) if rest >> i & 1]
+                for j in members:
+                    row = D[j]
+                    for i in others:
+                        if row[i] < kmax:
+                            kmax = row[i]
+                if kmax >= INF:
+                    return s, d, []
+                for k in range(1, kmax + 1):
+                    new = list(state)
+                    ok = True
+                    for j in members:
+                        v = new[3 * j + axis] + sign * k
+                        if abs(v) > bound[axis]:
+                            ok = False
+                            break
+                        new[3 * j + axis] = v
+                    if not ok:
+                        self.pruned = True
+                        break
+                    out.append((tuple(new), (s, d, k)))
+        return None, None, out
+
+
 def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin: int = 2,
                      max_moves: int | None = None) -> SearchResult:
     """Breadth-first search for the fewest BurrTools moves to the first separation.
@@ -142,102 +238,87 @@ def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin
     ``pruned`` reports that it happened); ``max_states`` caps the number of states; the search
     also stops (status ``"capped"``) past ``max_moves`` levels when that is given.
     """
-    n = len(pieces)
-    allv = np.array([v for p in pieces for v in p])
-    size = (allv.max(axis=0) - allv.min(axis=0) + 1).tolist()
-    bound = [s + margin for s in size]
-    fs = [frozenset(p) for p in pieces]
-    tables = {(j, i): pair_table(fs[j], fs[i]) for j in range(n) for i in range(j + 1, n)}
-    pairs = sorted(tables)
-    full = (1 << n) - 1
-    start = (0,) * (3 * n)
-    parent: dict[tuple[int, ...], tuple[tuple[int, ...], tuple[int, int, int]] | None] = {
-        start: None}
+    mover = Mover(pieces, margin)
+    start = (0,) * (3 * mover.n)
+    parent: dict = {start: None}
     frontier = [start]
     depth = 0
-    pruned = False
     while frontier:
         if max_moves is not None and depth >= max_moves:
-            return SearchResult("capped", states=len(parent), pruned=pruned)
+            return SearchResult("capped", states=len(parent), pruned=mover.pruned)
         seen_before_level = len(parent)
         nxt: list[tuple[int, ...]] = []
         for state in frontier:
-            # free distances D[d][j][i]: piece j sliding along d relative to piece i
-            dd = [[[INF] * n for _ in range(n)] for _ in range(6)]
-            for (j, i) in pairs:
-                r = (state[3 * j] - state[3 * i], state[3 * j + 1] - state[3 * i + 1],
-                     state[3 * j + 2] - state[3 * i + 2])
-                t = tables[(j, i)].dist(r)
-                if t is None:
-                    raise AssertionError(f"pieces {j} and {i} overlap in a reached state")
-                for d in range(6):
-                    dd[d][j][i] = t[d]
-                    dd[d ^ 1][i][j] = t[d]
-            for d in range(6):
-                D = dd[d]
-                blk = [0] * n
-                for j in range(n):
-                    row = D[j]
-                    m = 0
-                    for i in range(n):
-                        if i != j and row[i] == 0:
-                            m |= 1 << i
-                    blk[j] = m
-                # closed sets (a moving piece takes every piece it pushes): unions of closures
-                closures = []
-                for j in range(1, n):
-                    c = 1 << j
-                    todo = c
-                    while todo:
-                        low = todo & -todo
-                        todo ^= low
-                        k = low.bit_length() - 1
-                        add = blk[k] & ~c
-                        c |= add
-                        todo |= add
-                    if not c & 1 and c not in closures:
-                        closures.append(c)
-                sets = {0}
-                for c in closures:
-                    sets |= {s | c for s in sets}
-                sets.discard(0)
-                axis, sign = d >> 1, (1 if d % 2 == 0 else -1)
-                for s in sorted(sets):
-                    rest = full & ~s
-                    kmax = INF
-                    members = [j for j in range(n) if s >> j & 1]
-                    others = [i for i in range(n) if rest >> i & 1]
-                    for j in members:
-                        row = D[j]
-                        for i in others:
-                            if row[i] < kmax:
-                                kmax = row[i]
-                    if kmax >= INF:
-                        path, steps = _trace(parent, state)
-                        return SearchResult("separated", moves=depth + 1,
-                                            states=seen_before_level, path=path, steps=steps,
-                                            split=s, direction=d, pruned=pruned)
-                    for k in range(1, kmax + 1):
-                        new = list(state)
-                        ok = True
-                        for j in members:
-                            v = new[3 * j + axis] + sign * k
-                            if abs(v) > bound[axis]:
-                                ok = False
-                                break
-                            new[3 * j + axis] = v
-                        if not ok:
-                            pruned = True
-                            break
-                        tn = tuple(new)
-                        if tn not in parent:
-                            parent[tn] = (state, (s, d, k))
-                            nxt.append(tn)
-                            if len(parent) >= max_states:
-                                return SearchResult("capped", states=len(parent), pruned=pruned)
+            split, d, moves = mover.expand(state)
+            if split is not None:
+                path, steps = _trace(parent, state)
+                return SearchResult("separated", moves=depth + 1, states=seen_before_level,
+                                    path=path, steps=steps, split=split, direction=d,
+                                    pruned=mover.pruned)
+            for tn, step in moves:
+                if tn not in parent:
+                    parent[tn] = (state, step)
+                    nxt.append(tn)
+                    if len(parent) >= max_states:
+                        return SearchResult("capped", states=len(parent), pruned=mover.pruned)
         frontier = nxt
         depth += 1
-    return SearchResult("stuck", states=len(parent), pruned=pruned)
+    return SearchResult("stuck", states=len(parent), pruned=mover.pruned)
+
+
+def deepest_start(pieces: list[set[Voxel]], max_states: int = 100_000, margin: int = 2):
+    """The state of the start's component farthest (in moves) from any separation.
+
+    Explores every state reachable without separating (a state from which some set can leave
+    is a goal and is not expanded); then a breadth-first search from all goals at once over the
+    reversed (= the same: every move can be undone) edges gives each state its move count.
+    Returns ``(level, state, component size, status)``: ``level`` is the BurrTools move count of
+    the first separation from ``state`` (0 when no goal is reachable), status ``"ok"``,
+    ``"stuck"`` or ``"capped"``.
+    """
+    mover = Mover(pieces, margin)
+    start = (0,) * (3 * mover.n)
+    index = {start: 0}
+    states = [start]
+    adj: list[list[int]] = [[]]
+    goal: list[int] = []
+    k = 0
+    while k < len(states):
+        split, _, moves = mover.expand(states[k])
+        if split is not None:
+            goal.append(k)
+        else:
+            for tn, _ in moves:
+                m = index.get(tn)
+                if m is None:
+                    m = index[tn] = len(states)
+                    states.append(tn)
+                    adj.append([])
+                    if len(states) >= max_states:
+                        return 0, start, len(states), "capped"
+                adj[k].append(m)
+                adj[m].append(k)
+        k += 1
+    if not goal:
+        return 0, start, len(states), "stuck"
+    dist = [-1] * len(states)
+    frontier = goal
+    for g in goal:
+        dist[g] = 0
+    level = 0
+    while frontier:
+        nxt = []
+        for u in frontier:
+            for w in adj[u]:
+                if dist[w] < 0:
+                    dist[w] = level + 1
+                    nxt.append(w)
+        if not nxt:
+            break
+        frontier = nxt
+        level += 1
+    far = min(frontier)  # deterministic: the first-found of the farthest states
+    return dist[far] + 1, states[far], len(states), "ok"
 
 
 def _trace(parent, state):
@@ -488,46 +569,44 @@ class Design:
         self.labels[v] = old
 
 
-def evaluate(pieces: list[set[Voxel]], max_states: int):
-    """(score, first-separation result, levels, states): score = moves when fully disassemblable."""
-    res = first_separation(pieces, max_states=max_states)
-    if res.status != "separated":
-        return -1 if res.status == "capped" else 0, res, None, res.states
-    ok, levels, states = full_disassembly(pieces, max_states=max_states, first=res)
-    if ok is not True:
-        return 0, res, None, states
-    return res.moves, res, levels, states
-
-
-def climb(design: Design, rng: random.Random, target: int, hi: int, iters: int,
+def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
           max_states: int, log=None):
-    """Hill climbing on (moves, states): accept a mutation unless it lowers the score.
+    """Hill climbing on the deepest start's move count (see :func:`deepest_start`).
 
-    The score of a puzzle that comes apart completely is its move count; of one that does not,
-    0 (a capped search: -1). Ties are broken by the number of states reached, which rewards
-    freedom of movement while the pieces are still stuck. A lower score is accepted with
-    probability 0.02 (to leave plateaus). Stops as soon as the first separation needs
-    ``target..hi`` moves; returns ``(pieces, result, levels, iterations)`` or None.
+    The score of a design is the move count of the first separation from the state of its
+    component farthest from any separation (0 when none is reachable or the component has more
+    than ``max_states`` states), ties broken by fewer states (a tighter puzzle). A mutation
+    that lowers the score is undone (but kept with probability 0.02, to leave plateaus).
+    Stops at the first design whose score is in ``lo..hi`` and whose deepest start comes apart
+    completely (BurrTools style); returns ``(pieces, iterations)`` with the pieces placed at
+    that start, or None after ``iters`` mutations.
     """
-    score, res, levels, states = evaluate(design.pieces(), max_states)
-    key = (score, states)
-    best = score
+
+    def score(d: Design):
+        level, state, size, status = deepest_start(d.pieces(), max_states)
+        return (level, -size), state
+
+    key, state = score(design)
+    best = key[0]
     for it in range(iters):
-        if target <= score <= hi:
-            return design.pieces(), res, levels, it
+        if lo <= key[0] <= hi:
+            placed = place(design.pieces(), state)
+            ok, _, _ = full_disassembly(placed)
+            if ok:
+                return placed, it
+            key = (0, 0)  # not completely disassemblable: take any mutation
         rec = design.mutate(rng)
         if rec is None:
             return None
-        s2, r2, l2, st2 = evaluate(design.pieces(), max_states)
-        k2 = (s2, st2)
-        if s2 > hi or (k2 < key and rng.random() >= 0.02):
+        k2, s2 = score(design)
+        if k2[0] > hi or (k2 < key and rng.random() >= 0.02):
             design.undo(rec)
             continue
-        score, res, levels, key = s2, r2, l2, k2
-        if score > best:
-            best = score
+        key, state = k2, s2
+        if key[0] > best:
+            best = key[0]
             if log:
-                log(f"    it {it}: {score} moves, {key[1]} states")
+                log(f"    it {it}: {key[0]} moves, {-key[1]} states")
     return None
 
 
