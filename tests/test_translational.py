@@ -238,7 +238,9 @@ def framed_polycubes(draw):
         for z in range(t + 2)
         if (x, y, z) not in inner
     ]
-    faces = [c for c in cage if sum(v in (0, m + 1) for v, m in zip(c, (w, h, t))) == 1]
+    faces = [
+        c for c in cage if sum(v in (0, m + 1) for v, m in zip(c, (w, h, t), strict=True)) == 1
+    ]
     opens = draw(st.lists(st.sampled_from(faces), max_size=2, unique=True))
     cage = [c for c in cage if c not in opens]
     k = min(draw(st.integers(1, 3)), len(inner))
