@@ -115,32 +115,50 @@ def _positions(system: TranslationalSystem, x: FloatArray) -> FloatArray:
 
 
 def _closed_groups(blocked: NDArray[np.bool_], base: int) -> list[frozenset[int]]:
-    """All sets closed under ``blocked[i, j]`` (i in the set => j in it) without the base."""
+    """All sets closed under ``blocked[i, j]`` (i in the set => j in it) without the base.
+
+    Closures of single parts, then all their unions, as bitmasks.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> b = np.zeros((3, 3), dtype=bool); b[1, 2] = True  # part 1 pushes part 2
+    >>> [sorted(g) for g in _closed_groups(b, base=0)]
+    [[2], [1, 2]]
+    """
     k = len(blocked)
+    rows, cols = np.nonzero(blocked)
+    adj = [0] * k
+    for i, j in zip(rows.tolist(), cols.tolist(), strict=True):
+        adj[i] |= 1 << j
+    base_bit = 1 << base
     closures = []
     for start in range(k):
         if start == base:
             continue
-        seen = {start}
-        stack = [start]
-        while stack:
-            i = stack.pop()
-            for j in np.flatnonzero(blocked[i]):
-                if int(j) not in seen:
-                    seen.add(int(j))
-                    stack.append(int(j))
-        if base not in seen:
-            closures.append(frozenset(seen))
-    groups: set[frozenset[int]] = set(closures)
-    frontier = list(groups)
-    while frontier:  # unions of closures are closed too
-        g = frontier.pop()
+        mask, frontier = 1 << start, 1 << start
+        while frontier:
+            nxt = 0
+            f = frontier
+            while f:
+                low = f & -f
+                nxt |= adj[low.bit_length() - 1]
+                f ^= low
+            frontier = nxt & ~mask
+            mask |= nxt
+        if not mask & base_bit:
+            closures.append(mask)
+    groups = set(closures)
+    todo = list(groups)
+    while todo:  # unions of closures are closed too
+        g = todo.pop()
         for c in closures:
             u = g | c
             if u not in groups:
                 groups.add(u)
-                frontier.append(u)
-    return sorted(groups, key=lambda g: (len(g), sorted(g)))
+                todo.append(u)
+    out = [frozenset(i for i in range(k) if m >> i & 1) for m in groups]
+    return sorted(out, key=lambda g: (len(g), sorted(g)))
 
 
 def search_moves(
