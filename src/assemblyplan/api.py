@@ -137,6 +137,9 @@ def _translational(
     if verdict == "disassemblable":
         extra["groups"] = out.node.groups()
         extra["moves"] = len(out.node.path) - 1
+        # stuck parts whose search ran out of budget: "stuck" here means not taken apart,
+        # not proved interlocked
+        extra["undecided"] = [list(u) for u in out.undecided]
     tree = out.node if verdict != "unknown" or out.node.escape is not None else None
     stuck = tuple(out.stuck)
     if verdict == "unknown":

@@ -378,8 +378,15 @@ def _summary_translational(asm: Any, plan: Any) -> str:
 
     if plan.tree is not None:
         walk(plan.tree, 0)
-    if plan.stuck:
-        lines.append("  interlocked subassemblies: " + "; ".join(", ".join(s) for s in plan.stuck))
+    undecided = {tuple(u) for u in plan.extra.get("undecided", [])}
+    proved = [s for s in plan.stuck if tuple(s) not in undecided]
+    if proved:
+        lines.append("  interlocked subassemblies: " + "; ".join(", ".join(s) for s in proved))
+    if undecided:
+        lines.append(
+            "  not taken apart within the budget (unknown): "
+            + "; ".join(", ".join(u) for u in sorted(undecided))
+        )
     if plan.verdict == "disassemblable":
         lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
     sec = stats.get("seconds", {})

@@ -49,6 +49,8 @@ class Disassembly:
     stuck: list[tuple[str, ...]]
     root: SearchResult
     stats: dict[str, Any] = field(default_factory=dict)
+    undecided: list[tuple[str, ...]] = field(default_factory=list)
+    """Stuck subassemblies whose search ran out of time or budget (not proved interlocked)."""
 
 
 def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, list[list[int]]]:
@@ -153,7 +155,9 @@ def disassemble(
     }
     system = compile_translational(assembly, start)
     totals: dict[str, Any] = {"nodes": 0, "utests": 0, "lp_calls": 0, "searches": 0}
-    tried: list[tuple[frozenset[frozenset[str]], PlanNode, list[tuple[str, ...]]]] = []
+    tried: list[
+        tuple[frozenset[frozenset[str]], PlanNode, list[tuple[str, ...]], list[tuple[str, ...]]]
+    ] = []
 
     def add(stats: Mapping[str, Any]) -> None:
         for key in ("nodes", "utests", "lp_calls"):
@@ -205,6 +209,7 @@ def disassemble(
         escape = {n: _vec(vel[i]) for i, n in enumerate(names)}
         children = []
         stuck: list[tuple[str, ...]] = []
+        undecided: list[tuple[str, ...]] = []
         last = path[-1]
         for g in members:
             if len(g) < 2:
@@ -228,9 +233,10 @@ def disassemble(
             totals["searches"] += sub.stats.get("searches", 0)
             children.append(sub.node)
             stuck.extend(sub.stuck)
+            undecided.extend(sub.undecided)
         node = PlanNode(tuple(names), path, escape, tuple(children))
         key = frozenset(frozenset(names[i] for i in g) for g in members)
-        tried.append((key, node, stuck))
+        tried.append((key, node, stuck, undecided))
         if not stuck:
             break
     assert first is not None
@@ -238,6 +244,7 @@ def disassemble(
     if not tried:  # the search itself found nothing: this subassembly is stuck (or unknown)
         zero = {n: start[n] for n in names}
         node = PlanNode(tuple(names), (zero,))
-        return Disassembly(node, [tuple(names)], first, totals)
+        undecided = [tuple(names)] if first.verdict == "unknown" else []
+        return Disassembly(node, [tuple(names)], first, totals, undecided)
     best = min(tried, key=lambda t: len(t[2]))
-    return Disassembly(replace(best[1]), best[2], first, totals)
+    return Disassembly(replace(best[1]), best[2], first, totals, best[3])
