@@ -38,6 +38,20 @@ def polyomino_part(name, cells, shift=(0, 0), scale=1.0):
     )
 
 
+def _grow(cells, seeds, rnd, p):
+    """Polyominoes grown from ``seeds`` over ``cells`` (edge neighbours, each with chance p)."""
+    owner = {c: i for i, c in enumerate(seeds)}
+    frontier = list(seeds)
+    while frontier:
+        c = frontier.pop(rnd.randrange(len(frontier)))
+        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            n = (c[0] + dx, c[1] + dy)
+            if n in cells and n not in owner and rnd.random() < p:
+                owner[n] = owner[c]
+                frontier.append(n)
+    return [frozenset(c for c, o in owner.items() if o == i) for i in range(len(seeds))]
+
+
 @st.composite
 def framed_assembly(draw):
     """A frame (the base, part 0) around a small rectangle cut into 1-3 polyominoes, with 0-2
@@ -52,17 +66,8 @@ def framed_assembly(draw):
     frame = frozenset(c for c in border if c not in opens)
     k = min(draw(st.integers(1, 3)), len(inner))
     seeds = draw(st.lists(st.sampled_from(inner), min_size=k, max_size=k, unique=True))
-    owner = {c: i for i, c in enumerate(seeds)}
     rnd = draw(st.randoms(use_true_random=False))
-    frontier = list(seeds)
-    while frontier:
-        c = frontier.pop(rnd.randrange(len(frontier)))
-        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-            n = (c[0] + dx, c[1] + dy)
-            if n in inner and n not in owner and rnd.random() < 0.7:
-                owner[n] = owner[c]
-                frontier.append(n)
-    return [frame] + [frozenset(c for c, o in owner.items() if o == i) for i in range(k)]
+    return [frame, *_grow(inner, seeds, rnd, 0.7)]
 
 
 @st.composite
@@ -72,18 +77,8 @@ def polyomino_assembly(draw):
     k = draw(st.integers(2, 3))
     cells = [(x, y) for x in range(w) for y in range(h)]
     seeds = draw(st.lists(st.sampled_from(cells), min_size=k, max_size=k, unique=True))
-    owner = {c: i for i, c in enumerate(seeds)}
     rnd = draw(st.randoms(use_true_random=False))
-    frontier = list(seeds)
-    while frontier:
-        c = frontier.pop(rnd.randrange(len(frontier)))
-        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-            n = (c[0] + dx, c[1] + dy)
-            if n in cells and n not in owner and rnd.random() < 0.8:
-                owner[n] = owner[c]
-                frontier.append(n)
-    parts = [frozenset(c for c, o in owner.items() if o == i) for i in range(k)]
-    return parts
+    return _grow(cells, seeds, rnd, 0.8)
 
 
 def _assembly(parts, **kw):
