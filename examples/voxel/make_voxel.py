@@ -266,14 +266,17 @@ def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin
     return SearchResult("stuck", states=len(parent), pruned=mover.pruned)
 
 
-def deepest_start(pieces: list[set[Voxel]], max_states: int = 100_000, margin: int = 2):
+def deepest_start(pieces: list[set[Voxel]], max_states: int = 100_000, margin: int = 2,
+                  inside: bool = False):
     """The state of the start's component farthest (in moves) from any separation.
 
     Explores every state reachable without separating (a state from which some set can leave
     is a goal and is not expanded); then a breadth-first search from all goals at once over the
     reversed (= the same: every move can be undone) edges gives each state its move count.
+    With ``inside`` only states with every piece inside the base's bounding box are candidates
+    (a cage puzzle then starts with nothing poking out of the cage).
     Returns ``(level, state, component size, status)``: ``level`` is the BurrTools move count of
-    the first separation from ``state`` (0 when no goal is reachable), status ``"ok"``,
+    the first separation from ``state`` (0 when no candidate reaches a goal), status ``"ok"``,
     ``"stuck"`` or ``"capped"``.
     """
     mover = Mover(pieces, margin)
@@ -313,11 +316,30 @@ def deepest_start(pieces: list[set[Voxel]], max_states: int = 100_000, margin: i
                 if dist[w] < 0:
                     dist[w] = level + 1
                     nxt.append(w)
-        if not nxt:
-            break
         frontier = nxt
         level += 1
-    far = min(frontier)  # deterministic: the first-found of the farthest states
+    ok = range(len(states))
+    if inside:
+        lo = [min(v[k] for v in pieces[0]) for k in range(3)]
+        hi = [max(v[k] for v in pieces[0]) for k in range(3)]
+        boxes = [([min(v[k] for v in p) for k in range(3)], [max(v[k] for v in p) for k in range(3)])
+                 for p in pieces]
+
+        def within(st: tuple[int, ...]) -> bool:
+            for j, (plo, phi) in enumerate(boxes):
+                for k in range(3):
+                    o = st[3 * j + k]
+                    if plo[k] + o < lo[k] or phi[k] + o > hi[k]:
+                        return False
+            return True
+
+        ok = [k for k in ok if dist[k] >= 0 and within(states[k])]
+        if not ok:
+            return 0, start, len(states), "ok"
+    # deterministic: the first-found of the farthest states
+    far = max(ok, key=lambda k: (dist[k], -k))
+    if dist[far] < 0:
+        return 0, start, len(states), "ok"
     return dist[far] + 1, states[far], len(states), "ok"
 
 
@@ -493,7 +515,9 @@ class Design:
                  min_size: int = 2, max_empty: int = 999, min_empty: int = 0,
                  fixed: dict[Voxel, int] | None = None,
                  allowed: dict[Voxel, tuple[int, ...]] | None = None,
-                 grow_base: bool = False, max_base_cells: int = 0) -> None:
+                 grow_base: bool = False, max_base_cells: int = 0,
+                 windows: list[tuple[int, set[tuple[int, int]]]] | None = None) -> None:
+        self.windows = windows or []
         self.grow_base = grow_base
         self.max_base_cells = max_base_cells
         self.base = base
@@ -526,6 +550,8 @@ class Design:
         movable = ps[1:] if self.base else ps
         if not all(len(q) >= self.min_size and connected(q) for q in movable):
             return False
+        if self.windows and not all(self.passable(q) for q in movable):
+            return False
         empty = sum(1 for v in self.cells if self.labels[v] == 0)
         if not self.min_empty <= empty <= self.max_empty:
             return False
@@ -533,6 +559,18 @@ class Design:
             grown = sum(1 for v in self.cells if self.labels[v] == BASE)
             return grown <= self.max_base_cells and connected(ps[0])
         return True
+
+    def passable(self, q: set[Voxel]) -> bool:
+        """Whether the piece's shadow along some window's axis fits in that window."""
+        for axis, cells in self.windows:
+            o1, o2 = [k for k in range(3) if k != axis]
+            shadow = {(v[o1], v[o2]) for v in q}
+            a0 = min(c[0] for c in shadow)
+            b0 = min(c[1] for c in shadow)
+            for wa, wb in cells:
+                if all((wa + a - a0, wb + b - b0) in cells for a, b in shadow):
+                    return True
+        return False
 
     def options(self, v: Voxel) -> list[int]:
         old = self.labels[v]
@@ -570,31 +608,41 @@ class Design:
 
 
 def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
-          max_states: int, log=None):
-    """Hill climbing on the deepest start's move count (see :func:`deepest_start`).
+          max_states: int, deepest: bool = True, check_each: bool = True, inside: bool = True,
+          log=None):
+    """Hill climbing on the move count of the first separation.
 
-    The score of a design is the move count of the first separation from the state of its
-    component farthest from any separation (0 when none is reachable or the component has more
-    than ``max_states`` states), ties broken by fewer states (a tighter puzzle). A mutation
-    that lowers the score is undone (but kept with probability 0.02, to leave plateaus).
-    Stops at the first design whose score is in ``lo..hi`` and whose deepest start comes apart
-    completely (BurrTools style); returns ``(pieces, iterations)`` with the pieces placed at
-    that start, or None after ``iters`` mutations.
+    With ``deepest`` the score of a design is the move count from the state of its component
+    farthest from any separation (:func:`deepest_start`), otherwise from the design's own
+    placement (:func:`first_separation`); it is 0 when no separation is reachable, when more
+    than ``max_states`` states were needed, or when the puzzle does not come apart completely
+    from that start (:func:`full_disassembly`). Ties are broken by fewer states (a tighter
+    puzzle). A mutation that lowers the score is undone (but kept with probability 0.02, to
+    leave plateaus). Stops at the first design whose score is in ``lo..hi``; returns
+    ``(pieces, iterations)`` with the pieces placed at that start, or None after ``iters``
+    mutations.
     """
 
     def score(d: Design):
-        level, state, size, status = deepest_start(d.pieces(), max_states)
+        pieces = d.pieces()
+        if deepest:
+            level, state, size, _ = deepest_start(pieces, max_states, inside=inside)
+        else:
+            res = first_separation(pieces, max_states=max_states)
+            level = res.moves if res.status == "separated" else 0
+            state, size = (0,) * (3 * len(pieces)), res.states
+        if level and lo <= level <= hi or (check_each and level > key[0]):
+            ok, _, _ = full_disassembly(place(pieces, state), max_states)
+            if ok is not True:
+                level = 0
         return (level, -size), state
 
+    key = (0, 0)
     key, state = score(design)
     best = key[0]
     for it in range(iters):
         if lo <= key[0] <= hi:
-            placed = place(design.pieces(), state)
-            ok, _, _ = full_disassembly(placed)
-            if ok:
-                return placed, it
-            key = (0, 0)  # not completely disassemblable: take any mutation
+            return place(design.pieces(), state), it
         rec = design.mutate(rng)
         if rec is None:
             return None
@@ -610,23 +658,35 @@ def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
     return None
 
 
-def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random) -> dict[Voxel, int]:
-    """Random connected polycubes: p seeds grown one neighbouring cell at a time."""
+def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random,
+         ok=None) -> dict[Voxel, int]:
+    """Random connected polycubes: p seeds grown one neighbouring cell at a time.
+
+    ``ok(voxels)``, when given, must hold for every grown piece; growth stops early when no
+    piece can grow (after 50 fruitless tries in a row).
+    """
     cellset = set(cells)
     labels = {v: 0 for v in cells}
     for lab, v in enumerate(rng.sample(cells, p), start=1):
         labels[v] = lab
     count = p
-    while count < filled:
+    fails = 0
+    while count < filled and fails < 50:
         lab = rng.randint(1, p)
-        front = sorted({(x + dx, y + dy, z + dz)
-                        for (x, y, z), l2 in labels.items() if l2 == lab
+        piece = {v for v, l2 in labels.items() if l2 == lab}
+        front = sorted({(x + dx, y + dy, z + dz) for (x, y, z) in piece
                         for dx, dy, dz in NEIGH} & cellset)
         front = [w for w in front if labels[w] == 0]
         if not front:
+            fails += 1
             continue
-        labels[rng.choice(front)] = lab
+        w = rng.choice(front)
+        if ok is not None and not ok(piece | {w}):
+            fails += 1
+            continue
+        labels[w] = lab
         count += 1
+        fails = 0
     return labels
 
 
@@ -672,3 +732,277 @@ def burr_design(rng: random.Random, length: int = 6, keep: float = 0.6) -> Desig
         d = Design(set(), cells, labels, 6, min_size=1, fixed=fixed, allowed=allowed)
         if d.valid():
             return d
+
+
+def window(axis: int, at: int, lo: tuple[int, int], hi: tuple[int, int]) -> set[Voxel]:
+    """Wall cells to cut out: coordinate ``axis`` = ``at``, the other two in ``[lo, hi)``."""
+    o1, o2 = [k for k in range(3) if k != axis]
+    out = set()
+    for a in range(lo[0], hi[0]):
+        for b in range(lo[1], hi[1]):
+            v = [0, 0, 0]
+            v[axis], v[o1], v[o2] = at, a, b
+            out.add((v[0], v[1], v[2]))
+    return out
+
+
+# The puzzles: each is one hill climb with a fixed seed (see README.md). ``moves`` is the range
+# of BurrTools move counts accepted; the climb stops at the first design in it.
+SPECS = [
+    # cage + 2 pieces; the cage may grow up to ``base`` cells into the cavity (a maze)
+    dict(kind="cage", cavity=(3, 3, 3), p=2, windows=[(0, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
+         base=6, seed=0, moves=(5, 6), iters=20000),
+    dict(kind="cage", cavity=(3, 3, 3), p=2, windows=[(2, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
+         base=6, seed=2, moves=(11, 13), iters=20000),
+    # cage + 3 pieces
+    dict(kind="cage", cavity=(3, 3, 3), p=3, windows=[(1, 0, (1, 1), (3, 3))], empty=(8, 2, 9),
+         seed=3, moves=(8, 8), iters=20000),
+    dict(kind="cage", cavity=(3, 3, 3), p=3, windows=[(0, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
+         seed=0, moves=(14, 18), iters=20000, check_each=False),
+    # cage + 4 pieces
+    dict(kind="cage", cavity=(3, 3, 3), p=4, windows=[(0, 0, (1, 1), (3, 3))], empty=(8, 2, 9),
+         seed=0, moves=(12, 12), iters=20000),
+    dict(kind="cage", cavity=(3, 3, 3), p=4, windows=[(0, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
+         seed=3, moves=(18, 21), iters=20000),
+    # 6-piece burrs, scored from the neat assembly
+    dict(kind="burr", length=6, seed=0, moves=(5, 7), iters=10000, deepest=False,
+         check_each=False),
+    dict(kind="burr", length=8, seed=3, moves=(7, 10), iters=10000, deepest=False,
+         check_each=False),
+    # cage + 5 pieces
+    dict(kind="cage", cavity=(4, 3, 3), p=5, windows=[(0, 5, (1, 1), (3, 3))], empty=(9, 2, 10),
+         seed=2, moves=(10, 10), iters=15000),
+    dict(kind="cage", cavity=(4, 3, 3), p=5, windows=[(0, 5, (1, 1), (3, 3))], empty=(9, 2, 10),
+         seed=0, moves=(22, 25), iters=15000),
+    # cage + 6 pieces
+    dict(kind="cage", cavity=(4, 4, 3), p=6, windows=[(0, 5, (1, 1), (3, 3))], empty=(10, 3, 11),
+         seed=0, moves=(7, 7), iters=6000, max_states=10000),
+    dict(kind="cage", cavity=(4, 4, 3), p=6, windows=[(0, 5, (1, 1), (3, 3))], empty=(10, 3, 11),
+         seed=0, moves=(17, 22), iters=10000, max_states=10000),
+    # cage + 7 pieces
+    dict(kind="cage", cavity=(4, 4, 3), p=7, windows=[(2, 4, (2, 2), (4, 4))], empty=(9, 3, 10),
+         seed=0, moves=(5, 6), iters=6000, max_states=10000),
+    dict(kind="cage", cavity=(4, 4, 3), p=7, windows=[(0, 5, (1, 1), (3, 3))], empty=(9, 3, 10),
+         seed=0, moves=(16, 20), iters=15000, max_states=10000),
+]
+
+BURR_NAMES = ["x1", "x2", "y1", "y2", "z1", "z2"]
+
+
+def build(spec: dict, rng: random.Random) -> tuple[Design, list[str], str]:
+    """The start design of a spec, the piece names and a description."""
+    if spec["kind"] == "burr":
+        L = spec["length"]
+        d = burr_design(rng, length=L, keep=spec.get("keep", 0.7))
+        return d, BURR_NAMES, (f"a 6-piece burr of 2 x 2 x {L} sticks (three parallel pairs "
+                               "along x, y and z) with random notches")
+    cav = spec["cavity"]
+    wins = [window(*w) for w in spec["windows"]]
+    shell, cells = cage(cav, wins)
+    p = spec["p"]
+    empty0, emin, emax = spec["empty"]
+    base = spec.get("base", 0)
+    shadows = []
+    for w, (axis, _, _, _) in zip(wins, spec["windows"]):
+        o1, o2 = [k for k in range(3) if k != axis]
+        shadows.append((axis, {(v[o1], v[o2]) for v in w}))
+    d = Design(shell, cells, {}, p, min_size=spec.get("min_size", 3), min_empty=emin, max_empty=emax,
+               grow_base=base > 0, max_base_cells=base, windows=shadows)
+    d.labels = grow(cells, p, len(cells) - empty0, rng, ok=d.passable)
+    d.max_empty = max(emax, sum(1 for v in cells if d.labels[v] == 0))
+    cx, cy, cz = cav
+    wtxt = []
+    for axis, at, lo, hi in spec["windows"]:
+        side = "+-"[at == 0] + "xyz"[axis]
+        wtxt.append(f"a {hi[0] - lo[0]} x {hi[1] - lo[1]} window in the {side} wall")
+    text = (f"a cage {cx + 2} x {cy + 2} x {cz + 2} around a {cx} x {cy} x {cz} cavity with "
+            + " and ".join(wtxt) + f", {p} polycubes inside")
+    if base:
+        text += f" (the cage may grow up to {base} cells into the cavity)"
+    names = ["cage"] + [chr(ord("A") + k) for k in range(p)]
+    return d, names, text
+
+
+def describe_moves(res: SearchResult, names: list[str]) -> str:
+    """``A+x1 BC-z2 ... A+x out``: the move sequence of a first separation."""
+    def group(s: int) -> str:
+        return "".join(names[j] if len(names[j]) == 1 else names[j] + "," for j in
+                       range(len(names)) if s >> j & 1).rstrip(",")
+    parts = [f"{group(s)}{DIR_NAMES[d]}{k}" for s, d, k in res.steps]
+    parts.append(f"{group(res.split)}{DIR_NAMES[res.direction]} out")
+    return " ".join(parts)
+
+
+def json_text(name: str, names: list[str], pieces: list[set[Voxel]]) -> str:
+    """The assembly file, one box a line."""
+    lines = ["{", ' "format": 1,', f' "name": {json.dumps(name)},', ' "dimension": 3,',
+             f' "base": {json.dumps(names[0])},', ' "parts": [']
+    for k, (nm, p) in enumerate(zip(names, pieces)):
+        boxes = merge_boxes(p)
+        lines.append(f'  {{"name": {json.dumps(nm)}, "boxes": [')
+        lines += ["   " + json.dumps(b) + ("," if i < len(boxes) - 1 else "")
+                  for i, b in enumerate(boxes)]
+        lines.append("  ]}" + ("," if k < len(pieces) - 1 else ""))
+    lines += [" ]", "}"]
+    return "\n".join(lines) + "\n"
+
+
+def make(spec: dict, log=None):
+    """Run one spec's climb; returns a record of the puzzle found, or None."""
+    rng = random.Random(spec["seed"])
+    design, names, text = build(spec, rng)
+    lo, hi = spec["moves"]
+    got = climb(design, rng, lo, hi, spec["iters"], spec.get("max_states", 5000),
+                deepest=spec.get("deepest", True), check_each=spec.get("check_each", True),
+                inside=spec.get("inside", True), log=log)
+    if got is None:
+        return None
+    placed, iters = got
+    res = first_separation(placed, max_states=500_000)
+    ok, levels, _ = full_disassembly(placed, max_states=500_000)
+    if res.status != "separated" or not lo <= res.moves <= hi or ok is not True:
+        raise AssertionError(f"re-check failed: {res}, complete disassembly {ok}")
+    return dict(names=names, pieces=placed, res=res, levels=levels, iters=iters, text=text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", metavar="XMPUZZLE", help="report the BurrTools moves of a file")
+    ap.add_argument("--only", type=int, nargs="*", help="run only these spec indices (no files)")
+    ap.add_argument("--seeds", type=int, nargs=2, help="with --only: try these seeds [a, b)")
+    ap.add_argument("-v", "--verbose", action="store_true")
+    args = ap.parse_args(argv)
+    if args.check:
+        pieces, stored = read_xmpuzzle(args.check)
+        t0 = time.time()
+        res = first_separation(pieces)
+        print(f"{args.check}: {len(pieces)} pieces, {res.status}, moves {res.moves} "
+              f"(stored separation: {stored}), {res.states} states, {time.time() - t0:.2f} s")
+        return 0
+    log = print if args.verbose else None
+    if args.only is not None:
+        for k in args.only:
+            seeds = range(*args.seeds) if args.seeds else [SPECS[k]["seed"]]
+            for seed in seeds:
+                spec = dict(SPECS[k], seed=seed)
+                t0 = time.time()
+                rec = make(spec, log)
+                msg = "none" if rec is None else f"{rec['res'].moves} moves after {rec['iters']}"
+                print(f"spec {k} seed {seed}: {msg} ({time.time() - t0:.1f} s)", flush=True)
+        return 0
+    return write_all(log)
+
+
+README_HEAD = """\
+# Voxel puzzles (BurrTools moves)
+
+Unit-cube puzzles of 3-8 pieces whose first separation needs 5-25 moves counted as BurrTools
+counts them. Generated by `make_voxel.py` (numpy and the standard library only; it does not use
+the project's planners); regenerate with
+
+```sh
+.venv/bin/python examples/voxel/make_voxel.py        # about {minutes} on the project's machine
+```
+
+Each `NAME.json` is an assembly file (format 1, every part a union of axis-aligned boxes, the
+voxels of a piece merged greedily into maximal boxes: runs along x, then rows along y, then
+layers along z). `NAME.expected.json` gives `burr_moves` (the BurrTools move count of the first
+separation), `states_explored` and, in `notes`, how the puzzle was made, the move counts of the
+separations of a complete disassembly and one shortest move sequence (`AB+x2`: pieces A and B
+slide 2 units along +x; the cage, or the burr's stick `x1`, stays fixed; `out`: to infinity).
+
+## How moves are counted
+
+A state is the integer offset of every piece, the base fixed. One move slides one nonempty set
+of pieces by k >= 1 whole units along one of +x, -x, +y, -y, +z, -z, every unit step free of
+overlaps (sliding a set that holds the base is the same as sliding the rest the other way, so
+only sets without the base are tried). The first separation is a move that slides a set away
+forever; `burr_moves` counts the moves up to and including it, as BurrTools' level does (its
+stored separation has `states - 1` moves, the last state holding the removed pieces at
++-20000): a piece that can be pulled out at once counts 1. The number is the length of a
+shortest sequence, from a breadth-first search over states (offsets kept within the puzzle's
+size plus 2 on every side, at most 500000 states; no search here came near either bound).
+`states_explored` is the number of distinct states at most `burr_moves - 1` moves from the
+start (all the BFS levels searched, so it does not depend on the order of expansion).
+
+The counting was checked on the three BurrTools files in `../shared/data/burr/`
+(`make_voxel.py --check FILE`): AlPackino 1 move, CubeInCage 4, PelikanBurr 98 (the comment in
+that file says "It takes 98 moves to get the first piece out of the box"), each equal to the
+stored separation's `states - 1`.
+
+## How the puzzles were made
+
+* **Cages**: a box with walls one voxel thick around a cavity (3 x 3 x 3 to 4 x 4 x 3) with a
+  window cut in one wall; p = 2-7 seeds grown at random into connected polycubes filling all
+  but 9-11 cavity cells. In the 3-piece puzzles the cage may also grow a few cells into the
+  cavity (a maze).
+* **Burrs**: six 2 x 2 x L sticks (L = 6 or 8) in three parallel pairs; every cell where two or
+  three sticks' regions cross goes to one of them or stays empty (notches), each stick connected.
+* **Search**: hill climbing with a fixed seed. A mutation relabels one cell (empty, or a
+  neighbouring piece; in burrs one of the sticks crossing there), keeping every piece connected.
+  The score is the move count of the first separation, ties broken by fewer states; a mutation
+  lowering it is undone (kept with probability 0.02). For the cages the score is taken from the
+  *deepest start*: every state reachable without separating is explored, a breadth-first search
+  from all states that allow a separation gives each state its distance, and the farthest state
+  becomes the puzzle's assembled position (as BurrTools users pick the assembly of highest
+  level); so pieces need not sit where they were grown, and may poke into the window. The burrs
+  are scored from their neat assembled position. The climb stops at the first design whose
+  count is in the spec's range and that also comes apart completely BurrTools-style (after each
+  separation both sides are taken apart again, no backtracking); that complete disassembly is
+  what makes the verdict `disassemblable` safe for a planner that does backtrack.
+
+## The puzzles
+
+| name | pieces | voxels | moves | states | complete disassembly (moves per separation) |
+|---|---|---|---|---|---|
+"""
+
+
+def write_all(log=None) -> int:
+    t0 = time.time()
+    for old in HERE.glob("*.json"):
+        old.unlink()
+    rows = []
+    used: set[str] = set()
+    for k, spec in enumerate(SPECS):
+        t1 = time.time()
+        rec = make(spec, log)
+        if rec is None:
+            print(f"spec {k}: nothing found within {spec['iters']} mutations", flush=True)
+            continue
+        res, names, pieces = rec["res"], rec["names"], rec["pieces"]
+        n = len(pieces)
+        name = f"{spec['kind']}-{n}p-{res.moves}m"
+        while name in used:
+            name += "b"
+        used.add(name)
+        start = ("started from the state of its component farthest from any separation"
+                 if spec.get("deepest", True) else "started from its neat assembled position")
+        last = describe_moves(res, names).split()[-2]
+        notes = (f"{rec['text'][0].upper() + rec['text'][1:]}. Found by hill climbing (seed "
+                 f"{spec['seed']}, {rec['iters']} mutations), {start}. BurrTools-style: "
+                 f"{res.moves} moves to the first separation (the last slides {last} away); "
+                 f"a complete disassembly without backtracking has the separations "
+                 f"{'.'.join(map(str, rec['levels']))}. One shortest sequence: "
+                 f"{describe_moves(res, names)}.")
+        (HERE / f"{name}.json").write_text(json_text(name, names, pieces))
+        expected = {"method": "translational", "parts": n, "verdict": "disassemblable",
+                    "burr_moves": res.moves, "states_explored": res.states, "notes": notes}
+        (HERE / f"{name}.expected.json").write_text(json.dumps(expected, indent=2) + "\n")
+        sizes = "+".join(str(len(p)) for p in pieces)
+        rows.append(f"| {name} | {n} | {sizes} | {res.moves} | {res.states} | "
+                    f"{'.'.join(map(str, rec['levels']))} |")
+        print(f"{name}: {n} pieces ({sizes} voxels), {res.moves} moves, {res.states} states, "
+              f"{rec['iters']} mutations, {time.time() - t1:.1f} s", flush=True)
+    total = time.time() - t0
+    minutes = f"{max(1, round(total / 60))} min" if total > 90 else f"{round(total)} s"
+    text = README_HEAD.replace("{minutes}", minutes) + "\n".join(rows) + "\n"
+    text += ("\n`voxels` lists the pieces' sizes, the base (cage, or the burr's stick `x1`) "
+             "first; `moves` is `burr_moves`, `states` is `states_explored`.\n")
+    (HERE / "README.md").write_text(text)
+    print(f"{len(rows)} puzzles in {total:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
