@@ -292,3 +292,21 @@ def test_3d_engines_agree(asm):
     d = search(system, time_limit=5)
     if "unknown" not in (m.verdict, d.verdict):
         assert m.verdict == d.verdict
+
+
+VOXEL = sorted(
+    p for p in (MAZE.parent / "voxel").glob("*.json") if not p.name.endswith(".expected.json")
+)
+
+
+@pytest.mark.parametrize("path", VOXEL, ids=[p.stem for p in VOXEL])
+def test_voxel_puzzles_first_separation_with_burrtools_move_count(path):
+    """Every voxel puzzle comes apart, in exactly as many moves as BurrTools counts (its count
+    includes the move that removes the pieces, ours ends before that escape)."""
+    import json
+
+    expected = json.loads(path.with_name(path.stem + ".expected.json").read_text())
+    system = compile_translational(load(str(path)))
+    r = search_moves(system, time_limit=30)
+    assert r.verdict == "disassemblable"
+    assert r.stats["moves"] + 1 == expected["burr_moves"]
