@@ -42,6 +42,7 @@ unit: $(STAMP)
 bench: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(VENV)/bin/assemblyplan bench unbounded --planning
 	$(VENV)/bin/assemblyplan bench mhanded examples
+	$(VENV)/bin/assemblyplan bench translational examples examples/voxel --runs auto
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache
