@@ -2,8 +2,10 @@
 
 Run from the repository root::
 
-    .venv/bin/python examples/voxel/make_voxel.py            # search with fixed seeds, write files
-    .venv/bin/python examples/voxel/make_voxel.py --check F  # moves of a BurrTools .xmpuzzle file
+    .venv/bin/python examples/voxel/make_voxel.py             # search (fixed seeds), write files
+    .venv/bin/python examples/voxel/make_voxel.py --verify    # recount the files by brute force
+    .venv/bin/python examples/voxel/make_voxel.py --check F   # moves of a BurrTools .xmpuzzle
+    .venv/bin/python examples/voxel/make_voxel.py --only 3 --seeds 0 8 -v  # try seeds for SPECS[3]
 
 Self-contained (numpy and the standard library only; nothing of ``assemblyplan`` is imported).
 
@@ -20,14 +22,13 @@ be pulled out at once has 1 move. The breadth-first search finds the fewest.
 from __future__ import annotations
 
 import argparse
-import bisect
+import contextlib
 import gzip
 import json
 import random
 import sys
 import time
 import xml.etree.ElementTree as ET
-from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -52,7 +53,7 @@ class PairTable:
     the set of differences and walks along each axis within its extent.
     """
 
-    __slots__ = ("diff", "lo", "hi", "cache")
+    __slots__ = ("cache", "diff", "hi", "lo")
 
     def __init__(self, a: set[Voxel], b: set[Voxel]) -> None:
         self.diff = {(bx - ax, by - ay, bz - az) for ax, ay, az in a for bx, by, bz in b}
@@ -118,8 +119,17 @@ class SearchResult:
     set (bitmask over the pieces) and ``direction`` its direction index.
     """
 
-    def __init__(self, status, moves=None, states=0, path=None, steps=None, split=None,
-                 direction=None, pruned=False):
+    def __init__(
+        self,
+        status,
+        moves=None,
+        states=0,
+        path=None,
+        steps=None,
+        split=None,
+        direction=None,
+        pruned=False,
+    ):
         self.status = status
         self.moves = moves
         self.states = states
@@ -152,7 +162,7 @@ class Mover:
         self.pruned = False
 
     def expand(self, state: tuple[int, ...]):
-        """``(split, direction, [])`` when a set can leave to infinity, else ``(None, None, moves)``.
+        """``(split, direction, [])`` if a set can leave to infinity, else ``(None, None, moves)``.
 
         ``moves`` lists ``(new_state, (set bitmask, direction, units))`` for every set that can
         slide, every distance it can slide.
@@ -162,9 +172,12 @@ class Mover:
         bound = self.bound
         # free distances dd[d][j][i]: piece j sliding along d relative to piece i
         dd = [[[INF] * n for _ in range(n)] for _ in range(6)]
-        for (j, i) in self.pairs:
-            r = (state[3 * j] - state[3 * i], state[3 * j + 1] - state[3 * i + 1],
-                 state[3 * j + 2] - state[3 * i + 2])
+        for j, i in self.pairs:
+            r = (
+                state[3 * j] - state[3 * i],
+                state[3 * j + 1] - state[3 * i + 1],
+                state[3 * j + 2] - state[3 * i + 2],
+            )
             t = self.tables[(j, i)].dist(r)
             if t is None:
                 raise AssertionError(f"pieces {j} and {i} overlap in a reached state")
@@ -229,8 +242,12 @@ class Mover:
         return None, None, out
 
 
-def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin: int = 2,
-                     max_moves: int | None = None) -> SearchResult:
+def first_separation(
+    pieces: list[set[Voxel]],
+    max_states: int = 300_000,
+    margin: int = 2,
+    max_moves: int | None = None,
+) -> SearchResult:
     """Breadth-first search for the fewest BurrTools moves to the first separation.
 
     ``pieces[0]`` is the base (fixed). Offsets of the other pieces are kept within the bounding
@@ -252,9 +269,16 @@ def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin
             split, d, moves = mover.expand(state)
             if split is not None:
                 path, steps = _trace(parent, state)
-                return SearchResult("separated", moves=depth + 1, states=seen_before_level,
-                                    path=path, steps=steps, split=split, direction=d,
-                                    pruned=mover.pruned)
+                return SearchResult(
+                    "separated",
+                    moves=depth + 1,
+                    states=seen_before_level,
+                    path=path,
+                    steps=steps,
+                    split=split,
+                    direction=d,
+                    pruned=mover.pruned,
+                )
             for tn, step in moves:
                 if tn not in parent:
                     parent[tn] = (state, step)
@@ -266,8 +290,9 @@ def first_separation(pieces: list[set[Voxel]], max_states: int = 300_000, margin
     return SearchResult("stuck", states=len(parent), pruned=mover.pruned)
 
 
-def deepest_start(pieces: list[set[Voxel]], max_states: int = 100_000, margin: int = 2,
-                  inside: bool = False):
+def deepest_start(
+    pieces: list[set[Voxel]], max_states: int = 100_000, margin: int = 2, inside: bool = False
+):
     """The state of the start's component farthest (in moves) from any separation.
 
     Explores every state reachable without separating (a state from which some set can leave
@@ -322,8 +347,10 @@ def deepest_start(pieces: list[set[Voxel]], max_states: int = 100_000, margin: i
     if inside:
         lo = [min(v[k] for v in pieces[0]) for k in range(3)]
         hi = [max(v[k] for v in pieces[0]) for k in range(3)]
-        boxes = [([min(v[k] for v in p) for k in range(3)], [max(v[k] for v in p) for k in range(3)])
-                 for p in pieces]
+        boxes = [
+            ([min(v[k] for v in p) for k in range(3)], [max(v[k] for v in p) for k in range(3)])
+            for p in pieces
+        ]
 
         def within(st: tuple[int, ...]) -> bool:
             for j, (plo, phi) in enumerate(boxes):
@@ -359,7 +386,7 @@ def place(pieces: list[set[Voxel]], state: tuple[int, ...]) -> list[set[Voxel]]:
     """The pieces moved by the offsets of ``state``."""
     out = []
     for j, p in enumerate(pieces):
-        ox, oy, oz = state[3 * j: 3 * j + 3]
+        ox, oy, oz = state[3 * j : 3 * j + 3]
         out.append({(x + ox, y + oy, z + oz) for x, y, z in p})
     return out
 
@@ -427,23 +454,28 @@ def merge_boxes(vox: set[Voxel]) -> list[list[int]]:
 # BurrTools files (for checking the move count against BurrTools' stored disassemblies)
 
 
-def read_xmpuzzle(path: str | Path):
-    """Pieces (voxel sets, placed as in the first stored assembly) and the stored root moves."""
+ORIENTATIONS = Path("/work/shared/formats/burrtools-orientations.json")
+
+
+def read_xmpuzzle(path: str | Path, orientations: Path = ORIENTATIONS):
+    """Pieces (voxel sets, placed as in the first stored assembly) and the stored root moves.
+
+    Only the first problem and its first solution are read; groups are ignored. ``orientations``
+    is the table of BurrTools' 48 orientation matrices (``burrtools-orientations.json``).
+    """
     raw = Path(path).read_bytes()
-    try:
+    with contextlib.suppress(OSError):
         raw = gzip.decompress(raw)
-    except OSError:
-        pass
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         text = raw.decode("latin-1")
     root = ET.fromstring(text)
-    orient = json.loads((Path("/work/shared/formats/burrtools-orientations.json")).read_text())
+    orient = json.loads(Path(orientations).read_text())
     mats = [np.array(m) for m in orient["matrices"]]
     shapes = []
     for v in root.find("shapes").findall("voxel"):
-        X, Y, Z = int(v.get("x")), int(v.get("y")), int(v.get("z"))
+        X, Y = int(v.get("x")), int(v.get("y"))
         hot = np.array([int(v.get(k, 0)) for k in ("hx", "hy", "hz")])
         cells = []
         i = 0
@@ -462,7 +494,7 @@ def read_xmpuzzle(path: str | Path):
     nums = [int(t) for t in sol.find("assembly").text.split()]
     pieces = []
     for k, sid in enumerate(ids):
-        x, y, z, t = nums[4 * k: 4 * k + 4]
+        x, y, z, t = nums[4 * k : 4 * k + 4]
         cells, hot = shapes[sid]
         placed = (mats[t] @ (cells - hot).T).T + np.array([x, y, z])
         pieces.append({tuple(int(c) for c in row) for row in placed})
@@ -511,12 +543,21 @@ class Design:
     cage grows into the cavity, making a maze).
     """
 
-    def __init__(self, base: set[Voxel], cells: list[Voxel], labels: dict[Voxel, int], p: int,
-                 min_size: int = 2, max_empty: int = 999, min_empty: int = 0,
-                 fixed: dict[Voxel, int] | None = None,
-                 allowed: dict[Voxel, tuple[int, ...]] | None = None,
-                 grow_base: bool = False, max_base_cells: int = 0,
-                 windows: list[tuple[int, set[tuple[int, int]]]] | None = None) -> None:
+    def __init__(
+        self,
+        base: set[Voxel],
+        cells: list[Voxel],
+        labels: dict[Voxel, int],
+        p: int,
+        min_size: int = 2,
+        max_empty: int = 999,
+        min_empty: int = 0,
+        fixed: dict[Voxel, int] | None = None,
+        allowed: dict[Voxel, tuple[int, ...]] | None = None,
+        grow_base: bool = False,
+        max_base_cells: int = 0,
+        windows: list[tuple[int, set[tuple[int, int]]]] | None = None,
+    ) -> None:
         self.windows = windows or []
         self.grow_base = grow_base
         self.max_base_cells = max_base_cells
@@ -607,20 +648,31 @@ class Design:
         self.labels[v] = old
 
 
-def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
-          max_states: int, deepest: bool = True, check_each: bool = True, inside: bool = True,
-          log=None):
+def climb(
+    design: Design,
+    rng: random.Random,
+    lo: int,
+    hi: int,
+    iters: int,
+    max_states: int,
+    deepest: bool = True,
+    check_each: bool = True,
+    inside: bool = True,
+    log=None,
+):
     """Hill climbing on the move count of the first separation.
 
     With ``deepest`` the score of a design is the move count from the state of its component
-    farthest from any separation (:func:`deepest_start`), otherwise from the design's own
-    placement (:func:`first_separation`); it is 0 when no separation is reachable, when more
-    than ``max_states`` states were needed, or when the puzzle does not come apart completely
-    from that start (:func:`full_disassembly`). Ties are broken by fewer states (a tighter
-    puzzle). A mutation that lowers the score is undone (but kept with probability 0.02, to
-    leave plateaus). Stops at the first design whose score is in ``lo..hi``; returns
-    ``(pieces, iterations)`` with the pieces placed at that start, or None after ``iters``
-    mutations.
+    farthest from any separation (:func:`deepest_start`; with ``inside`` only states with every
+    piece inside the base's bounding box count), otherwise from the design's own placement
+    (:func:`first_separation`); it is 0 when no separation is reachable or more than
+    ``max_states`` states were needed. A score in ``lo..hi`` (and, with ``check_each``, any
+    score above the current one) counts only when the puzzle also comes apart completely from
+    that start (:func:`full_disassembly`), else it is 0. A mutation that lowers the score is
+    undone (but kept with probability 0.02, to leave plateaus); equal scores are kept (neutral
+    drift); scores above ``hi`` are undone. Stops at the first design whose score is in
+    ``lo..hi``; returns ``(pieces, iterations)`` with the pieces placed at that start, or None
+    after ``iters`` mutations.
     """
 
     def score(d: Design):
@@ -631,7 +683,7 @@ def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
             res = first_separation(pieces, max_states=max_states)
             level = res.moves if res.status == "separated" else 0
             state, size = (0,) * (3 * len(pieces)), res.states
-        if level and lo <= level <= hi or (check_each and level > key[0]):
+        if (level and lo <= level <= hi) or (check_each and level > key[0]):
             ok, _, _ = full_disassembly(place(pieces, state), max_states)
             if ok is not True:
                 level = 0
@@ -647,7 +699,7 @@ def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
         if rec is None:
             return None
         k2, s2 = score(design)
-        if k2[0] > hi or (k2 < key and rng.random() >= 0.02):
+        if k2[0] > hi or (k2[0] < key[0] and rng.random() >= 0.02):
             design.undo(rec)
             continue
         key, state = k2, s2
@@ -658,15 +710,14 @@ def climb(design: Design, rng: random.Random, lo: int, hi: int, iters: int,
     return None
 
 
-def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random,
-         ok=None) -> dict[Voxel, int]:
+def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random, ok=None) -> dict[Voxel, int]:
     """Random connected polycubes: p seeds grown one neighbouring cell at a time.
 
     ``ok(voxels)``, when given, must hold for every grown piece; growth stops early when no
     piece can grow (after 50 fruitless tries in a row).
     """
     cellset = set(cells)
-    labels = {v: 0 for v in cells}
+    labels = dict.fromkeys(cells, 0)
     for lab, v in enumerate(rng.sample(cells, p), start=1):
         labels[v] = lab
     count = p
@@ -674,8 +725,9 @@ def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random,
     while count < filled and fails < 50:
         lab = rng.randint(1, p)
         piece = {v for v, l2 in labels.items() if l2 == lab}
-        front = sorted({(x + dx, y + dy, z + dz) for (x, y, z) in piece
-                        for dx, dy, dz in NEIGH} & cellset)
+        front = sorted(
+            {(x + dx, y + dy, z + dz) for (x, y, z) in piece for dx, dy, dz in NEIGH} & cellset
+        )
         front = [w for w in front if labels[w] == 0]
         if not front:
             fails += 1
@@ -693,7 +745,8 @@ def grow(cells: list[Voxel], p: int, filled: int, rng: random.Random,
 def cage(cavity: tuple[int, int, int], openings: list[set[Voxel]]):
     """A box with walls 1 thick around a cavity at (1..cx, 1..cy, 1..cz), minus the openings."""
     cx, cy, cz = cavity
-    shell = box_voxels(0, 0, 0, cx + 2, cy + 2, cz + 2) - box_voxels(1, 1, 1, cx + 1, cy + 1, cz + 1)
+    shell = box_voxels(0, 0, 0, cx + 2, cy + 2, cz + 2)
+    shell -= box_voxels(1, 1, 1, cx + 1, cy + 1, cz + 1)
     for o in openings:
         shell -= o
     cells = sorted(box_voxels(1, 1, 1, cx + 1, cy + 1, cz + 1))
@@ -748,43 +801,54 @@ def window(axis: int, at: int, lo: tuple[int, int], hi: tuple[int, int]) -> set[
 
 # The puzzles: each is one hill climb with a fixed seed (see README.md). ``moves`` is the range
 # of BurrTools move counts accepted; the climb stops at the first design in it.
+W_PX3 = [(0, 4, (1, 1), (3, 3))]  # 2 x 2 windows in the walls of a 3 x 3 x 3 cavity
+W_MX3 = [(0, 0, (1, 1), (3, 3))]
+W_MY3 = [(1, 0, (1, 1), (3, 3))]
+W_PZ3 = [(2, 4, (1, 1), (3, 3))]
+W_PX4 = [(0, 5, (1, 1), (3, 3))]  # in the +x wall of a cavity 4 long in x
+W_PZ4 = [(2, 4, (2, 2), (4, 4))]  # in the top of a 4 x 4 x 3 cavity
+
+# ``empty``: (cells left empty by the growth, fewest and most empty cells a mutation may leave);
+# ``strict``: regrow until at most that many are empty (else growth may stop earlier).
+# fmt: off
 SPECS = [
     # cage + 2 pieces; the cage may grow up to ``base`` cells into the cavity (a maze)
-    dict(kind="cage", cavity=(3, 3, 3), p=2, windows=[(0, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
-         base=6, seed=0, moves=(5, 6), iters=20000),
-    dict(kind="cage", cavity=(3, 3, 3), p=2, windows=[(2, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
-         base=6, seed=2, moves=(11, 13), iters=20000),
+    {"kind": "cage", "cavity": (3, 3, 3), "p": 2, "windows": W_PX3, "empty": (8, 2, 9),
+     "base": 6, "seed": 2, "moves": (5, 6), "iters": 20000},
+    {"kind": "cage", "cavity": (3, 3, 3), "p": 2, "windows": W_PZ3, "empty": (10, 2, 12),
+     "base": 6, "seed": 2, "moves": (10, 13), "iters": 20000, "strict": False},
     # cage + 3 pieces
-    dict(kind="cage", cavity=(3, 3, 3), p=3, windows=[(1, 0, (1, 1), (3, 3))], empty=(8, 2, 9),
-         seed=3, moves=(8, 8), iters=20000),
-    dict(kind="cage", cavity=(3, 3, 3), p=3, windows=[(0, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
-         seed=0, moves=(14, 18), iters=20000, check_each=False),
+    {"kind": "cage", "cavity": (3, 3, 3), "p": 3, "windows": W_MY3, "empty": (8, 2, 9),
+     "seed": 0, "moves": (8, 8), "iters": 20000},
+    {"kind": "cage", "cavity": (3, 3, 3), "p": 3, "windows": W_PX3, "empty": (8, 2, 9),
+     "seed": 0, "moves": (14, 18), "iters": 20000, "check_each": False, "strict": False},
     # cage + 4 pieces
-    dict(kind="cage", cavity=(3, 3, 3), p=4, windows=[(0, 0, (1, 1), (3, 3))], empty=(8, 2, 9),
-         seed=0, moves=(12, 12), iters=20000),
-    dict(kind="cage", cavity=(3, 3, 3), p=4, windows=[(0, 4, (1, 1), (3, 3))], empty=(8, 2, 9),
-         seed=3, moves=(18, 21), iters=20000),
+    {"kind": "cage", "cavity": (3, 3, 3), "p": 4, "windows": W_MX3, "empty": (8, 2, 9),
+     "seed": 0, "moves": (12, 12), "iters": 20000},
+    {"kind": "cage", "cavity": (3, 3, 3), "p": 4, "windows": W_PX3, "empty": (8, 2, 9),
+     "seed": 1, "moves": (13, 16), "iters": 20000},
     # 6-piece burrs, scored from the neat assembly
-    dict(kind="burr", length=6, seed=0, moves=(5, 7), iters=10000, deepest=False,
-         check_each=False),
-    dict(kind="burr", length=8, seed=3, moves=(7, 10), iters=10000, deepest=False,
-         check_each=False),
+    {"kind": "burr", "length": 6, "seed": 0, "moves": (6, 7), "iters": 10000,
+     "deepest": False, "check_each": False},
+    {"kind": "burr", "length": 8, "seed": 2, "moves": (7, 10), "iters": 10000,
+     "deepest": False, "check_each": False},
     # cage + 5 pieces
-    dict(kind="cage", cavity=(4, 3, 3), p=5, windows=[(0, 5, (1, 1), (3, 3))], empty=(9, 2, 10),
-         seed=2, moves=(10, 10), iters=15000),
-    dict(kind="cage", cavity=(4, 3, 3), p=5, windows=[(0, 5, (1, 1), (3, 3))], empty=(9, 2, 10),
-         seed=0, moves=(22, 25), iters=15000),
+    {"kind": "cage", "cavity": (4, 3, 3), "p": 5, "windows": W_PX4, "empty": (9, 2, 10),
+     "seed": 1, "moves": (10, 10), "iters": 15000},
+    {"kind": "cage", "cavity": (4, 3, 3), "p": 5, "windows": W_PX4, "empty": (9, 2, 10),
+     "seed": 2, "moves": (22, 25), "iters": 15000, "strict": False},
     # cage + 6 pieces
-    dict(kind="cage", cavity=(4, 4, 3), p=6, windows=[(0, 5, (1, 1), (3, 3))], empty=(10, 3, 11),
-         seed=0, moves=(7, 7), iters=6000, max_states=10000),
-    dict(kind="cage", cavity=(4, 4, 3), p=6, windows=[(0, 5, (1, 1), (3, 3))], empty=(10, 3, 11),
-         seed=0, moves=(17, 22), iters=10000, max_states=10000),
+    {"kind": "cage", "cavity": (4, 4, 3), "p": 6, "windows": W_PX4, "empty": (10, 3, 11),
+     "seed": 1, "moves": (7, 7), "iters": 6000, "max_states": 10000},
+    {"kind": "cage", "cavity": (4, 4, 3), "p": 6, "windows": W_PX4, "empty": (10, 3, 11),
+     "seed": 5, "moves": (14, 20), "iters": 15000, "max_states": 10000},
     # cage + 7 pieces
-    dict(kind="cage", cavity=(4, 4, 3), p=7, windows=[(2, 4, (2, 2), (4, 4))], empty=(9, 3, 10),
-         seed=0, moves=(5, 6), iters=6000, max_states=10000),
-    dict(kind="cage", cavity=(4, 4, 3), p=7, windows=[(0, 5, (1, 1), (3, 3))], empty=(9, 3, 10),
-         seed=0, moves=(16, 20), iters=15000, max_states=10000),
+    {"kind": "cage", "cavity": (4, 4, 3), "p": 7, "windows": W_PZ4, "empty": (9, 3, 10),
+     "seed": 0, "moves": (6, 8), "iters": 6000, "max_states": 10000},
+    {"kind": "cage", "cavity": (4, 4, 3), "p": 7, "windows": W_PX4, "empty": (9, 3, 10),
+     "seed": 3, "moves": (16, 20), "iters": 15000, "max_states": 10000},
 ]
+# fmt: on
 
 BURR_NAMES = ["x1", "x2", "y1", "y2", "z1", "z2"]
 
@@ -794,8 +858,14 @@ def build(spec: dict, rng: random.Random) -> tuple[Design, list[str], str]:
     if spec["kind"] == "burr":
         L = spec["length"]
         d = burr_design(rng, length=L, keep=spec.get("keep", 0.7))
-        return d, BURR_NAMES, (f"a 6-piece burr of 2 x 2 x {L} sticks (three parallel pairs "
-                               "along x, y and z) with random notches")
+        return (
+            d,
+            BURR_NAMES,
+            (
+                f"a 6-piece burr of 2 x 2 x {L} sticks (three parallel pairs "
+                "along x, y and z) with random notches"
+            ),
+        )
     cav = spec["cavity"]
     wins = [window(*w) for w in spec["windows"]]
     shell, cells = cage(cav, wins)
@@ -803,20 +873,38 @@ def build(spec: dict, rng: random.Random) -> tuple[Design, list[str], str]:
     empty0, emin, emax = spec["empty"]
     base = spec.get("base", 0)
     shadows = []
-    for w, (axis, _, _, _) in zip(wins, spec["windows"]):
+    for w, (axis, _, _, _) in zip(wins, spec["windows"], strict=True):
         o1, o2 = [k for k in range(3) if k != axis]
         shadows.append((axis, {(v[o1], v[o2]) for v in w}))
-    d = Design(shell, cells, {}, p, min_size=spec.get("min_size", 3), min_empty=emin, max_empty=emax,
-               grow_base=base > 0, max_base_cells=base, windows=shadows)
-    d.labels = grow(cells, p, len(cells) - empty0, rng, ok=d.passable)
+    d = Design(
+        shell,
+        cells,
+        {},
+        p,
+        min_size=spec.get("min_size", 3),
+        min_empty=emin,
+        max_empty=emax,
+        grow_base=base > 0,
+        max_base_cells=base,
+        windows=shadows,
+    )
+    for _ in range(1000):  # grow until the cavity is as full as asked
+        d.labels = grow(cells, p, len(cells) - empty0, rng, ok=d.passable)
+        if sum(1 for v in cells if d.labels[v] == 0) <= emax or not spec.get("strict", True):
+            break
+    else:
+        raise RuntimeError("cannot fill the cavity with passable pieces")
     d.max_empty = max(emax, sum(1 for v in cells if d.labels[v] == 0))
     cx, cy, cz = cav
     wtxt = []
     for axis, at, lo, hi in spec["windows"]:
         side = "+-"[at == 0] + "xyz"[axis]
         wtxt.append(f"a {hi[0] - lo[0]} x {hi[1] - lo[1]} window in the {side} wall")
-    text = (f"a cage {cx + 2} x {cy + 2} x {cz + 2} around a {cx} x {cy} x {cz} cavity with "
-            + " and ".join(wtxt) + f", {p} polycubes inside")
+    text = (
+        f"a cage {cx + 2} x {cy + 2} x {cz + 2} around a {cx} x {cy} x {cz} cavity with "
+        + " and ".join(wtxt)
+        + f", {p} polycubes inside"
+    )
     if base:
         text += f" (the cage may grow up to {base} cells into the cavity)"
     names = ["cage"] + [chr(ord("A") + k) for k in range(p)]
@@ -824,10 +912,16 @@ def build(spec: dict, rng: random.Random) -> tuple[Design, list[str], str]:
 
 
 def describe_moves(res: SearchResult, names: list[str]) -> str:
-    """``A+x1 BC-z2 ... A+x out``: the move sequence of a first separation."""
+    """``A+x1 BC-z2 ... A+x out``: the move sequence of a first separation.
+
+    Groups of pieces with longer names are written ``(x2,y1)``."""
+
     def group(s: int) -> str:
-        return "".join(names[j] if len(names[j]) == 1 else names[j] + "," for j in
-                       range(len(names)) if s >> j & 1).rstrip(",")
+        members = [names[j] for j in range(len(names)) if s >> j & 1]
+        if all(len(m) == 1 for m in members):
+            return "".join(members)
+        return members[0] if len(members) == 1 else "(" + ",".join(members) + ")"
+
     parts = [f"{group(s)}{DIR_NAMES[d]}{k}" for s, d, k in res.steps]
     parts.append(f"{group(res.split)}{DIR_NAMES[res.direction]} out")
     return " ".join(parts)
@@ -835,13 +929,20 @@ def describe_moves(res: SearchResult, names: list[str]) -> str:
 
 def json_text(name: str, names: list[str], pieces: list[set[Voxel]]) -> str:
     """The assembly file, one box a line."""
-    lines = ["{", ' "format": 1,', f' "name": {json.dumps(name)},', ' "dimension": 3,',
-             f' "base": {json.dumps(names[0])},', ' "parts": [']
-    for k, (nm, p) in enumerate(zip(names, pieces)):
+    lines = [
+        "{",
+        ' "format": 1,',
+        f' "name": {json.dumps(name)},',
+        ' "dimension": 3,',
+        f' "base": {json.dumps(names[0])},',
+        ' "parts": [',
+    ]
+    for k, (nm, p) in enumerate(zip(names, pieces, strict=True)):
         boxes = merge_boxes(p)
         lines.append(f'  {{"name": {json.dumps(nm)}, "boxes": [')
-        lines += ["   " + json.dumps(b) + ("," if i < len(boxes) - 1 else "")
-                  for i, b in enumerate(boxes)]
+        lines += [
+            "   " + json.dumps(b) + ("," if i < len(boxes) - 1 else "") for i, b in enumerate(boxes)
+        ]
         lines.append("  ]}" + ("," if k < len(pieces) - 1 else ""))
     lines += [" ]", "}"]
     return "\n".join(lines) + "\n"
@@ -852,39 +953,159 @@ def make(spec: dict, log=None):
     rng = random.Random(spec["seed"])
     design, names, text = build(spec, rng)
     lo, hi = spec["moves"]
-    got = climb(design, rng, lo, hi, spec["iters"], spec.get("max_states", 5000),
-                deepest=spec.get("deepest", True), check_each=spec.get("check_each", True),
-                inside=spec.get("inside", True), log=log)
+    got = climb(
+        design,
+        rng,
+        lo,
+        hi,
+        spec["iters"],
+        spec.get("max_states", 5000),
+        deepest=spec.get("deepest", True),
+        check_each=spec.get("check_each", True),
+        inside=spec.get("inside", True),
+        log=log,
+    )
     if got is None:
         return None
     placed, iters = got
     res = first_separation(placed, max_states=500_000)
     ok, levels, _ = full_disassembly(placed, max_states=500_000)
-    if res.status != "separated" or not lo <= res.moves <= hi or ok is not True:
+    if res.status != "separated" or not lo <= res.moves <= hi or ok is not True or res.pruned:
         raise AssertionError(f"re-check failed: {res}, complete disassembly {ok}")
-    return dict(names=names, pieces=placed, res=res, levels=levels, iters=iters, text=text)
+    return {
+        "names": names,
+        "pieces": placed,
+        "res": res,
+        "levels": levels,
+        "iters": iters,
+        "text": text,
+    }
+
+
+def load_voxels(path: Path) -> tuple[list[str], list[set[Voxel]]]:
+    """Names and voxel sets of an assembly file written here (base first)."""
+    doc = json.loads(path.read_text())
+    names, pieces = [], []
+    for part in doc["parts"]:
+        vox: set[Voxel] = set()
+        for x0, y0, z0, x1, y1, z1 in part["boxes"]:
+            vox |= box_voxels(x0, y0, z0, x1, y1, z1)
+        names.append(part["name"])
+        pieces.append(vox)
+    base = names.index(doc["base"])
+    order = [base] + [k for k in range(len(names)) if k != base]
+    return [names[k] for k in order], [pieces[k] for k in order]
+
+
+def brute_force(pieces: list[set[Voxel]], max_states: int = 20000) -> tuple[int, int]:
+    """The same count by plain means: ``(moves, states)``, for checking :func:`first_separation`.
+
+    Every subset of the non-base pieces, every direction, slid one unit at a time with a
+    set intersection of the moved voxels against the rest; a set that gets past the rest's
+    bounding box along the direction without meeting it leaves to infinity.
+    """
+    import itertools
+
+    n = len(pieces)
+    subsets = [c for r in range(1, n) for c in itertools.combinations(range(1, n), r)]
+
+    def moved(j: int, off) -> set[Voxel]:
+        ox, oy, oz = off
+        return {(x + ox, y + oy, z + oz) for x, y, z in pieces[j]}
+
+    start = ((0, 0, 0),) * n
+    seen = {start}
+    level = [start]
+    depth = 0
+    while level:
+        seen_before = len(seen)
+        nxt = []
+        for st in level:
+            for sub in subsets:
+                rest = [i for i in range(n) if i not in sub]
+                fixed: set[Voxel] = set().union(*(moved(i, st[i]) for i in rest))
+                for axis in range(3):
+                    flo = min(v[axis] for v in fixed)
+                    fhi = max(v[axis] for v in fixed)
+                    for sign in (1, -1):
+                        t = 0
+                        while True:
+                            t += 1
+                            offs = list(st)
+                            for j in sub:
+                                o = list(st[j])
+                                o[axis] += sign * t
+                                offs[j] = tuple(o)
+                            mv = set().union(*(moved(j, offs[j]) for j in sub))
+                            if mv & fixed:
+                                break
+                            coords = [v[axis] for v in mv]
+                            if (sign > 0 and min(coords) > fhi) or (sign < 0 and max(coords) < flo):
+                                return depth + 1, seen_before
+                            tn = tuple(offs)
+                            if tn not in seen:
+                                seen.add(tn)
+                                nxt.append(tn)
+                                if len(seen) > max_states:
+                                    raise RuntimeError("brute force: too many states")
+        level = nxt
+        depth += 1
+    raise RuntimeError("brute force: no separation")
+
+
+def verify_files() -> int:
+    """Re-read every puzzle written here and recount its moves by brute force."""
+    bad = 0
+    for path in sorted(HERE.glob("*.expected.json")):
+        exp = json.loads(path.read_text())
+        puzzle = path.with_name(path.name.replace(".expected", ""))
+        _, pieces = load_voxels(puzzle)
+        t0 = time.time()
+        moves, states = brute_force(pieces)
+        res = first_separation(pieces)
+        ok = (
+            moves == exp["burr_moves"] == res.moves
+            and states == exp["states_explored"] == res.states
+            and len(pieces) == exp["parts"]
+        )
+        bad += not ok
+        print(
+            f"{puzzle.name}: brute force {moves} moves, {states} states; expected "
+            f"{exp['burr_moves']}, {exp['states_explored']} ({time.time() - t0:.1f} s) "
+            f"{'ok' if ok else 'MISMATCH'}",
+            flush=True,
+        )
+    return 1 if bad else 0
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", metavar="XMPUZZLE", help="report the BurrTools moves of a file")
+    ap.add_argument("--orientations", type=Path, default=ORIENTATIONS, help="for --check")
     ap.add_argument("--only", type=int, nargs="*", help="run only these spec indices (no files)")
     ap.add_argument("--seeds", type=int, nargs=2, help="with --only: try these seeds [a, b)")
+    ap.add_argument(
+        "--verify", action="store_true", help="recount the written puzzles' moves by brute force"
+    )
     ap.add_argument("-v", "--verbose", action="store_true")
     args = ap.parse_args(argv)
+    if args.verify:
+        return verify_files()
     if args.check:
-        pieces, stored = read_xmpuzzle(args.check)
+        pieces, stored = read_xmpuzzle(args.check, args.orientations)
         t0 = time.time()
         res = first_separation(pieces)
-        print(f"{args.check}: {len(pieces)} pieces, {res.status}, moves {res.moves} "
-              f"(stored separation: {stored}), {res.states} states, {time.time() - t0:.2f} s")
+        print(
+            f"{args.check}: {len(pieces)} pieces, {res.status}, moves {res.moves} "
+            f"(stored separation: {stored}), {res.states} states, {time.time() - t0:.2f} s"
+        )
         return 0
     log = print if args.verbose else None
     if args.only is not None:
         for k in args.only:
             seeds = range(*args.seeds) if args.seeds else [SPECS[k]["seed"]]
             for seed in seeds:
-                spec = dict(SPECS[k], seed=seed)
+                spec = {**SPECS[k], "seed": seed}
                 t0 = time.time()
                 rec = make(spec, log)
                 msg = "none" if rec is None else f"{rec['res'].moves} moves after {rec['iters']}"
@@ -909,7 +1130,12 @@ voxels of a piece merged greedily into maximal boxes: runs along x, then rows al
 layers along z). `NAME.expected.json` gives `burr_moves` (the BurrTools move count of the first
 separation), `states_explored` and, in `notes`, how the puzzle was made, the move counts of the
 separations of a complete disassembly and one shortest move sequence (`AB+x2`: pieces A and B
-slide 2 units along +x; the cage, or the burr's stick `x1`, stays fixed; `out`: to infinity).
+slide 2 units along +x, `(x2,y1)-z1` likewise for burr sticks; the cage, or the burr's stick
+`x1`, stays fixed; `out`: to infinity).
+
+`tests/test_examples.py` reads `examples/*.json` only (not this folder), and its list of allowed
+expected-file keys has neither `burr_moves` nor `states_explored`: a test for these puzzles
+needs its own loop (or both keys added there).
 
 ## How moves are counted
 
@@ -932,29 +1158,38 @@ stored separation's `states - 1`.
 
 ## How the puzzles were made
 
-* **Cages**: a box with walls one voxel thick around a cavity (3 x 3 x 3 to 4 x 4 x 3) with a
-  window cut in one wall; p = 2-7 seeds grown at random into connected polycubes filling all
-  but 9-11 cavity cells. In the 3-piece puzzles the cage may also grow a few cells into the
-  cavity (a maze).
+* **Cages**: a box with walls one voxel thick around a cavity of 3 x 3 x 3, 4 x 3 x 3 or
+  4 x 4 x 3 cells, with a 2 x 2 window cut in one wall (+x, -x, -y or +z). p = 2-7 seeds are
+  grown at random into connected polycubes of at least 3 voxels, each able to pass the window
+  (its shadow along the window's axis fits in it), until 8-11 cavity cells are left empty (for the
+  specs marked `strict=False` it may stop earlier, when no piece can grow: see the fill
+  column). In the
+  3-piece puzzles the cage may also grow up to 6 cells into the cavity (a small maze).
 * **Burrs**: six 2 x 2 x L sticks (L = 6 or 8) in three parallel pairs; every cell where two or
   three sticks' regions cross goes to one of them or stays empty (notches), each stick connected.
-* **Search**: hill climbing with a fixed seed. A mutation relabels one cell (empty, or a
-  neighbouring piece; in burrs one of the sticks crossing there), keeping every piece connected.
-  The score is the move count of the first separation, ties broken by fewer states; a mutation
-  lowering it is undone (kept with probability 0.02). For the cages the score is taken from the
-  *deepest start*: every state reachable without separating is explored, a breadth-first search
-  from all states that allow a separation gives each state its distance, and the farthest state
-  becomes the puzzle's assembled position (as BurrTools users pick the assembly of highest
-  level); so pieces need not sit where they were grown, and may poke into the window. The burrs
-  are scored from their neat assembled position. The climb stops at the first design whose
-  count is in the spec's range and that also comes apart completely BurrTools-style (after each
-  separation both sides are taken apart again, no backtracking); that complete disassembly is
-  what makes the verdict `disassemblable` safe for a planner that does backtrack.
+* **Search**: hill climbing with a fixed seed, one spec per puzzle (`SPECS` in the script). A
+  mutation relabels one cell (empty, or a neighbouring piece; in burrs one of the sticks
+  crossing there), keeping every piece connected (and able to pass the window). The score is
+  the move count of the first separation; a mutation lowering it is undone (kept with
+  probability 0.02), equal scores are kept. For the cages the score is taken from the *deepest
+  start*: every state reachable without separating is explored, a breadth-first search from
+  all states that allow a separation gives each state its distance, and the farthest state with
+  every piece inside the cage's bounding box becomes the puzzle's assembled position (as
+  BurrTools users pick the assembly of highest level); so pieces need not sit where they were
+  grown, and may sit in the window. The burrs are scored from their neat assembled position.
+  The climb stops at the first design whose count is in the spec's range and that also comes
+  apart completely BurrTools-style (after each separation both sides are taken apart again, no
+  backtracking); that complete disassembly is what makes the verdict `disassemblable` safe for
+  a planner that does backtrack.
+* **Checks**: every puzzle is searched again from its file's start, and
+  `make_voxel.py --verify` recounts every written file (read back from its boxes) with a plain
+  brute-force search (every subset, every direction, one unit at a time with set
+  intersections); both agree with `burr_moves` and `states_explored` on all of them.
 
 ## The puzzles
 
-| name | pieces | voxels | moves | states | complete disassembly (moves per separation) |
-|---|---|---|---|---|---|
+| name | pieces | voxels | cavity fill | moves | states | complete disassembly |
+|---|---|---|---|---|---|---|
 """
 
 
@@ -976,29 +1211,53 @@ def write_all(log=None) -> int:
         while name in used:
             name += "b"
         used.add(name)
-        start = ("started from the state of its component farthest from any separation"
-                 if spec.get("deepest", True) else "started from its neat assembled position")
+        start = (
+            "started from the state of its component farthest from any separation"
+            if spec.get("deepest", True)
+            else "started from its neat assembled position"
+        )
         last = describe_moves(res, names).split()[-2]
-        notes = (f"{rec['text'][0].upper() + rec['text'][1:]}. Found by hill climbing (seed "
-                 f"{spec['seed']}, {rec['iters']} mutations), {start}. BurrTools-style: "
-                 f"{res.moves} moves to the first separation (the last slides {last} away); "
-                 f"a complete disassembly without backtracking has the separations "
-                 f"{'.'.join(map(str, rec['levels']))}. One shortest sequence: "
-                 f"{describe_moves(res, names)}.")
+        notes = (
+            f"{rec['text'][0].upper() + rec['text'][1:]}. Found by hill climbing (seed "
+            f"{spec['seed']}, {rec['iters']} mutations), {start}. BurrTools-style: "
+            f"{res.moves} moves to the first separation (the last slides {last} away); "
+            f"a complete disassembly without backtracking has the separations "
+            f"{'.'.join(map(str, rec['levels']))}. One shortest sequence: "
+            f"{describe_moves(res, names)}."
+        )
         (HERE / f"{name}.json").write_text(json_text(name, names, pieces))
-        expected = {"method": "translational", "parts": n, "verdict": "disassemblable",
-                    "burr_moves": res.moves, "states_explored": res.states, "notes": notes}
+        expected = {
+            "method": "translational",
+            "parts": n,
+            "verdict": "disassemblable",
+            "burr_moves": res.moves,
+            "states_explored": res.states,
+            "notes": notes,
+        }
         (HERE / f"{name}.expected.json").write_text(json.dumps(expected, indent=2) + "\n")
         sizes = "+".join(str(len(p)) for p in pieces)
-        rows.append(f"| {name} | {n} | {sizes} | {res.moves} | {res.states} | "
-                    f"{'.'.join(map(str, rec['levels']))} |")
-        print(f"{name}: {n} pieces ({sizes} voxels), {res.moves} moves, {res.states} states, "
-              f"{rec['iters']} mutations, {time.time() - t1:.1f} s", flush=True)
+        fill = "-"
+        if spec["kind"] == "cage":
+            cav = box_voxels(1, 1, 1, *(c + 1 for c in spec["cavity"]))
+            occupied = sum(len(cav & p) for p in pieces)
+            fill = f"{occupied}/{len(cav)}"
+        rows.append(
+            f"| {name} | {n} | {sizes} | {fill} | {res.moves} | {res.states} | "
+            f"{'.'.join(map(str, rec['levels']))} |"
+        )
+        print(
+            f"{name}: {n} pieces ({sizes} voxels), {res.moves} moves, {res.states} states, "
+            f"{rec['iters']} mutations, {time.time() - t1:.1f} s",
+            flush=True,
+        )
     total = time.time() - t0
     minutes = f"{max(1, round(total / 60))} min" if total > 90 else f"{round(total)} s"
     text = README_HEAD.replace("{minutes}", minutes) + "\n".join(rows) + "\n"
-    text += ("\n`voxels` lists the pieces' sizes, the base (cage, or the burr's stick `x1`) "
-             "first; `moves` is `burr_moves`, `states` is `states_explored`.\n")
+    text += (
+        "\n`voxels` lists the pieces' sizes, the base (cage, or the burr's stick `x1`) "
+        "first; `cavity fill` counts the cavity cells taken by pieces or by the cage's "
+        "growth; `moves` is `burr_moves`, `states` is `states_explored`.\n"
+    )
     (HERE / "README.md").write_text(text)
     print(f"{len(rows)} puzzles in {total:.1f} s")
     return 0
