@@ -18,10 +18,12 @@ from assemblyplan.api import load, plan
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.planners.floorgraph import free_boxes, search_pairs
 from assemblyplan.planners.moves import search_moves
+from grid_free_boxes import grid_free_boxes
 from lattice_oracle import lattice_separable
 from test_translational import _assembly, framed_assembly, framed_polycubes, polyomino_assembly
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+PAPER = EXAMPLES / "paper"
 
 
 def _inside_any(y, lo, hi):
@@ -55,6 +57,36 @@ def test_free_boxes_cover_exactly_the_free_space(seed):
                 s_lo, s_hi = c_lo.copy(), c_hi.copy()
                 s_lo[a], s_hi[a] = sorted((bound, bound + 0.25 * side))
                 assert _meets(s_lo, s_hi, lo, hi), (c_lo, c_hi, a, side)
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_free_boxes_are_all_the_maximal_ones(seed):
+    """The splitting construction gives exactly the boxes, in the same order, as the
+    exhaustive candidate grid: touching obstacles, copies of one coordinate a float apart."""
+    rng = np.random.default_rng(100 + seed)
+    D = int(rng.integers(1, 4))
+    m = int(rng.integers(1, 9))
+    lo = rng.integers(-3, 3, size=(m, D)).astype(float)
+    hi = lo + rng.integers(1, 4, size=(m, D))
+    if seed % 3 == 0:  # the sum of rounded corners: one coordinate in two float spellings
+        lo = lo + rng.choice([0.0, 1e-12, -1e-12], size=lo.shape)
+        hi = hi + rng.choice([0.0, 1e-12, -1e-12], size=hi.shape)
+    got = [(a.tolist(), b.tolist()) for a, b in free_boxes(lo, hi)]
+    want = [(a.tolist(), b.tolist()) for a, b in grid_free_boxes(lo, hi)]
+    assert got == want
+
+
+@pytest.mark.parametrize("name", ["fig11-desk1", "fig4-cube"])
+def test_free_boxes_of_the_paper_models_are_the_grids(name):
+    system = compile_translational(load(str(PAPER / f"{name}.json")))
+    lo_all, hi_all = system.boxes
+    by_pair = {}
+    for ob in system.obstacles:
+        by_pair.setdefault((ob.i, ob.j), []).append(ob.id)
+    for ids in list(by_pair.values())[:12]:
+        got = [(a.tolist(), b.tolist()) for a, b in free_boxes(lo_all[ids], hi_all[ids])]
+        want = [(a.tolist(), b.tolist()) for a, b in grid_free_boxes(lo_all[ids], hi_all[ids])]
+        assert got == want
 
 
 def _meets(b_lo, b_hi, lo, hi):

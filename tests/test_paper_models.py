@@ -9,6 +9,8 @@ from pathlib import Path
 import pytest
 
 from assemblyplan.api import load, plan
+from assemblyplan.constraints.translational import compile_translational
+from assemblyplan.planners.decouple import decoupling_split, interaction_graph
 
 PAPER = Path(__file__).resolve().parents[1] / "examples" / "paper"
 MODELS = ["fig4-cube", "fig1b-bookcase", "fig11-desk1", "fig11-desk2"]
@@ -25,14 +27,29 @@ def test_model_has_its_expected_verdict(name):
         assert p.verified and not p.stuck
 
 
-@pytest.mark.parametrize("name", ["fig11-desk1", "fig11-desk2"])
-def test_the_desk_decouples_into_two_cabinets(name):
-    p = plan(load(str(PAPER / f"{name}.json")))
-    groups = p.stats["decoupled"]["groups"]
-    assert p.stats["decoupled"]["shared"] == "desk"
+def _two_cabinets(shared, groups):
+    assert shared == "desk"
     assert sorted(len(g) for g in groups) == [5, 5]
     left, right = ({n[0] for n in g if n != "desk"} for g in groups)
     assert {left.pop(), right.pop()} == {"L", "R"} and not left and not right
+
+
+@pytest.mark.parametrize("name", ["fig11-desk1", "fig11-desk2"])
+def test_the_desk_decouples_into_two_cabinets(name):
+    p = plan(load(str(PAPER / f"{name}.json")))
+    _two_cabinets(p.stats["decoupled"]["shared"], p.stats["decoupled"]["groups"])
+
+
+@pytest.mark.parametrize("name", ["fig11-desk1", "fig11-desk2"])
+def test_the_reduced_start_dnode_graph_splits_the_desk_into_two_cabinets(name):
+    """The paper's Fig. 11b: the container between the cabinets, the drawers of one cabinet
+    joined (they touch), none of the left joined to one of the right."""
+    asm = load(str(PAPER / f"{name}.json"))
+    system = compile_translational(asm)
+    graph = interaction_graph(system, "dnodes")
+    assert graph["desk"] == {n for n in asm.names if n != "desk"}
+    assert {"L1", "L3"} <= graph["L2"] and not any(n[0] == "R" for n in graph["L2"])
+    _two_cabinets(*decoupling_split(asm, system, "dnodes"))
 
 
 def _load_generator():

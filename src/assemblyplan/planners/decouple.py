@@ -43,8 +43,9 @@ from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.planners.moves import contact_pairs
 from assemblyplan.planners.translational import reduced_start_pairs
 from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["decoupling_split", "interaction_graph", "merge_plans", "tree_stuck"]
+__all__ = ["decoupling_split", "interaction_graph", "merge_plans", "touching_pairs", "tree_stuck"]
 
 
 def interaction_graph(
@@ -52,11 +53,22 @@ def interaction_graph(
 ) -> dict[str, set[str]] | None:
     """The reduced start D-node as a graph: part name to the parts it has a constraint with.
 
-    With ``engine="moves"`` (orthogonal assemblies, the group-move search), the graph of face
-    contacts at the start instead, which costs no cell computation. ``None`` when an LP of the
-    reduction was undecided.
+    The paper's reduced D-node keeps a pair whenever the cell's projection meets the pair's
+    (closed) obstacle, so pairs in contact stay: its Fig. 11b joins the drawers of one cabinet,
+    which touch but do not need a constraint at the start. Ours keeps only the pairs whose
+    obstacle interiors the cell reaches into (:func:`reduced_start_pairs`), so the graph adds
+    the pairs in contact at the start (:func:`touching_pairs`). With ``engine="moves"``
+    (orthogonal assemblies, the group-move search) it is the graph of face contacts alone,
+    which costs no cell computation. ``None`` when an LP of the reduction was undecided.
     """
-    pairs = contact_pairs(system) if engine == "moves" else reduced_start_pairs(system)
+    if engine == "moves":
+        pairs: list[tuple[int, int]] | None = contact_pairs(system)
+    else:
+        pairs = _floorgraph_start(system) if system.boxes is not None else None
+        if pairs is None:
+            pairs = reduced_start_pairs(system)
+        if pairs is not None:
+            pairs = sorted(set(pairs) | set(touching_pairs(system)))
     if pairs is None:
         return None
     graph: dict[str, set[str]] = {n: set() for n in system.names}
@@ -65,6 +77,39 @@ def interaction_graph(
         graph[a].add(b)
         graph[b].add(a)
     return graph
+
+
+def _floorgraph_start(system: TranslationalSystem) -> list[tuple[int, int]] | None:
+    """The pairs of the floorgraph search's reduced start D-node (orthogonal assemblies; its
+    pair cells are computed once and kept for the search that follows)."""
+    from assemblyplan.planners.floorgraph import search_pairs
+
+    r = search_pairs(system, budget_cells=0)
+    names = r.stats.get("start_pairs")
+    if names is None or r.stats.get("undecided"):
+        return None
+    index = {n: i for i, n in enumerate(system.names)}
+    return sorted((index[a], index[b]) for a, b in names)
+
+
+def touching_pairs(
+    system: TranslationalSystem, tol: Tolerance = DEFAULT_TOLERANCE
+) -> list[tuple[int, int]]:
+    """The pairs of parts in contact at the start: the start lies on one of their obstacles.
+
+    Examples
+    --------
+    >>> from assemblyplan.problem import make_assembly, spatial_part
+    >>> from assemblyplan.constraints.translational import compile_translational
+    >>> row = [spatial_part(n, boxes=[[2 * i, 0, 0, 2 * i + 1, 1, 1]]) for i, n in enumerate("AB")]
+    >>> touching_pairs(compile_translational(make_assembly("apart", 3, row)))
+    []
+    """
+    out = set()
+    for ob in system.obstacles:
+        if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= tol.feasibility:
+            out.add((ob.i, ob.j))
+    return sorted(out)
 
 
 def decoupling_split(

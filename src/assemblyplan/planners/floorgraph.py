@@ -40,8 +40,7 @@ Examples
 from __future__ import annotations
 
 import functools
-import itertools
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Collection, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,8 +48,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
-from assemblyplan.lp.difference import DifferenceSystem, as_difference, difference_bounds
 from assemblyplan.lp.highs import HighsBackend
+from assemblyplan.planners.closure import AxisClosures
 from assemblyplan.planners.translational import (
     SearchResult,
     SearchRun,
@@ -69,8 +68,10 @@ FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
 SNAP = 1e-9
 """Coordinates closer than this (normalised units) are one (sums of rounded box corners)."""
-MAX_COMBINATIONS = 4_000_000
-"""Candidate boxes a pair may have before its cells fall back to the obstacles' facets."""
+CLOSURE_CACHE = 200_000
+"""Closures a search keeps before it forgets them (about 7 kB each for 17 parts)."""
+MAX_CELLS = 20_000
+"""Free boxes a pair may have before its cells fall back to the obstacles' facets."""
 
 
 def free_boxes(lo: FloatArray, hi: FloatArray) -> list[tuple[FloatArray, FloatArray]] | None:
@@ -78,87 +79,88 @@ def free_boxes(lo: FloatArray, hi: FloatArray) -> list[tuple[FloatArray, FloatAr
 
     Lower-dimensional ones count: between two obstacles that touch, the free space is a face
     (a peg fitting its hole moves along a line). Unbounded sides are ``-inf`` / ``inf``.
-    ``None`` when there would be too many candidates (:data:`MAX_COMBINATIONS`).
+    ``None`` when there would be more than :data:`MAX_CELLS` of them at some step.
 
-    Along each axis the grid alternates open intervals and the obstacles' coordinates:
-    element ``0`` is ``(-inf, c_0)``, ``2t + 1`` the point ``c_t``, ``2t + 2`` the interval
-    ``(c_t, c_t+1)``. A closed box starts and ends on points (or the unbounded ends).
+    Obstacle by obstacle, starting from the whole space: a closed box that meets the new
+    obstacle's interior is replaced by its parts on the far sides of the obstacle's facets
+    (``y_a <= lo_a`` or ``y_a >= hi_a``; a part is a face where the box starts on the facet),
+    and parts inside another box are dropped. A box that avoids an open box lies beyond one of
+    its facets, so every maximal free box of the obstacles so far is found this way. The
+    obstacles' coordinates are first merged within :data:`SNAP`, so that two copies of one
+    coordinate leave a face between them, not a sliver. The cells come sorted by their bounds,
+    axis by axis.
     """
     m, D = lo.shape
-    coords = [_merged(np.concatenate([lo[:, a], hi[:, a]])) for a in range(D)]
-    sizes = [2 * len(c) + 1 for c in coords]
-    ranges = []
-    for a, n in enumerate(sizes):
-        # a maximal box stops below where an obstacle ends and above where one begins (or at
-        # infinity): only those coordinates can bound it
-        ends_here = np.isin(coords[a], _merged_near(hi[:, a], coords[a]))
-        starts_here = np.isin(coords[a], _merged_near(lo[:, a], coords[a]))
-        firsts = [0, *(2 * int(t) + 1 for t in np.flatnonzero(ends_here))]
-        lasts = [*(2 * int(t) + 1 for t in np.flatnonzero(starts_here)), n - 1]
-        ranges.append(
-            np.array([(f, e) for f in firsts for e in lasts if f <= e and not (f == e == 0)])
-        )
-    if np.prod([len(r) for r in ranges], dtype=np.float64) > MAX_COMBINATIONS:
-        return None
-    occ = np.zeros(sizes, dtype=np.int64)
+    snapped = []
+    for a in range(D):
+        coords = _merged(np.concatenate([lo[:, a], hi[:, a]]))
+        snapped.append((_merged_near(lo[:, a], coords), _merged_near(hi[:, a], coords)))
+    olo = np.stack([c[0] for c in snapped], axis=1)
+    ohi = np.stack([c[1] for c in snapped], axis=1)
+    cl = np.full((1, D), -np.inf)  # the cells so far, as lower and upper corners
+    ch = np.full((1, D), np.inf)
     for k in range(m):
-        sl = tuple(
-            slice(
-                2 * int(np.searchsorted(coords[a], lo[k, a] - SNAP)) + 2,
-                2 * int(np.searchsorted(coords[a], hi[k, a] - SNAP)) + 1,
-            )
-            for a in range(D)
-        )
-        occ[sl] = 1  # the elements strictly inside the obstacle
-    P = np.zeros([n + 1 for n in sizes], dtype=np.int64)
-    P[(slice(1, None),) * D] = occ
-    for a in range(D):
-        P = np.cumsum(P, axis=a)
-
-    def box_sum(starts: list[NDArray[np.intp]], ends: list[NDArray[np.intp]]) -> NDArray[Any]:
-        total = np.zeros(np.broadcast_shapes(*[s.shape for s in starts]), dtype=np.int64)
-        for corner in itertools.product((0, 1), repeat=D):
-            idx = tuple(ends[a] + 1 if corner[a] else starts[a] for a in range(D))
-            sign = (-1) ** (D - sum(corner))
-            total += sign * P[idx]
-        return total
-
-    grids = np.meshgrid(*[np.arange(len(r)) for r in ranges], indexing="ij")
-    starts = [ranges[a][grids[a], 0] for a in range(D)]
-    ends = [ranges[a][grids[a], 1] for a in range(D)]
-    maximal = box_sum(starts, ends) == 0
-    for a in range(D):
-        last = sizes[a] - 1
-        # growing the box means taking in the open interval next to a side (then its point)
-        below = np.maximum(starts[a] - 1, 0)
-        above = np.minimum(ends[a] + 1, last)
-        for at_edge, slab in ((starts[a] == 0, below), (ends[a] == last, above)):
-            s2 = [starts[b] if b != a else slab for b in range(D)]
-            e2 = [ends[b] if b != a else slab for b in range(D)]
-            maximal &= at_edge | (box_sum(s2, e2) > 0)
-    out = []
-    for flat in np.flatnonzero(maximal):
-        idx = np.unravel_index(flat, maximal.shape)
-        clo = np.empty(D)
-        chi = np.empty(D)
+        ol, oh = olo[k], ohi[k]
+        hit = np.all((cl < oh) & (ch > ol), axis=1)
+        if not hit.any():
+            continue
+        hl, hh = cl[hit], ch[hit]
+        keep_l, keep_h = cl[~hit], ch[~hit]
+        pieces_l, pieces_h = [], []
         for a in range(D):
-            f, e = ranges[a][idx[a]]
-            clo[a] = -np.inf if f == 0 else coords[a][(f - 1) // 2]
-            chi[a] = np.inf if e == sizes[a] - 1 else coords[a][(e - 1) // 2]
-        out.append((clo, chi))
-    return out
+            below = hl[:, a] <= ol[a]  # the part with y_a <= lo_a
+            if below.any():
+                pl, ph = hl[below].copy(), hh[below].copy()
+                ph[:, a] = ol[a]
+                pieces_l.append(pl)
+                pieces_h.append(ph)
+            above = hh[:, a] >= oh[a]  # the part with y_a >= hi_a
+            if above.any():
+                pl, ph = hl[above].copy(), hh[above].copy()
+                pl[:, a] = oh[a]
+                pieces_l.append(pl)
+                pieces_h.append(ph)
+        if pieces_l:
+            nl, nh = np.concatenate(pieces_l), np.concatenate(pieces_h)
+            # drop the pieces inside a kept cell or inside another piece (of equal ones, the
+            # first stays)
+            inside_kept = np.zeros(len(nl), dtype=bool)
+            if len(keep_l):
+                inside_kept = np.any(
+                    np.all(keep_l[None] <= nl[:, None], axis=2)
+                    & np.all(keep_h[None] >= nh[:, None], axis=2),
+                    axis=1,
+                )
+            within = np.all(nl[None] <= nl[:, None], axis=2) & np.all(
+                nh[None] >= nh[:, None], axis=2
+            )  # within[r, q]: piece r inside piece q
+            equal = within & within.T
+            earlier = np.tri(len(nl), k=-1, dtype=bool)  # q < r
+            covered = np.any(within & ~equal, axis=1) | np.any(equal & earlier, axis=1)
+            good = ~(inside_kept | covered)
+            cl = np.concatenate([keep_l, nl[good]])
+            ch = np.concatenate([keep_h, nh[good]])
+        else:
+            cl, ch = keep_l, keep_h
+        if len(cl) > MAX_CELLS:
+            return None
+    order = np.lexsort([v for a in reversed(range(D)) for v in (ch[:, a], cl[:, a])])
+    return [(cl[t].copy(), ch[t].copy()) for t in order]
 
 
 def _cached_free_boxes(
     lo: FloatArray, hi: FloatArray, scale: float
 ) -> list[tuple[FloatArray, FloatArray]] | None:
-    """:func:`free_boxes`, remembered by the pair's geometry in user units (a subassembly in
-    another normalisation, or the same pair in the next search, reuses it)."""
+    """:func:`free_boxes`, remembered by the pair's geometry in user units up to translation
+    (a subassembly in another normalisation, the same pair in the next search, or another pair
+    of the same shapes, such as a desk's drawers in their container, reuses it)."""
     ulo, uhi = np.round(lo * scale, 9), np.round(hi * scale, 9)
+    origin = ulo.min(axis=0) if len(ulo) else np.zeros(lo.shape[1])
+    ulo, uhi = np.round(ulo - origin, 9), np.round(uhi - origin, 9)
     boxes = _free_boxes_of(ulo.tobytes(), uhi.tobytes(), ulo.shape)
     if boxes is None:
         return None
-    return [(c_lo / scale, c_hi / scale) for c_lo, c_hi in boxes]
+    return [((c_lo + origin) / scale, (c_hi + origin) / scale) for c_lo, c_hi in boxes]
 
 
 @functools.lru_cache(maxsize=4096)
@@ -300,7 +302,7 @@ def search_pairs(
     or best first (``order``, as in the facet search).
 
     Parameters and result as :func:`assemblyplan.planners.translational.search`. When an
-    obstacle is not a box, or a pair's cover would be too large (:data:`MAX_COMBINATIONS`),
+    obstacle is not a box, or a pair's cover would be too large (:data:`MAX_CELLS`),
     the search over one facet per obstacle answers instead.
     """
     cover = pair_cover(system)
@@ -340,63 +342,53 @@ def search_pairs(
 
     met_memo: dict[Node, int | None] = {}
     reduce_memo: dict[Node, Node] = {}
-    blocks = np.arange(system.d) % system.dimension
+    kernel = AxisClosures(system, cover, tol) if graph else None
+    closures: dict[Node, FloatArray | None] = {}
 
-    def as_diff(node: Node, A: FloatArray, b: FloatArray) -> DifferenceSystem | None:
-        """The node's rows as a difference system, read off the cells (graph mode)."""
-        if not graph or not node:
-            return None
-        items = sorted(node)
-        dp = np.concatenate([cover[p].diff[c][0] for p, c in items])
-        dq = np.concatenate([cover[p].diff[c][1] for p, c in items])
-        dc = np.concatenate([cover[p].diff[c][2] for p, c in items])
-        return DifferenceSystem(system.d, dp, dq, dc, np.ones(len(dc)), A, b, blocks)
+    def closure_of(node: Node) -> FloatArray | None:
+        """The node's cell as per-axis closures (graph mode), remembered."""
+        assert kernel is not None
+        if node not in closures:
+            if len(closures) > CLOSURE_CACHE:
+                closures.clear()
+            closures[node] = kernel.closure(node)
+        return closures[node]
+
+    def inactive(node: Node) -> NDArray[np.bool_]:
+        mask = np.ones(len(cover), dtype=bool)
+        for p, _ in node:
+            mask[p] = False
+        return mask
 
     def met_pair(node: Node) -> int | None:
         """The first inactive pair whose obstacles the node's cell reaches (remembered)."""
         if node not in met_memo:
-            A, b = rows(node)
-            active = {p for p, _ in node}
-            obs = [ob for p in cover if p.index not in active for ob in p.obstacles]
-            hit = oracle.first_met(A, b, obs, budget, as_diff(node, A, b))
-            met_memo[node] = None if hit is None else of_obstacle[hit.id]
+            if kernel is not None:
+                budget()
+                L = closure_of(node)
+                met_memo[node] = None if L is None else kernel.first_met(L, inactive(node))
+            else:
+                A, b = rows(node)
+                active = {p for p, _ in node}
+                obs = [ob for p in cover if p.index not in active for ob in p.obstacles]
+                hit = oracle.first_met(A, b, obs, budget)
+                met_memo[node] = None if hit is None else of_obstacle[hit.id]
         return met_memo[node]
-
-    def compatible(A: FloatArray, b: FloatArray, pair: _Pair) -> NDArray[np.bool_] | None:
-        """Which cells of ``pair`` meet ``{A x >= b}``, from its projection on the pair's
-        offset (per axis an interval, exact for difference systems); ``None`` with LPs."""
-        if not graph:
-            return None
-        dsys = as_difference(A, b, blocks)
-        if dsys is None:
-            return None
-        if isinstance(oracle, _GraphCells):
-            oracle.graph_calls += 1
-        bounds = difference_bounds(dsys, pair.pv, pair.qv, tol=tol)
-        if bounds is None:
-            return np.zeros(len(pair.rows), dtype=bool)
-        ylo, yhi = bounds[0] + pair.shift, bounds[1] + pair.shift
-        slack = tol.feasibility
-        ok: NDArray[np.bool_] = np.all((pair.lo <= yhi + slack) & (pair.hi >= ylo - slack), axis=1)
-        return ok
 
     def generate(
         node: Node, anchor: tuple[FloatArray, FloatArray], point: FloatArray | None
     ) -> Iterator[Node]:
+        """Constraint generation (LP cells): add a cell for every pair the node's cell meets,
+        branching over those that meet the anchor (the start point, or a door)."""
         A, b = rows(node)
         met = met_pair(node)
         if met is None:
             yield node
             return
         pair = cover[met]
-        fits = None
-        if point is None:
-            fits = compatible(np.vstack([anchor[0], A]), np.concatenate([anchor[1], b]), pair)
         for c in range(len(pair.rows)):
             budget()
-            if fits is not None:
-                ok = bool(fits[c])
-            elif point is not None:
+            if point is not None:
                 ok = bool(np.all(pair.rows[c] @ point >= pair.rhs[c] - tol.feasibility))
             else:
                 dA = np.vstack([anchor[0], A, pair.rows[c]])
@@ -407,23 +399,140 @@ def search_pairs(
                 if point is not None:
                     return  # the start node: one cell holding the start is enough
 
+    def generate_graph(node: Node, La: FloatArray, at_start: bool) -> Iterator[Node]:
+        """:func:`generate` on closures: ``La`` is the anchor's cell with the node's."""
+        assert kernel is not None
+        met = met_pair(node)
+        if met is None:
+            yield node
+            return
+        fits = kernel.fits(La, met)
+        for c in np.nonzero(fits)[0].tolist():
+            budget()
+            La2 = kernel.add(La, met, c)
+            if La2 is None:
+                continue
+            yield from generate_graph(node | {(met, c)}, La2, at_start)
+            if at_start:
+                return  # the start node: one cell holding the start is enough
+
     def reduce(node: Node) -> Node:
         if node in reduce_memo:
             return reduce_memo[node]
         current = set(node)
-        for item in sorted(node, key=lambda t: (-t[0], t[1])):
-            trial = frozenset(current - {item})
-            if met_pair(trial) is None:
-                current.discard(item)
+        order = sorted(node, key=lambda t: (-t[0], t[1]))
+        if kernel is not None:
+            L = closure_of(node)
+            assert L is not None
+            before = kernel.projections(L)
+            pos = 0
+            while pos < len(order):  # the trials after the last drop, closed all at once
+                budget()
+                kept = [it for it in order if it in current]
+                at = {it: n for n, it in enumerate(kept)}
+                Ls, ok = kernel.closures_without(kept, [at[it] for it in order[pos:]])
+                ok &= kernel.own_clear(Ls, [p for p, _ in order[pos:]])
+                for t, item in enumerate(order[pos:]):
+                    trial = frozenset(current - {item})
+                    if ok[t] and kernel.still_clear(Ls[t], before, inactive(trial), item[0]):
+                        current.discard(item)
+                        before = kernel.projections(Ls[t])
+                        pos += t + 1
+                        break
+                else:
+                    break
+        else:
+            for item in order:
+                trial = frozenset(current - {item})
+                if met_pair(trial) is None:
+                    current.discard(item)
         out = reduce_memo[node] = frozenset(current)
         return out
+
+    def door_point(door: Node, Ld: FloatArray, s: Node) -> FloatArray | None:
+        """A point of the door ``Ld`` (closure of the pair cells ``door``) in ``s``'s cell."""
+        assert kernel is not None
+        L: FloatArray | None = Ld
+        for p, c in sorted(s - door):
+            assert L is not None
+            L = kernel.add(L, p, c)
+            if L is None:
+                return None
+        assert L is not None
+        x = kernel.point(L)
+        A, b = rows(door | s)
+        if np.any(A @ x < b - tol.feasibility * np.maximum(np.abs(b), 1.0)):
+            return oracle.point(A, b)  # the potentials failed their check: ask again
+        return x
+
+    def graph_successors(node: Node, known: Collection[Node]) -> Iterator[tuple[Node, FloatArray]]:
+        """The new successors of ``node`` (not in ``known``) and a door point to each, on
+        closures."""
+        assert kernel is not None
+        L = closure_of(node)
+        assert L is not None
+        for p, c in sorted(node):
+            for c2 in np.nonzero(kernel.fits(L, p))[0].tolist():
+                if c2 == c:
+                    continue
+                budget()
+                Ld = kernel.add(L, p, c2)
+                if Ld is None:
+                    continue
+                door = node | {(p, c2)}
+                switched = (node - {(p, c)}) | {(p, c2)}
+                succs = (
+                    [reduce(s) for s in generate_graph(switched, Ld, False)]
+                    if reduction
+                    else [switched]
+                )
+                for s in succs:
+                    if s in known:
+                        continue
+                    x = door_point(door, Ld, s)
+                    if x is not None:
+                        yield s, x
+
+    def lp_successors(
+        node: Node, A: FloatArray, b: FloatArray, known: Collection[Node]
+    ) -> Iterator[tuple[Node, FloatArray]]:
+        """The new successors of ``node`` (not in ``known``) and a door point to each, by
+        LPs."""
+        for p, c in sorted(node):
+            pair = cover[p]
+            for c2 in range(len(pair.rows)):
+                if c2 == c:
+                    continue
+                budget()
+                dA = np.vstack([A, pair.rows[c2]])
+                db = np.concatenate([b, pair.rhs[c2]])
+                if oracle.point(dA, db) is None:
+                    continue
+                switched = (node - {(p, c)}) | {(p, c2)}
+                succs = (
+                    [reduce(s) for s in generate(switched, (dA, db), None)]
+                    if reduction
+                    else [switched]
+                )
+                for s in succs:
+                    if s in known:
+                        continue
+                    sA, sb = rows(s)
+                    x = oracle.point(np.vstack([dA, sA]), np.concatenate([db, sb]))
+                    if x is not None:
+                        yield s, x
 
     start = system.start
     eye = np.eye(system.d)
     anchor = (np.vstack([eye, -eye]), np.concatenate([start, -start]))
     try:
         if reduction:
-            first = reduce(next(generate(frozenset(), anchor, start)))
+            if kernel is not None:
+                L0 = kernel.closure((), point=start)
+                assert L0 is not None
+                first = reduce(next(generate_graph(frozenset(), L0, True)))
+            else:
+                first = reduce(next(generate(frozenset(), anchor, start)))
         else:
             items = []
             for pr in cover:
@@ -453,31 +562,14 @@ def search_pairs(
             if u is not None and (accept is None or accept(u)):
                 stats["frontier"] = len(queue)
                 return finish("disassemblable", path=trace_path(parent, node), direction=u)
-            for p, c in sorted(node):
-                pair = cover[p]
-                fits = compatible(A, b, pair)
-                for c2 in range(len(pair.rows)):
-                    if c2 == c or (fits is not None and not fits[c2]):
-                        continue
-                    budget()
-                    dA = np.vstack([A, pair.rows[c2]])
-                    db = np.concatenate([b, pair.rhs[c2]])
-                    if fits is None and oracle.point(dA, db) is None:
-                        continue
-                    switched = (node - {(p, c)}) | {(p, c2)}
-                    succs = (
-                        [reduce(s) for s in generate(switched, (dA, db), None)]
-                        if reduction
-                        else [switched]
-                    )
-                    for s in succs:
-                        if s in parent:
-                            continue
-                        sA, sb = rows(s)
-                        door = oracle.point(np.vstack([dA, sA]), np.concatenate([db, sb]))
-                        if door is not None:
-                            parent[s] = (node, door)
-                            queue.push(s, depth + 1)
+            known = parent.keys()
+            if kernel is not None:
+                successors = graph_successors(node, known)
+            else:
+                successors = lp_successors(node, A, b, known)
+            for s, door in successors:
+                parent[s] = (node, door)
+                queue.push(s, depth + 1)
         stats["frontier"] = 0
         return finish("interlocked")
     except TimeoutError:
