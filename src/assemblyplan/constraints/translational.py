@@ -24,8 +24,10 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import bisect
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,7 +35,7 @@ from numpy.typing import NDArray
 from assemblyplan.geometry.obstacles import as_box, box_obstacle, obstacle_halfspaces
 from assemblyplan.problem import Assembly
 
-__all__ = ["Obstacle", "TranslationalSystem", "compile_translational"]
+__all__ = ["Obstacle", "Obstacles", "TranslationalSystem", "compile_translational"]
 
 FloatArray = NDArray[np.float64]
 
@@ -71,6 +73,85 @@ class Obstacle:
     rhs: FloatArray
 
 
+class Obstacles(Sequence[Obstacle]):
+    """The obstacles of a system in order; those of a pair of box unions are kept as arrays
+    and made into :class:`Obstacle` values when first read (a large orthogonal assembly has
+    thousands, and the group-move search needs only their boxes and parts).
+
+    Examples
+    --------
+    >>> obs = Obstacles()
+    >>> N = np.array([[1.0], [-1.0]])
+    >>> cf = np.array([[[2.0, -1.0], [5.0, -4.0]]])  # one piece against two: two intervals
+    >>> obs.add_boxes(0, 1, N, cf, np.zeros((2, 1)), cf)
+    >>> len(obs), obs[1].offsets.tolist(), obs.pairs()[1].tolist()
+    (2, [5.0, -4.0], [1, 1])
+    """
+
+    def __init__(self) -> None:
+        self._items: list[Obstacle | None] = []
+        self._blocks: list[
+            tuple[int, int, int, FloatArray, FloatArray, FloatArray, FloatArray]
+        ] = []
+        self._starts: list[int] = []  # where each block begins
+        self._i: list[int] = []
+        self._j: list[int] = []
+
+    def add(self, ob: Obstacle) -> None:
+        """Append one obstacle (its ``id`` must be its position)."""
+        assert ob.id == len(self._items)
+        self._items.append(ob)
+        self._i.append(ob.i)
+        self._j.append(ob.j)
+
+    def add_boxes(
+        self,
+        i: int,
+        j: int,
+        normals: FloatArray,
+        offsets: FloatArray,
+        rows: FloatArray,
+        rhs: FloatArray,
+    ) -> None:
+        """Append the obstacles of pieces ``a`` of ``i`` against pieces ``b`` of ``j``
+        (``offsets[a, b]``, ``rhs[a, b]``), all with the facets ``normals`` and ``rows``."""
+        n0, count = len(self._items), offsets.shape[0] * offsets.shape[1]
+        self._starts.append(n0)
+        self._blocks.append((n0, i, j, normals, offsets, rows, rhs))
+        self._items.extend([None] * count)
+        self._i.extend([i] * count)
+        self._j.extend([j] * count)
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    @overload
+    def __getitem__(self, index: int) -> Obstacle: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[Obstacle]: ...
+
+    def __getitem__(self, index: int | slice) -> Obstacle | list[Obstacle]:
+        if isinstance(index, slice):
+            return [self[t] for t in range(*index.indices(len(self)))]
+        if index < 0:
+            index += len(self._items)
+        ob = self._items[index]
+        if ob is None:
+            n0, i, j, N, cf, rows, rhs = self._blocks[bisect.bisect_right(self._starts, index) - 1]
+            a, b = divmod(index - n0, cf.shape[1])
+            ob = self._items[index] = Obstacle(index, i, j, a, b, N, cf[a, b], rows, rhs[a, b])
+        return ob
+
+    def __iter__(self) -> Iterator[Obstacle]:
+        for t in range(len(self._items)):
+            yield self[t]
+
+    def pairs(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """The parts ``i`` and ``j`` of every obstacle, as two arrays (no obstacle is made)."""
+        return np.array(self._i, dtype=np.intp), np.array(self._j, dtype=np.intp)
+
+
 @dataclass(frozen=True, eq=False)
 class TranslationalSystem:
     """Compiled translational constraints of an assembly in a given placement.
@@ -86,7 +167,8 @@ class TranslationalSystem:
         First column of each free part's offset.
     d : int
         ``D (k - 1)``.
-    obstacles : tuple of Obstacle
+    obstacles : Obstacles
+        A sequence of :class:`Obstacle` (those of box pairs made when first read).
     start : (d,) float array
         The start configuration (normalised units).
     fixed : (D,) float array
@@ -103,7 +185,7 @@ class TranslationalSystem:
     dimension: int
     columns: dict[int, int]
     d: int
-    obstacles: tuple[Obstacle, ...]
+    obstacles: Obstacles
     start: FloatArray
     fixed: FloatArray
     scale: float
@@ -162,7 +244,7 @@ def compile_translational(
         start[c : c + D] = off[part]
     fixed = off[base].copy()
     boxes = [[as_box(p) for p in part] for part in pieces]
-    obstacles: list[Obstacle] = []
+    obstacles = Obstacles()
     box_lo: list[FloatArray] = []
     box_hi: list[FloatArray] = []
     all_boxes = True
@@ -190,15 +272,9 @@ def compile_translational(
                 cf_all.setflags(write=False)
                 rhs_all.setflags(write=False)
                 rows = _pair_rows(N, i, j, columns, d, D)
-                for a in range(len(alo)):
-                    for b in range(len(blo)):
-                        obstacles.append(
-                            Obstacle(
-                                len(obstacles), i, j, a, b, N, cf_all[a, b], rows, rhs_all[a, b]
-                            )
-                        )
-                        box_lo.append(klo[a, b])
-                        box_hi.append(khi[a, b])
+                obstacles.add_boxes(i, j, N, cf_all, rows, rhs_all)
+                box_lo.append(klo.reshape(-1, D))
+                box_hi.append(khi.reshape(-1, D))
                 continue
             all_boxes = False
             for a, A in enumerate(pieces[i]):
@@ -207,7 +283,7 @@ def compile_translational(
                     rhs = np.array(cf, dtype=np.float64) + N @ shift
                     rhs.setflags(write=False)
                     rows = _pair_rows(N, i, j, columns, d, D)
-                    obstacles.append(
+                    obstacles.add(
                         Obstacle(
                             len(obstacles), i, j, a, b, np.asarray(N), np.asarray(cf), rows, rhs
                         )
@@ -215,14 +291,14 @@ def compile_translational(
     box_table = None
     if all_boxes:
         shape = (len(obstacles), D)
-        lo_arr = np.array(box_lo).reshape(shape)
-        hi_arr = np.array(box_hi).reshape(shape)
+        lo_arr = np.concatenate(box_lo).reshape(shape) if box_lo else np.zeros(shape)
+        hi_arr = np.concatenate(box_hi).reshape(shape) if box_hi else np.zeros(shape)
         lo_arr.setflags(write=False)
         hi_arr.setflags(write=False)
         box_table = (lo_arr, hi_arr)
     start.setflags(write=False)
     return TranslationalSystem(
-        assembly.names, base, D, columns, d, tuple(obstacles), start, fixed, scale, box_table
+        assembly.names, base, D, columns, d, obstacles, start, fixed, scale, box_table
     )
 
 

@@ -35,8 +35,8 @@ Examples
 >>> holding = [c for c in range(len(cover[0].rows)) if k.holds(0, c, system.start)]
 >>> L = k.closure([(0, holding[0])])
 >>> lo, hi = k.projections(L)
->>> lo[0].tolist(), hi[0].tolist()  # B stays right of A, the other axes are free
-[[-inf, -inf, -inf], [-1.0, inf, inf]]
+>>> lo[0].tolist(), hi[0].tolist()  # y = p_A - p_B: A stays left of B, the rest is free
+([-inf, -inf, -inf], [0.0, inf, inf])
 >>> print(k.first_met(L, np.array([False])))  # the only pair is active: nothing to meet
 None
 """
@@ -131,19 +131,20 @@ class AxisClosures:
         m = INTERIOR_MARGIN
         self.ob_lo = box_lo[ids] + m - 1e-12 if ids else np.zeros((0, D))
         self.ob_hi = box_hi[ids] - m + 1e-12 if ids else np.zeros((0, D))
-        self.ob_ok = (box_lo[ids] + m <= box_hi[ids] - m).all(axis=1) if ids else np.zeros(0, bool)
+        ok = np.all(box_lo[ids] + m <= box_hi[ids] - m, axis=1) if ids else np.zeros(0, bool)
+        self.ob_ok: BoolArray = np.asarray(ok, dtype=bool)
         sizes = np.array([len(p.obstacles) for p in cover], dtype=np.intp)
         self.ob_end = np.cumsum(sizes)
         self.ob_start = self.ob_end - sizes
         # per pair the bounding box of its (margin-shrunk, proper) obstacles: a first filter
         self.bb_lo = np.full((n, D), np.inf)
         self.bb_hi = np.full((n, D), -np.inf)
-        for p in range(n):
-            a, e = self.ob_start[p], self.ob_end[p]
+        for q in range(n):
+            a, e = self.ob_start[q], self.ob_end[q]
             good = self.ob_ok[a:e]
             if good.any():
-                self.bb_lo[p] = self.ob_lo[a:e][good].min(axis=0)
-                self.bb_hi[p] = self.ob_hi[a:e][good].max(axis=0)
+                self.bb_lo[q] = self.ob_lo[a:e][good].min(axis=0)
+                self.bb_hi[q] = self.ob_hi[a:e][good].max(axis=0)
 
     def _nodes(self, variables: IntArray) -> IntArray:
         """Per axis, the node of a pair side's variable (the origin for the base)."""

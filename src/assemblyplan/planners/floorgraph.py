@@ -155,7 +155,7 @@ def _cached_free_boxes(
     (a subassembly in another normalisation, the same pair in the next search, or another pair
     of the same shapes, such as a desk's drawers in their container, reuses it)."""
     ulo, uhi = np.round(lo * scale, 9), np.round(hi * scale, 9)
-    origin = ulo.min(axis=0) if len(ulo) else np.zeros(lo.shape[1])
+    origin: FloatArray = ulo.min(axis=0) if len(ulo) else np.zeros(lo.shape[1])
     ulo, uhi = np.round(ulo - origin, 9), np.round(uhi - origin, 9)
     boxes = _free_boxes_of(ulo.tobytes(), uhi.tobytes(), ulo.shape)
     if boxes is None:

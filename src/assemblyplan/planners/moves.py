@@ -42,6 +42,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import time
 from bisect import bisect_left, bisect_right
 from collections import deque
@@ -78,8 +79,7 @@ def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
     D = system.dimension
     n = len(system.obstacles)
     if system.boxes is not None and n:
-        ii = np.array([ob.i for ob in system.obstacles], dtype=np.intp)
-        jj = np.array([ob.j for ob in system.obstacles], dtype=np.intp)
+        ii, jj = system.obstacles.pairs()
         return _Boxes(system.boxes[0], system.boxes[1], ii, jj)
     if n == 0:
         D0 = np.zeros((0, D))
@@ -153,6 +153,20 @@ def _closed_masks(adj: list[int], base: int) -> list[int]:
                 groups.add(u)
                 todo.append(u)
     return sorted(groups, key=lambda m: (m.bit_count(), m))
+
+
+@functools.lru_cache(maxsize=65536)
+def _groups_of(adj: tuple[int, ...], base: int) -> tuple[list[int], NDArray[np.bool_]]:
+    """:func:`_closed_masks` and the same sets as rows of a boolean matrix, remembered (the
+    searches of one complete disassembly meet the same blocking relations again)."""
+    masks = _closed_masks(list(adj), base)
+    k = len(adj)
+    if k < 63:
+        bits = np.array(masks, dtype=np.int64).reshape(-1, 1) >> np.arange(k, dtype=np.int64)
+        G = (bits & 1).astype(bool)
+    else:
+        G = np.array([[m >> i & 1 for i in range(k)] for m in masks], dtype=bool)
+    return masks, G.reshape(len(masks), k)
 
 
 def _closed_groups(blocked: NDArray[np.bool_], base: int) -> list[frozenset[int]]:
@@ -307,13 +321,15 @@ def search_moves(
     )
     parent: dict[State, tuple[State | None, State]] = {key(start): (None, start)}
     queue: deque[State] = deque([key(start)])
-    closure_cache: dict[tuple[int, ...], list[int]] = {}
     # the pairs of each part, with the sign of its offset in the pair's relative offset
     incident: list[list[tuple[int, int, int]]] = [[] for _ in range(k)]
     for idx, (i, j) in enumerate(plist):
         incident[i].append((idx, j, 1))
         incident[j].append((idx, i, -1))
     small_steps = 8 if exact else 0
+    pair_i = np.array([i for i, _ in plist], dtype=np.intp)
+    pair_j = np.array([j for _, j in plist], dtype=np.intp)
+    flip = np.arange(ndir) ^ 1  # the opposite direction
     cache_get = pairs.cache.get
     members_of: dict[int, list[int]] = {}
     while queue:
@@ -338,24 +354,26 @@ def search_moves(
             for e in blocked:
                 adj[e][i] |= 1 << j  # i moving along e pushes j
                 adj[e ^ 1][j] |= 1 << i  # j moving against e pushes i
+        # dist[e, i, j]: how far part i may move along e before it meets part j
+        dist = np.full((ndir, k, k), np.inf)
+        if plist:
+            PD = np.array(pair_dist)
+            dist[:, pair_i, pair_j] = PD.T
+            dist[:, pair_j, pair_i] = PD[:, flip].T
         for e in range(ndir):
             a, s = e // 2, (1 if e % 2 == 0 else -1)
-            ak = tuple(adj[e])
-            masks = closure_cache.get(ak)
-            if masks is None:
-                masks = closure_cache[ak] = _closed_masks(adj[e], base)
-            for g in masks:
+            masks, G = _groups_of(tuple(adj[e]), base)
+            if not masks:
+                continue
+            # per group the least distance of a member to a part outside: all groups at once
+            across = G[:, :, None] & ~G[:, None, :]
+            reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
+            for g, t_max in zip(masks, reach, strict=True):
+                if t_max <= eps:
+                    continue
                 members = members_of.get(g)
                 if members is None:
                     members = members_of[g] = [i for i in range(k) if g >> i & 1]
-                t_max = np.inf
-                for i in members:
-                    for idx, j, sign in incident[i]:
-                        if g >> j & 1:
-                            continue
-                        d = pair_dist[idx][e if sign > 0 else e ^ 1]
-                        if d < t_max:
-                            t_max = d
                 if t_max == np.inf:
                     u = np.zeros(system.d)
                     for part in members:
@@ -373,8 +391,6 @@ def search_moves(
                     stats["frontier"] = len(queue)
                     stats["moves"] = len(path) - 1
                     return finish("disassemblable", path=path, direction=u)
-                if t_max <= eps:
-                    continue
                 steps: Any
                 if t_max <= small_steps:
                     # lattice: every whole step is a configuration of the edge (BurrTools' moves)
