@@ -103,9 +103,10 @@ def test_floorgraph_search_agrees_with_lattice_search(parts):
         expected = lattice_separable(parts, reach=7)
     except RuntimeError:
         assume(False)
-    r = search_pairs(compile_translational(asm), time_limit=60)
-    assert r.verdict != "unknown"
-    assert (r.verdict == "disassemblable") == expected
+    for order in ("breadth", "depth"):
+        r = search_pairs(compile_translational(asm), time_limit=60, order=order)
+        assert r.verdict != "unknown"
+        assert (r.verdict == "disassemblable") == expected
 
 
 @settings(max_examples=10, deadline=None)
@@ -127,8 +128,7 @@ def test_floorgraph_agrees_with_the_move_search_in_3d(asm):
     m = search_moves(system, time_limit=30)
     f = search_pairs(system, time_limit=30)
     assert m.verdict != "unknown"
-    if f.verdict != "unknown":
-        assert f.verdict == m.verdict
+    assert f.verdict == m.verdict
 
 
 @pytest.mark.parametrize("name", ["cage-3p-5m", "cage-3p-10m", "cage-4p-8m", "cage-4p-14m"])
@@ -161,8 +161,9 @@ def test_mixed_cells_take_the_lp_unboundedness_test(method):
     assert a.stats["lp_calls"] == 0 < b.stats["lp_calls"]
 
 
-def test_best_first_floorgraph_search_agrees_with_breadth_first():
+@pytest.mark.parametrize("order", ["best", "depth"])
+def test_best_and_depth_first_floorgraph_search_agree_with_breadth_first(order):
     system = compile_translational(load(str(EXAMPLES / "voxel" / "cage-4p-8m.json")))
     a = search_pairs(system, order="breadth")
-    b = search_pairs(system, order="best")
+    b = search_pairs(system, order=order)
     assert a.verdict == b.verdict == "disassemblable"

@@ -109,13 +109,14 @@ def test_first_separation_agrees_with_lattice_search(parts):
 
 @settings(max_examples=10)
 @given(st.one_of(framed_assembly(), polyomino_assembly()))
-def test_breadth_and_best_first_agree(parts):
+def test_breadth_best_and_depth_first_agree(parts):
     asm = _assembly(parts)
     assume(asm is not None)
     a = search(compile_translational(asm), order="breadth", time_limit=30)
-    b = search(compile_translational(asm), order="best", time_limit=30)
-    if "unknown" not in (a.verdict, b.verdict):
-        assert a.verdict == b.verdict
+    for order in ("best", "depth"):
+        b = search(compile_translational(asm), order=order, time_limit=30)
+        if "unknown" not in (a.verdict, b.verdict):
+            assert a.verdict == b.verdict
 
 
 @settings(max_examples=15)

@@ -258,8 +258,9 @@ def plan(
         assembly is orthogonal), the D-node search over one facet per obstacle, group moves
         along the axes (exact for orthogonal assemblies), or the moves whenever the assembly
         is orthogonal (default).
-    order : {"breadth", "best"}
-        translational: breadth-first D-node search (fewest cell changes) or best first.
+    order : {"breadth", "depth", "best"}
+        translational: breadth-first D-node search (fewest cell changes), depth first
+        (successors built as they are taken, the parts that moved last first) or best first.
     cells : {"auto", "lp", "graph", "mixed"}
         translational D-node search: how cells are decided (LPs, or graph algorithms on
         difference constraints for orthogonal assemblies; auto picks graph when it applies).

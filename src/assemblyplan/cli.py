@@ -71,9 +71,17 @@ def _parser() -> argparse.ArgumentParser:
         "default)",
     )
     pl.add_argument(
+        "--order",
+        default="breadth",
+        choices=["breadth", "depth", "best"],
+        help="translational D-node search: breadth first (fewest cell changes; default), depth "
+        "first (successors built as they are taken, the parts that just moved first: fast "
+        "when a long way leads out, with longer plans) or best first (the most open D-node)",
+    )
+    pl.add_argument(
         "--best-first",
         action="store_true",
-        help="translational: take the most open D-node first instead of breadth first",
+        help="the same as --order best",
     )
     pl.add_argument(
         "--no-reduction",
@@ -511,7 +519,7 @@ def _plan_options(args: argparse.Namespace, bar: Any) -> dict[str, Any]:
         "unbounded_test": args.unbounded_test,
         "progress": bar,
         "engine": args.engine,
-        "order": "best" if args.best_first else "breadth",
+        "order": "best" if args.best_first else args.order,
         "cells": args.cells,
         "decoupling": not args.no_decoupling,
     }

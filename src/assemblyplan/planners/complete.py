@@ -142,7 +142,7 @@ def disassemble(
         ``"facets"``: one facet per obstacle always (to compare); ``"moves"``: group moves
         along the axes (:mod:`assemblyplan.planners.moves`, orthogonal assemblies only);
         ``"auto"``: moves when the subassembly is orthogonal, D-nodes otherwise.
-    order : {"breadth", "best"}
+    order : {"breadth", "depth", "best"}
         Order of the D-node search.
     cells : {"auto", "lp", "graph"}
         How the D-node search decides cells (:func:`assemblyplan.planners.translational.search`).

@@ -53,12 +53,12 @@ from assemblyplan.planners.closure import AxisClosures
 from assemblyplan.planners.translational import (
     SearchResult,
     SearchRun,
-    _Frontier,
     _GraphCells,
     _Undecided,
     make_oracle,
     search,
     trace_path,
+    walk,
 )
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -298,8 +298,8 @@ def search_pairs(
     cells: str = "auto",
     order: str = "breadth",
 ) -> SearchResult:
-    """Search of reduced D-nodes over floorgraph cells (orthogonal assemblies), breadth first
-    or best first (``order``, as in the facet search).
+    """Search of reduced D-nodes over floorgraph cells (orthogonal assemblies), breadth,
+    depth or best first (``order``, as in the facet search).
 
     Parameters and result as :func:`assemblyplan.planners.translational.search`. When an
     obstacle is not a box, or a pair's cover would be too large (:data:`MAX_CELLS`),
@@ -465,13 +465,31 @@ def search_pairs(
             return oracle.point(A, b)  # the potentials failed their check: ask again
         return x
 
+    last: dict[Node, int] = {}  # the pair whose switch made the node
+
+    def focused(node: Node) -> list[tuple[int, int]]:
+        """The node's pair cells in the order their switches are tried: in pair order, but
+        depth first the pair switched last, then the pairs sharing a part with it, first (go
+        on with the parts that just moved: a shelf comes forward, up, out)."""
+        items = sorted(node)
+        if order != "depth" or node not in last:
+            return items
+        q = cover[last[node]]
+        ends = {q.i, q.j}
+
+        def rank(item: tuple[int, int]) -> int:
+            r = cover[item[0]]
+            return 0 if r.index == q.index else 1 if {r.i, r.j} & ends else 2
+
+        return sorted(items, key=rank)
+
     def graph_successors(node: Node, known: Collection[Node]) -> Iterator[tuple[Node, FloatArray]]:
         """The new successors of ``node`` (not in ``known``) and a door point to each, on
         closures."""
         assert kernel is not None
         L = closure_of(node)
         assert L is not None
-        for p, c in sorted(node):
+        for p, c in focused(node):
             for c2 in np.nonzero(kernel.fits(L, p))[0].tolist():
                 if c2 == c:
                     continue
@@ -491,6 +509,7 @@ def search_pairs(
                         continue
                     x = door_point(door, Ld, s)
                     if x is not None:
+                        last.setdefault(s, p)
                         yield s, x
 
     def lp_successors(
@@ -498,7 +517,7 @@ def search_pairs(
     ) -> Iterator[tuple[Node, FloatArray]]:
         """The new successors of ``node`` (not in ``known``) and a door point to each, by
         LPs."""
-        for p, c in sorted(node):
+        for p, c in focused(node):
             pair = cover[p]
             for c2 in range(len(pair.rows)):
                 if c2 == c:
@@ -520,6 +539,7 @@ def search_pairs(
                     sA, sb = rows(s)
                     x = oracle.point(np.vstack([dA, sA]), np.concatenate([db, sb]))
                     if x is not None:
+                        last.setdefault(s, p)
                         yield s, x
 
     start = system.start
@@ -546,30 +566,31 @@ def search_pairs(
             [system.names[cover[k].i], system.names[cover[k].j]] for k, _ in sorted(first)
         ]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
-        queue = _Frontier(order)
-        queue.push(first, 0)
-        while queue:
-            budget()
-            node, depth = queue.pop()
+
+        def visit(node: Node, pending: int) -> SearchResult | None:
             stats["nodes"] += 1
             if budget_cells is not None and stats["nodes"] > budget_cells:
-                stats["frontier"] = len(queue)
+                stats["frontier"] = pending
                 return finish("unknown")
             if progress is not None and stats["nodes"] % 25 == 0:
-                progress({**stats, "frontier": len(queue), "utests": oracle.utests})
-            A, b = rows(node)
+                progress({**stats, "frontier": pending, "utests": oracle.utests})
+            A, _ = rows(node)
             u = oracle.unbounded(A)
             if u is not None and (accept is None or accept(u)):
-                stats["frontier"] = len(queue)
+                stats["frontier"] = pending
                 return finish("disassemblable", path=trace_path(parent, node), direction=u)
+            return None
+
+        def successors(node: Node) -> Iterator[tuple[Node, FloatArray]]:
             known = parent.keys()
             if kernel is not None:
-                successors = graph_successors(node, known)
-            else:
-                successors = lp_successors(node, A, b, known)
-            for s, door in successors:
-                parent[s] = (node, door)
-                queue.push(s, depth + 1)
+                return graph_successors(node, known)
+            A, b = rows(node)
+            return lp_successors(node, A, b, known)
+
+        done = walk(first, parent, successors, visit, order, budget)
+        if done is not None:
+            return done
         stats["frontier"] = 0
         return finish("interlocked")
     except TimeoutError:

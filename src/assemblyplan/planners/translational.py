@@ -78,12 +78,14 @@ INTERIOR_MARGIN = 1e-6
 
 
 class _Frontier:
-    """The open D-nodes: a FIFO queue (breadth first) or a priority queue (best first)."""
+    """The open D-nodes: a FIFO queue (breadth first), a stack (depth first) or a priority
+    queue (best first)."""
 
     def __init__(self, order: str) -> None:
-        if order not in ("breadth", "best"):
-            raise ValueError(f"order must be 'breadth' or 'best'; got {order!r}")
+        if order not in ("breadth", "depth", "best"):
+            raise ValueError(f"order must be 'breadth', 'depth' or 'best'; got {order!r}")
         self.best = order == "best"
+        self.depth_first = order == "depth"
         self.fifo: deque[tuple[Node, int]] = deque()
         self.heap: list[tuple[int, int, int, Node]] = []
         self.count = 0
@@ -99,10 +101,70 @@ class _Frontier:
         if self.best:
             _, depth, _, node = heapq.heappop(self.heap)
             return node, depth
-        return self.fifo.popleft()
+        return self.fifo.pop() if self.depth_first else self.fifo.popleft()
 
     def __len__(self) -> int:
         return len(self.heap) if self.best else len(self.fifo)
+
+
+def walk(
+    first: Node,
+    parent: dict[Node, tuple[Node | None, FloatArray]],
+    successors: Callable[[Node], Iterator[tuple[Node, FloatArray]]],
+    visit: Callable[[Node, int], SearchResult | None],
+    order: str,
+    budget: Callable[[], None],
+) -> SearchResult | None:
+    """Visit the D-nodes reachable from ``first`` in ``order``; ``None`` when all are done.
+
+    ``successors(node)`` yields the successors not yet in ``parent`` with a door point each
+    (``parent`` is filled here); ``visit(node, pending)`` tests a node and returns a result to
+    stop with (``pending``: nodes waiting, or for depth first the depth). Every node is
+    visited when it is first reached, before it waits: breadth first then finds the unbounded
+    cell of the shallowest level while expanding the level above, not after expanding the
+    whole level (the nodes tested are the same, in the same order; the bookcase's first cell:
+    490 expansions instead of 3,993). Breadth and best first keep a frontier; depth first
+    keeps a stack of successor generators, so a node's successors are built only as far as
+    they are taken. All three visit every reachable node before giving up: the answer
+    "interlocked" does not depend on the order.
+    """
+    if order == "depth":
+        done = visit(first, 0)
+        if done is not None:
+            return done
+        stack = [(first, successors(first))]
+        while stack:
+            budget()
+            node, gen = stack[-1]
+            nxt = next(gen, None)
+            if nxt is None:
+                stack.pop()
+                continue
+            succ, door = nxt
+            if succ in parent:
+                continue
+            parent[succ] = (node, door)
+            done = visit(succ, len(stack))
+            if done is not None:
+                return done
+            stack.append((succ, successors(succ)))
+        return None
+    queue = _Frontier(order)
+    queue.push(first, 0)
+    done = visit(first, 0)
+    if done is not None:
+        return done
+    while queue:
+        budget()
+        node, depth = queue.pop()
+        for succ, door in successors(node):
+            if succ not in parent:
+                parent[succ] = (node, door)
+                done = visit(succ, len(queue))
+                if done is not None:
+                    return done
+                queue.push(succ, depth + 1)
+    return None
 
 
 class _Undecided(Exception):
@@ -480,10 +542,11 @@ def search(
         one accepted (default: the first one) and goes on past the others.
     unbounded_test : {"new", "simple"}
         The unboundedness test run on every visited cell (§3.3 or §3.2).
-    order : {"breadth", "best"}
-        Breadth first (fewest cell changes, the default) or best first: the node with the
-        fewest active constraints (the most open cell) first, ties by depth. Both are
-        exhaustive; only the order in which the frontier is taken differs.
+    order : {"breadth", "depth", "best"}
+        Breadth first (fewest cell changes, the default), depth first (successors built one
+        at a time, as they are taken: few nodes when a long way leads out) or best first: the
+        node with the fewest active constraints (the most open cell) first, ties by depth. All
+        are exhaustive; only the order in which nodes are taken differs (:func:`walk`).
     cells : {"auto", "lp", "graph", "mixed"}
         How cells are decided: ``"lp"`` by certified LPs (feasibility and the unboundedness
         test ``unbounded_test``); ``"graph"`` by shortest paths and reachability on difference
@@ -520,26 +583,29 @@ def search(
         pairs = sorted({(obs[o].i, obs[o].j) for o, _ in first})
         stats["start_pairs"] = [[system.names[i], system.names[j]] for i, j in pairs]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
-        queue = _Frontier(order)
-        queue.push(first, 0)
-        while queue:
-            budget()
-            node, depth = queue.pop()
+
+        def visit(node: Node, pending: int) -> SearchResult | None:
             stats["nodes"] += 1
             if budget_cells is not None and stats["nodes"] > budget_cells:
-                stats["frontier"] = len(queue)
+                stats["frontier"] = pending
                 return finish("unknown", direction=None)
             if progress is not None and stats["nodes"] % 25 == 0:
-                progress({**stats, "frontier": len(queue), "utests": oracle.utests})
+                progress({**stats, "frontier": pending, "utests": oracle.utests})
             A, _ = oracle.rows(node)
             u = oracle.unbounded(A)
             if u is not None and (accept is None or accept(u)):
-                stats["frontier"] = len(queue)
+                stats["frontier"] = pending
                 return finish("disassemblable", path=trace_path(parent, node), direction=u)
+            return None
+
+        def successors(node: Node) -> Iterator[tuple[Node, FloatArray]]:
             for succ, door in _successors(oracle, node, reduction, budget):
                 if succ not in parent:
-                    parent[succ] = (node, door)
-                    queue.push(succ, depth + 1)
+                    yield succ, door
+
+        done = walk(first, parent, successors, visit, order, budget)
+        if done is not None:
+            return done
         stats["frontier"] = 0
         return finish("interlocked")
     except TimeoutError:
