@@ -111,6 +111,48 @@ def test_bench_paper_formats_ours_beside_the_papers(tmp_path):
     assert "| 118 | 1.24 | 0.10 | 0.54 |" in text
 
 
+def _bench_row(table, model, decoupled=False, **kw):
+    row = {
+        "table": table,
+        "model": model,
+        "decoupled": decoupled,
+        "order": "breadth",
+        "verdict": "disassemblable",
+        "utests": 100,
+        "simple_s": 1.0,
+        "new_s": 0.1,
+        "total_new_s": 1.0,
+        "default_s": 0.5,
+    }
+    row.update(kw)
+    return row
+
+
+def test_bench_paper_targets_read_the_rows():
+    from assemblyplan.bench.paper import paper_targets
+
+    rows = [
+        _bench_row("4", "fig4-cube", simple_s=2.0, new_s=0.1, default_s=0.4),
+        _bench_row("5", "fig4-cube", verdict="unknown", utests=400, total_new_s=120.0),
+        _bench_row("4", "fig1b-bookcase", default_s=3.0, total_new_s=30.0),
+        _bench_row("5", "fig1b-bookcase", verdict="unknown", utests=150, total_new_s=120.0),
+        _bench_row("3", "fig11-desk2", verdict="interlocked", total_new_s=0.5, default_s=0.06),
+        _bench_row("5", "fig11-desk2", verdict="unknown", total_new_s=120.0),
+        _bench_row("4", "fig11-desk1", total_new_s=1.0, default_s=0.1),
+        _bench_row("4", "fig11-desk1", True, total_new_s=0.2, default_s=0.1),
+    ]
+    met = {t["target"]: t["met"] for t in paper_targets(rows)}
+    assert met["fig4-cube: complete disassembly in at most 1.3 s (paper 12.99 s / 10)"] is True
+    bookcase = "fig1b-bookcase: complete disassembly in at most 2.67 s (paper 26.65 s / 10)"
+    assert met[bookcase] is False  # 3.0 s by default, 30 s by D-nodes
+    assert met["simple test at least 5 x the new one over a whole search (cube, Table 4)"]
+    cells = "reduction cuts cells at least 3 x (Table 5 / Table 4 U-tests)"
+    assert met[f"fig4-cube: {cells}"] is True  # at least 4 x, though cut by the limit
+    assert met[f"fig1b-bookcase: {cells}"] is None  # cut by the limit below 3 x: undecided
+    assert met["fig11-desk2: reduction at least 100 x faster (Table 5 / Table 3, new test)"]
+    assert met["fig11-desk1: decoupling at least 10 x faster (Table 4, new test)"] is False
+
+
 def test_an_unsearched_allowed_group_never_makes_an_interlocked_claim():
     """Left chamber open but allowed to stay together, right chamber closed: the decoupled
     groups alone would say nothing moves; the answer must still find the left block's way out."""

@@ -260,6 +260,12 @@ def _parser() -> argparse.ArgumentParser:
         "--time-limit", type=float, default=120.0, metavar="S", help="seconds per run (120)"
     )
     pp.add_argument("--tables", default="3,4,5", help="comma-separated among 3, 4, 5")
+    pp.add_argument(
+        "--orders",
+        default="breadth",
+        help="D-node search orders, comma-separated among breadth, depth, best (breadth; Table "
+        "5 takes the first)",
+    )
     return p
 
 
@@ -650,11 +656,15 @@ def _bench_burr(args: argparse.Namespace) -> int:
 def _bench_paper(args: argparse.Namespace) -> int:
     from assemblyplan.bench.paper import format_paper, run_paper
 
+    tables = tuple(t.strip() for t in args.tables.split(","))
+    orders = tuple(t.strip() for t in args.orders.split(","))
+    bad = [t for t in tables if t not in ("3", "4", "5")]
+    bad += [o for o in orders if o not in ("breadth", "depth", "best")]
+    if bad:
+        print(f"assemblyplan: bench paper: unknown table or order {bad[0]!r}", file=sys.stderr)
+        return EXIT_USAGE
     rows = run_paper(
-        args.folder,
-        time_limit=args.time_limit,
-        tables=tuple(t.strip() for t in args.tables.split(",")),
-        progress=_progress,
+        args.folder, time_limit=args.time_limit, tables=tables, orders=orders, progress=_progress
     )
     missing = f"no paper models in {args.folder}"
     return _table(rows, format_paper(rows), "paper", args.json, missing)

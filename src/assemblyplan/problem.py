@@ -39,6 +39,7 @@ assemblyplan.errors.InputError: bad: parts overlap in the given placement: A and
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -48,6 +49,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.decompose import convex_pieces
+from assemblyplan.geometry.obstacles import as_box
 from assemblyplan.geometry.polygon import PolygonWithHoles, make_polygon
 from assemblyplan.geometry.polytope import (
     ConvexPolytope,
@@ -86,6 +88,12 @@ class Part:
         """``(2, D)`` array: lower and upper corner of the bounding box."""
         pts = np.vstack(self.pieces)
         return np.array([pts.min(axis=0), pts.max(axis=0)])
+
+    @functools.cached_property
+    def boxes(self) -> tuple[tuple[FloatArray, FloatArray] | None, ...]:
+        """Per piece its ``(lo, hi)`` corners when it is an axis-aligned box, else ``None``
+        (computed once: every subassembly's compilation asks again)."""
+        return tuple(as_box(p) for p in self.pieces)
 
 
 @dataclass(frozen=True, eq=False)
@@ -143,13 +151,15 @@ class Assembly:
         index = {p.name: i for i, p in enumerate(parts)}
         return Assembly(self.name, self.dimension, parts, base, groups, self.source, index)
 
-    @property
+    @functools.cached_property
     def bounds(self) -> FloatArray:
         """``(2, D)`` bounding box of the whole assembly."""
-        pts = np.vstack([np.vstack(p.pieces) for p in self.parts])
-        return np.array([pts.min(axis=0), pts.max(axis=0)])
+        b = np.array([p.bounds for p in self.parts])
+        out = np.array([b[:, 0].min(axis=0), b[:, 1].max(axis=0)])
+        out.setflags(write=False)
+        return out
 
-    @property
+    @functools.cached_property
     def scale(self) -> float:
         """Length of the diagonal of the bounding box: the unit of every length tolerance."""
         lo, hi = self.bounds

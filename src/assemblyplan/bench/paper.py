@@ -12,9 +12,13 @@ so that the columns measure the tests:
 
 Columns as in the paper: parts, U-tests, seconds spent in the simple test, in the new test, and
 in the rest of the search (the search time of the run with the new test, without its U-tests);
-decoupled (§5.3) and not; the paper's figures beside ours. A last column gives our default
-planner (the group-move search for these orthogonal models, decoupling on) end to end. Runs that
-reach the time limit show ``>limit``; their verdict is "unknown".
+decoupled (§5.3) and not; the paper's figures beside ours. Every table is run breadth first
+(the paper's order) and, with ``orders``, depth first too. A last column gives our default
+planner (the group-move search for these orthogonal models, decoupling on): planning and
+verification, after a warm-up run so that no row pays the imports. Runs that reach the time
+limit answer "unknown" and their counts are lower bounds. :func:`paper_targets` reads the
+targets of the issue off the rows (10 times the paper's totals, the simple test's cost,
+reduction, decoupling).
 
 Examples
 --------
@@ -33,13 +37,15 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from assemblyplan.api import load, plan
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.planners.decouple import decoupling_split
 from assemblyplan.planners.floorgraph import search_pairs
 from assemblyplan.planners.translational import search
 
-__all__ = ["PAPER", "format_paper", "run_paper"]
+__all__ = ["PAPER", "format_paper", "paper_targets", "run_paper"]
 
 PAPER: dict[str, dict[str, Any]] = {
     "fig4-cube": {
@@ -72,15 +78,19 @@ PAPER: dict[str, dict[str, Any]] = {
 its Table 3 row (it cannot be disassembled), so Table 4 has no desk2 row."""
 
 
-def _search(system: Any, method: str, limit: float) -> Any:
+def _search(system: Any, method: str, limit: float, order: str) -> Any:
     """The D-node search (floorgraph cells for these orthogonal models), cells decided by
     graph algorithms and every U-test by the LP test ``method``."""
     if system.boxes is not None:
-        return search_pairs(system, cells="mixed", unbounded_test=method, time_limit=limit)
-    return search(system, cells="lp", unbounded_test=method, time_limit=limit)
+        return search_pairs(
+            system, cells="mixed", unbounded_test=method, time_limit=limit, order=order
+        )
+    return search(system, cells="lp", unbounded_test=method, time_limit=limit, order=order)
 
 
-def _first_cell(path: Path, method: str, decoupled: bool, limit: float) -> dict[str, Any]:
+def _first_cell(
+    path: Path, method: str, decoupled: bool, limit: float, order: str
+) -> dict[str, Any]:
     """Table 3: the D-node search (LP cells) to the first unbounded cell."""
     asm = load(str(path))
     t0 = time.perf_counter()
@@ -95,7 +105,7 @@ def _first_cell(path: Path, method: str, decoupled: bool, limit: float) -> dict[
             ]
     utests, useconds, verdicts = 0, 0.0, []
     for s in systems:
-        r = _search(s, method, limit)
+        r = _search(s, method, limit, order)
         utests += r.stats["utests"]
         useconds += r.stats["utest_seconds"]
         verdicts.append(r.verdict)
@@ -118,7 +128,7 @@ def _first_cell(path: Path, method: str, decoupled: bool, limit: float) -> dict[
 
 
 def _complete(
-    path: Path, method: str, decoupled: bool, reduction: bool, limit: float
+    path: Path, method: str, decoupled: bool, reduction: bool, limit: float, order: str
 ) -> dict[str, Any]:
     """Tables 4 and 5: complete disassembly with the D-node search (LP cells)."""
     asm = load(str(path))
@@ -131,6 +141,7 @@ def _complete(
         decoupling=decoupled,
         reduction=reduction,
         time_limit=limit,
+        order=order,
     )
     seconds = p.stats.get("seconds", {})
     total = p.stats.get("total", {})
@@ -145,6 +156,7 @@ def _complete(
 
 
 def _default(path: Path, limit: float) -> dict[str, Any]:
+    """The default planner: planning and verification (the file read before the clock)."""
     asm = load(str(path))
     t0 = time.perf_counter()
     p = plan(asm, time_limit=limit)
@@ -162,12 +174,17 @@ def run_paper(
     *,
     time_limit: float = 120.0,
     tables: Sequence[str] = ("3", "4", "5"),
+    orders: Sequence[str] = ("breadth",),
     progress: Callable[[str], None] | None = None,
 ) -> list[dict[str, Any]]:
-    """One row per model, table and decoupling choice, with both unboundedness tests."""
-    rows = []
-    for name in PAPER:
-        path = Path(folder) / f"{name}.json"
+    """One row per model, table, order and decoupling choice, with both unboundedness tests."""
+    rows: list[dict[str, Any]] = []
+    paths = [Path(folder) / f"{name}.json" for name in PAPER]
+    if not any(p.exists() for p in paths):
+        return rows
+    warm = next(p for p in paths if p.exists())
+    _default(warm, time_limit)  # imports and caches: no row pays them
+    for name, path in zip(PAPER, paths, strict=True):
         if not path.exists():
             continue
         parts = len(load(str(path)).parts)
@@ -176,39 +193,126 @@ def run_paper(
             choices = [False, True] if name.startswith("fig11") and table != "5" else [False]
             if table == "4" and name == "fig11-desk2":
                 continue  # the paper's Table 3 row is desk2's complete search
-            for decoupled in choices:
-                if progress is not None:
-                    tag = " decoupled" if decoupled else ""
-                    progress(f"table {table}: {name}{tag} ...")
-                runs = {}
-                for method in ("new", "simple"):
-                    if table == "3":
-                        runs[method] = _first_cell(path, method, decoupled, time_limit)
-                    else:
-                        runs[method] = _complete(path, method, decoupled, table == "4", time_limit)
-                new, simple = runs["new"], runs["simple"]
-                key = f"table{table}" + (" decoupled" if decoupled else "")
-                rows.append(
-                    {
-                        "table": table,
-                        "model": name,
-                        "decoupled": decoupled,
-                        "parts": parts,
-                        "problems": new["problems"],
-                        "verdict": new["verdict"],
-                        "utests": new["utests"],
-                        "simple_s": simple["utest_seconds"],
-                        "new_s": new["utest_seconds"],
-                        "search_s": new["seconds"] - new["utest_seconds"],
-                        "total_new_s": new["seconds"],
-                        "total_simple_s": simple["seconds"],
-                        "simple_verdict": simple["verdict"],
-                        "paper": PAPER[name].get(key),
-                        "default_s": default["seconds"],
-                        "default_verdict": default["verdict"],
-                    }
-                )
+            if table == "5" and name == "fig11-desk1":
+                continue  # not in the paper's Table 5
+            for order in orders if table != "5" else orders[:1]:
+                for decoupled in choices:
+                    if progress is not None:
+                        tag = (" decoupled" if decoupled else "") + f" {order} first"
+                        progress(f"table {table}: {name}{tag} ...")
+                    runs = {}
+                    for method in ("new", "simple"):
+                        if table == "3":
+                            runs[method] = _first_cell(path, method, decoupled, time_limit, order)
+                        else:
+                            runs[method] = _complete(
+                                path, method, decoupled, table == "4", time_limit, order
+                            )
+                    new, simple = runs["new"], runs["simple"]
+                    key = f"table{table}" + (" decoupled" if decoupled else "")
+                    rows.append(
+                        {
+                            "table": table,
+                            "model": name,
+                            "decoupled": decoupled,
+                            "order": order,
+                            "parts": parts,
+                            "problems": new["problems"],
+                            "verdict": new["verdict"],
+                            "utests": new["utests"],
+                            "simple_s": simple["utest_seconds"],
+                            "new_s": new["utest_seconds"],
+                            "search_s": new["seconds"] - new["utest_seconds"],
+                            "total_new_s": new["seconds"],
+                            "total_simple_s": simple["seconds"],
+                            "simple_verdict": simple["verdict"],
+                            "simple_utests": simple["utests"],
+                            "paper": PAPER[name].get(key),
+                            "default_s": default["seconds"],
+                            "default_verdict": default["verdict"],
+                        }
+                    )
     return rows
+
+
+def _row(
+    rows: Sequence[dict[str, Any]], table: str, model: str, decoupled: bool = False
+) -> dict[str, Any] | None:
+    """The breadth-first row (else the first) of a table, model and decoupling choice."""
+    sel = [
+        r
+        for r in rows
+        if r["table"] == table and r["model"] == model and r["decoupled"] == decoupled
+    ]
+    sel.sort(key=lambda r: r.get("order", "breadth") != "breadth")
+    return sel[0] if sel else None
+
+
+def paper_targets(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The issue's targets, read off the rows: ``target``, ``ours``, ``met`` (``None`` when a
+    needed row is missing). A run cut by the time limit counts as at least its time."""
+    out: list[dict[str, Any]] = []
+
+    def add(target: str, ours: str, met: bool | None) -> None:
+        out.append({"target": target, "ours": ours, "met": met})
+
+    totals = {
+        "fig4-cube": ("4", False, 10.94 + 2.05),
+        "fig1b-bookcase": ("4", False, 16.23 + 10.42),
+        "fig11-desk1": ("4", True, 0.54 + 0.10),
+        "fig11-desk2": ("3", False, 13.09 + 1.23),
+    }
+    for model, (table, dec, paper_total) in totals.items():
+        r = _row(rows, table, model, dec)
+        if r is None:
+            continue
+        goal = paper_total / 10
+        best = min(r["default_s"], r["total_new_s"] if r["verdict"] != "unknown" else np.inf)
+        what = "proved interlocked" if model == "fig11-desk2" else "complete disassembly"
+        add(
+            f"{model}: {what} in at most {goal:.3g} s (paper {paper_total:.2f} s / 10)",
+            f"default planner {r['default_s']:.3f} s; D-node search {r['total_new_s']:.2f} s"
+            f" ({r['verdict']})",
+            bool(best <= goal),
+        )
+    r = _row(rows, "4", "fig4-cube")
+    if r is not None and r["new_s"] > 0:
+        ratio = r["simple_s"] / r["new_s"]
+        add(
+            "simple test at least 5 x the new one over a whole search (cube, Table 4)",
+            f"{ratio:.1f} x ({r['simple_s']:.2f} s / {r['new_s']:.3f} s)",
+            bool(ratio >= 5),
+        )
+    for model in ("fig4-cube", "fig1b-bookcase"):
+        a, b = _row(rows, "4", model), _row(rows, "5", model)
+        if a is None or b is None:
+            continue
+        ratio = b["utests"] / max(a["utests"], 1)
+        bound = "at least " if b["verdict"] == "unknown" else ""
+        add(
+            f"{model}: reduction cuts cells at least 3 x (Table 5 / Table 4 U-tests)",
+            f"{bound}{ratio:.0f} x ({b['utests']} / {a['utests']})",
+            bool(ratio >= 3) if (b["verdict"] != "unknown" or ratio >= 3) else None,
+        )
+    a, b = _row(rows, "3", "fig11-desk2"), _row(rows, "5", "fig11-desk2")
+    if a is not None and b is not None:
+        ratio = b["total_new_s"] / max(a["total_new_s"], 1e-9)
+        bound = "at least " if b["verdict"] == "unknown" else ""
+        add(
+            "fig11-desk2: reduction at least 100 x faster (Table 5 / Table 3, new test)",
+            f"{bound}{ratio:.0f} x ({b['total_new_s']:.1f} s / {a['total_new_s']:.2f} s)",
+            bool(ratio >= 100) if (b["verdict"] != "unknown" or ratio >= 100) else None,
+        )
+    a, b = _row(rows, "4", "fig11-desk1"), _row(rows, "4", "fig11-desk1", True)
+    if a is not None and b is not None:
+        ratio = a["total_new_s"] / max(b["total_new_s"], 1e-9)
+        add(
+            "fig11-desk1: decoupling at least 10 x faster (Table 4, new test)",
+            f"{ratio:.1f} x ({a['total_new_s']:.2f} s / {b['total_new_s']:.2f} s; U-tests "
+            f"{a['utests']} / {b['utests']})",
+            bool(ratio >= 10),
+        )
+    return out
 
 
 def _fmt(x: Any, digits: int = 2) -> str:
@@ -241,6 +345,8 @@ def format_paper(rows: Sequence[dict[str, Any]]) -> str:
         for r in sel:
             paper = r["paper"] or (None, None, None, None)
             label = r["model"] + (" (decoupled)" if r["decoupled"] else "")
+            if r.get("order", "breadth") != "breadth":
+                label += f" ({r['order']} first)"
             parts = (
                 f"{r['problems']} problems of {r['parts']}"
                 if r["problems"] > 1
@@ -252,5 +358,12 @@ def format_paper(rows: Sequence[dict[str, Any]]) -> str:
                 f"| {_fmt(paper[0])} | {_fmt(paper[1])} | {_fmt(paper[2])} | {_fmt(paper[3])} "
                 f"| {_fmt(r['default_s'], 3)} ({r['default_verdict']}) |"
             )
+        out.append("")
+    targets = paper_targets(rows)
+    if targets:
+        out += ["Targets", "", "| target | ours | met |", "|---|---|---|"]
+        for t in targets:
+            met = "?" if t["met"] is None else "yes" if t["met"] else "no"
+            out.append(f"| {t['target']} | {t['ours']} | {met} |")
         out.append("")
     return "\n".join(out)

@@ -32,7 +32,7 @@ from typing import overload
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.geometry.obstacles import as_box, box_obstacle, obstacle_halfspaces
+from assemblyplan.geometry.obstacles import box_obstacle, obstacle_halfspaces
 from assemblyplan.problem import Assembly
 
 __all__ = ["Obstacle", "Obstacles", "TranslationalSystem", "compile_translational"]
@@ -243,7 +243,10 @@ def compile_translational(
     for part, c in columns.items():
         start[c : c + D] = off[part]
     fixed = off[base].copy()
-    boxes = [[as_box(p) for p in part] for part in pieces]
+    boxes = [
+        [None if bx is None else ((bx[0] - centre) / scale, (bx[1] - centre) / scale) for bx in p]
+        for p in (part.boxes for part in assembly.parts)
+    ]
     obstacles = Obstacles()
     box_lo: list[FloatArray] = []
     box_hi: list[FloatArray] = []

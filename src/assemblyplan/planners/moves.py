@@ -416,12 +416,12 @@ def search_moves(
                     steps = sorted(stops if exact else {round(t, 9) for t in stops})
                 for t in steps:
                     q = list(pos)
+                    st = s * t
                     for i in members:
-                        p = list(q[i])
-                        p[a] += s * t
-                        q[i] = tuple(p)
+                        p = q[i]
+                        q[i] = (*p[:a], p[a] + st, *p[a + 1 :])
                     nq = tuple(q)
-                    kq = key(nq)
+                    kq = nq if exact else key(nq)
                     if kq not in parent:
                         parent[kq] = (node, nq)
                         queue.append(kq)
