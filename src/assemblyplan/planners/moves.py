@@ -61,6 +61,8 @@ __all__ = ["contact_pairs", "is_orthogonal", "search_moves"]
 FloatArray = NDArray[np.float64]
 EPS = 1e-9
 """Length tolerance in normalised units (the assembly has size 1)."""
+VECTOR_GROUPS = 400
+"""Groups times parts from which a node's reaches are computed with arrays, not loops."""
 KEY_SCALE = 1e6
 """Configurations are identified by their offsets rounded to ``1 / KEY_SCALE``."""
 
@@ -245,6 +247,30 @@ class _Pairs:
         return out
 
 
+def _reach(
+    g: int,
+    e: int,
+    members_of: dict[int, list[int]],
+    incident: list[list[tuple[int, int, int]]],
+    pair_dist: list[list[float]],
+    k: int,
+) -> float:
+    """How far group ``g`` (a bitmask) may move along direction ``e`` before a member meets a
+    part outside it (``inf``: it separates)."""
+    members = members_of.get(g)
+    if members is None:
+        members = members_of[g] = [i for i in range(k) if g >> i & 1]
+    t_max = np.inf
+    for i in members:
+        for idx, j, sign in incident[i]:
+            if g >> j & 1:
+                continue
+            d = pair_dist[idx][e if sign > 0 else e ^ 1]
+            if d < t_max:
+                t_max = d
+    return t_max
+
+
 def _lattice(system: TranslationalSystem, boxes: _Boxes) -> float | None:
     """A length of which every box face and start offset is an integer multiple, if small."""
     values = np.concatenate([boxes.lo.ravel(), boxes.hi.ravel(), system.start, system.fixed])
@@ -354,20 +380,23 @@ def search_moves(
             for e in blocked:
                 adj[e][i] |= 1 << j  # i moving along e pushes j
                 adj[e ^ 1][j] |= 1 << i  # j moving against e pushes i
-        # dist[e, i, j]: how far part i may move along e before it meets part j
-        dist = np.full((ndir, k, k), np.inf)
-        if plist:
-            PD = np.array(pair_dist)
-            dist[:, pair_i, pair_j] = PD.T
-            dist[:, pair_j, pair_i] = PD[:, flip].T
+        dist: FloatArray | None = None
         for e in range(ndir):
             a, s = e // 2, (1 if e % 2 == 0 else -1)
             masks, G = _groups_of(tuple(adj[e]), base)
             if not masks:
                 continue
-            # per group the least distance of a member to a part outside: all groups at once
-            across = G[:, :, None] & ~G[:, None, :]
-            reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
+            # per group the least distance of a member to a part outside
+            if len(masks) * k < VECTOR_GROUPS:
+                reach = [_reach(g, e, members_of, incident, pair_dist, k) for g in masks]
+            else:  # all groups at once; dist[e, i, j]: how far i may move along e before j
+                if dist is None:
+                    dist = np.full((ndir, k, k), np.inf)
+                    PD = np.array(pair_dist)
+                    dist[:, pair_i, pair_j] = PD.T
+                    dist[:, pair_j, pair_i] = PD[:, flip].T
+                across = G[:, :, None] & ~G[:, None, :]
+                reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
             for g, t_max in zip(masks, reach, strict=True):
                 if t_max <= eps:
                     continue
