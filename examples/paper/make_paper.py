@@ -620,7 +620,9 @@ DESK1_NOTES = DESK_NOTES + (
     "desk1 comes apart: every drawer is pulled out 1 (-y), lifted 1 (+z) and pulled out, the top "
     "drawers first ('make_paper.py --check-desks': a drawer is never lifted higher than the "
     "drawer above it and leaves only after it or with it). The reduced start D-node has only the "
-    "8 container-drawer edges; the planner decouples at the container into the two cabinets."
+    "8 container-drawer edges; with the pairs in contact (the drawers of a cabinet touch, as in "
+    "the paper's Fig. 11b) its graph has 14, and the planner decouples at the container into the "
+    "two cabinets of five parts."
 )
 DESK2_NOTES = DESK_NOTES + (
     "desk2 is desk1 with the back panels of the two top drawers heightened to the desk top: no "

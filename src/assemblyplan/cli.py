@@ -233,7 +233,7 @@ def _parser() -> argparse.ArgumentParser:
     tb.add_argument(
         "--runs",
         default="auto,dnodes,no-reduction",
-        help="comma-separated runs among auto, dnodes, no-reduction",
+        help="comma-separated runs among auto, dnodes, depth-first, no-reduction",
     )
     bb = bsub.add_parser(
         "burr",

@@ -324,7 +324,8 @@ def _fmt(x: Any, digits: int = 2) -> str:
 
 
 def format_paper(rows: Sequence[dict[str, Any]]) -> str:
-    """Markdown tables, one per paper table, ours beside the paper's."""
+    """Markdown tables, one per paper table, ours beside the paper's; ``>`` marks times of runs
+    that the time limit cut (the simple test's with the U-tests it got through)."""
     titles = {
         "3": "Table 3: search for the first unbounded cell",
         "4": "Table 4: complete disassembly",
@@ -352,9 +353,14 @@ def format_paper(rows: Sequence[dict[str, Any]]) -> str:
                 if r["problems"] > 1
                 else str(r["parts"])
             )
+            cut = ">" if r["verdict"] == "unknown" else ""  # the time limit: lower bounds
+            simple = _fmt(r["simple_s"])
+            if r.get("simple_verdict") == "unknown":
+                simple = f">{simple} ({r.get('simple_utests', '?')} tests)"
             out.append(
-                f"| {label} | {parts} | {r['verdict']} | {r['utests']} | {_fmt(r['simple_s'])} "
-                f"| {_fmt(r['new_s'], 3)} | {_fmt(r['search_s'])} | {_fmt(r['total_new_s'])} "
+                f"| {label} | {parts} | {r['verdict']} | {r['utests']} | {simple} "
+                f"| {cut}{_fmt(r['new_s'], 3)} | {cut}{_fmt(r['search_s'])} "
+                f"| {cut}{_fmt(r['total_new_s'])} "
                 f"| {_fmt(paper[0])} | {_fmt(paper[1])} | {_fmt(paper[2])} | {_fmt(paper[3])} "
                 f"| {_fmt(r['default_s'], 3)} ({r['default_verdict']}) |"
             )

@@ -1,19 +1,20 @@
 """The translational benchmark (paper §4.3, §5.3): engines and D-node reduction per example.
 
 For every example whose expected-answer file names the translational method, the complete
-disassembly is planned three ways: the default (group moves along the axes when the assembly is
-orthogonal, the D-node search otherwise), the D-node search with reduction, and the D-node
-search without reduction; each with a time limit, "unknown" when it runs out. Reported per run:
-the verdict, the moves to the first separation, the nodes of the first search (configurations
-or D-nodes), unboundedness tests, LP calls and seconds (planning only, and the whole call with
-loading and verification). When the expected file states ``burr_moves`` (BurrTools' count of
-moves to the first separation), it is shown beside the moves found.
+disassembly is planned four ways: the default (group moves along the axes when the assembly is
+orthogonal, the D-node search otherwise), the D-node search with reduction (breadth first, and
+depth first), and the D-node search without reduction; each with a time limit, "unknown" when
+it runs out. Reported per run: the verdict, the moves to the first separation, the nodes of the
+first search (configurations or D-nodes), unboundedness tests, LP calls and seconds (planning
+only, and the whole call with loading and verification). When the expected file states
+``burr_moves`` (BurrTools' count of moves to the first separation), it is shown beside the
+moves found.
 
 Examples
 --------
 >>> from assemblyplan.bench.translational import RUNS
 >>> [name for name, _ in RUNS]
-['auto', 'dnodes', 'no-reduction']
+['auto', 'dnodes', 'depth-first', 'no-reduction']
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ __all__ = ["RUNS", "format_translational", "run_translational"]
 RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("auto", {"engine": "auto"}),
     ("dnodes", {"engine": "dnodes"}),
+    ("depth-first", {"engine": "dnodes", "order": "depth"}),
     ("no-reduction", {"engine": "dnodes", "reduction": False}),
 )
 

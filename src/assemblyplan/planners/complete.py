@@ -34,6 +34,7 @@ from assemblyplan.plan import PlanNode
 from assemblyplan.planners.floorgraph import search_pairs
 from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.planners.moves import is_orthogonal, search_moves
+from assemblyplan.planners.shortcut import shortcut_path
 from assemblyplan.planners.translational import SearchResult, search
 from assemblyplan.problem import Assembly
 
@@ -219,9 +220,11 @@ def disassemble(
             break
         assert r.direction is not None
         vel, members = _groups(system, r.direction)
+        points = simplify_path(r.path)
+        if not use_moves:  # cell paths turn at every door: straighten them
+            points = simplify_path(shortcut_path(system, points))
         path = tuple(
-            {n: _vec(o) for n, o in zip(names, system.offsets(p), strict=True)}
-            for p in simplify_path(r.path)
+            {n: _vec(o) for n, o in zip(names, system.offsets(p), strict=True)} for p in points
         )
         escape = {n: _vec(vel[i]) for i, n in enumerate(names)}
         children = []
