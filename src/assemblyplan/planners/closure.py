@@ -86,6 +86,7 @@ class AxisClosures:
         self.system, self.cover, self.tol = system, cover, tol
         D = self.D = system.dimension
         self.s = len(system.columns) + 1  # the parts that move, then the origin
+        self.closure_bytes = 8 * D * self.s * self.s
         self.calls = 0
         n = len(cover)
         self.ni = np.empty((n, D), dtype=np.intp)

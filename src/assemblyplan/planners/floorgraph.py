@@ -68,8 +68,8 @@ FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
 SNAP = 1e-9
 """Coordinates closer than this (normalised units) are one (sums of rounded box corners)."""
-CLOSURE_CACHE = 200_000
-"""Closures a search keeps before it forgets them (about 7 kB each for 17 parts)."""
+CLOSURE_CACHE_BYTES = 256 * 2**20
+"""Memory for the closures a search keeps before it forgets them (7 kB each for 17 parts)."""
 MAX_CELLS = 20_000
 """Free boxes a pair may have before its cells fall back to the obstacles' facets."""
 
@@ -349,7 +349,7 @@ def search_pairs(
         """The node's cell as per-axis closures (graph mode), remembered."""
         assert kernel is not None
         if node not in closures:
-            if len(closures) > CLOSURE_CACHE:
+            if len(closures) * kernel.closure_bytes > CLOSURE_CACHE_BYTES:
                 closures.clear()
             closures[node] = kernel.closure(node)
         return closures[node]
