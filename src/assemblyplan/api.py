@@ -27,6 +27,7 @@ Examples
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import replace
 from typing import Any
 
@@ -90,12 +91,116 @@ def _mhanded_tree(
     return replace(node, children=tuple(children))
 
 
-def _translational(assembly: Assembly, options: dict[str, Any], decoupling: bool) -> Plan:
+def _translational(
+    assembly: Assembly, options: dict[str, Any], decoupling: bool, outermost: bool = True
+) -> Plan:
+    """``outermost``: a peeled plan is verified here (inside a decoupling or a peeling, the
+    plan that contains it is)."""
     if decoupling:
         decoupled = _decoupled(assembly, options)
         if decoupled is not None:
             return decoupled
+        peeled = _peeled(assembly, options, outermost)
+        if peeled is not None:
+            return peeled
     return _coupled(assembly, options)
+
+
+def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> Plan | None:
+    """Plan the groups that the base and a few parts held still separate, one by one, then
+    those parts (:mod:`assemblyplan.planners.peel`); ``None`` when there is no such split, a
+    group does not come apart completely, or (``check``) the chained plan fails verification.
+    Every group is planned among all the parts that stay, so the chain is collision-free by
+    construction; the verification is the safety net."""
+    from assemblyplan.constraints.translational import compile_translational
+    from assemblyplan.planners.decouple import interaction_graph, merge_plans, tree_stuck
+    from assemblyplan.planners.moves import is_orthogonal
+    from assemblyplan.planners.peel import (
+        expand_frame,
+        frame_assembly,
+        frame_name,
+        separator_split,
+    )
+
+    t0 = time.perf_counter()
+    system = compile_translational(assembly)
+    engine = options.get("engine", "auto")
+    if engine == "auto":
+        engine = "moves" if is_orthogonal(system) else "dnodes"
+    graph = interaction_graph(system, "moves" if engine == "moves" else "dnodes")
+    if graph is None:
+        return None
+    split = separator_split(assembly.names, assembly.base, graph)
+    if split is None:
+        return None
+    frame, groups = split
+    # the largest group stays with the frame; the others come off one by one, everything not
+    # yet off held still (as one fixed part)
+    largest = max(groups, key=len)
+    peeled = [g for g in groups if g is not largest]
+    stay = [n for n in assembly.names if n in set(frame) | set(largest)]
+    name = frame_name(assembly, assembly.names)
+    subs = []
+    for t, group in enumerate(peeled):
+        later = {n for g in peeled[t + 1 :] for n in g}
+        held = [n for n in assembly.names if n in later or n in stay]
+        sub = _translational(frame_assembly(assembly, held, group, name), options, True, False)
+        if sub.verdict != "disassemblable" or sub.tree is None or sub.stuck:
+            return None  # held still, the frame proves nothing: plan everything together
+        subs.append(sub)
+    rest = _translational(assembly.subassembly(stay), options, True, False)
+    if rest.tree is None or rest.verdict == "unknown" or rest.stuck:
+        return None
+    merged = merge_plans([p.tree for p in subs if p.tree is not None], name, assembly.names)
+    try:
+        tree = expand_frame(merged, name, stay, rest.tree)
+    except ValueError:
+        return None
+    if tree is None or tree_stuck(tree, assembly.groups):
+        return None
+    order = {n: i for i, n in enumerate(assembly.names)}
+    tree = _reordered(tree, order)
+    plans = [*subs, rest]
+    totals: dict[str, Any] = {}
+    for p in plans:
+        for key, value in p.stats.get("total", {}).items():
+            if isinstance(value, int | float) and not isinstance(value, bool):
+                totals[key] = totals.get(key, 0) + value
+    stats: dict[str, Any] = {
+        "decided_by": f"{len(peeled)} groups peeled off {', '.join(frame)}: "
+        + str(subs[0].stats.get("decided_by")),
+        "engine": subs[0].stats.get("engine"),
+        "peeled": {"frame": list(frame), "groups": [list(g) for g in peeled], "rest": stay},
+        "cells_visited": sum(p.stats.get("cells_visited", 0) for p in plans),
+        "unboundedness_tests": sum(p.stats.get("unboundedness_tests", 0) for p in plans),
+        "lp_calls": sum(p.stats.get("lp_calls", 0) for p in plans),
+        "graph_calls": sum(p.stats.get("graph_calls", 0) for p in plans),
+        "utest_seconds": sum(p.stats.get("utest_seconds", 0.0) for p in plans),
+        "total": totals,
+        "seconds": {
+            "first_separation": subs[0].stats["seconds"].get("first_separation", 0.0),
+            "complete": time.perf_counter() - t0,
+        },
+    }
+    extra: dict[str, Any] = {
+        "method": "translational",
+        "groups": tree.groups(),
+        "moves": len(tree.path) - 1,
+        "undecided": [],
+    }
+    candidate = Plan("disassemblable", tree, False, (), stats, extra)
+    if not check:
+        return candidate
+    if not verify(assembly, candidate).ok:
+        return None  # not expected (see above): plan them together
+    return replace(candidate, verified=True)
+
+
+def _reordered(node: PlanNode, order: Mapping[str, int]) -> PlanNode:
+    parts = tuple(sorted(node.parts, key=lambda n: order.get(n, len(order))))
+    return PlanNode(
+        parts, node.path, node.escape, tuple(_reordered(c, order) for c in node.children)
+    )
 
 
 def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
@@ -124,7 +229,7 @@ def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
             subs.append(Plan("disassemblable", rest, stats={"seconds": {}}))
             skipped = True
             continue
-        subs.append(_translational(sub, options, True))
+        subs.append(_translational(sub, options, True, False))
     if any(p.verdict == "unknown" or p.tree is None for p in subs):
         return None
     tree = merge_plans([p.tree for p in subs if p.tree is not None], shared, assembly.names)

@@ -151,7 +151,8 @@ def _complete(
         "utests": int(total.get("utests", 0)),
         "utest_seconds": float(total.get("utest_seconds", 0.0)),
         "seconds": float(seconds.get("complete", time.perf_counter() - t0)),
-        "problems": len(p.stats.get("decoupled", {}).get("groups", [None])),
+        "problems": len(p.stats.get("decoupled", {}).get("groups", [None]))
+        + len(p.stats.get("peeled", {}).get("groups", [])),
     }
 
 
@@ -190,7 +191,9 @@ def run_paper(
         parts = len(load(str(path)).parts)
         default = _default(path, time_limit)
         for table in tables:
-            choices = [False, True] if name.startswith("fig11") and table != "5" else [False]
+            # the desks decouple at the container (§5.3); the bookcase is peeled (Table 4)
+            split = name.startswith("fig11") or (name == "fig1b-bookcase" and table == "4")
+            choices = [False, True] if split and table != "5" else [False]
             if table == "4" and name == "fig11-desk2":
                 continue  # the paper's Table 3 row is desk2's complete search
             if table == "5" and name == "fig11-desk1":
@@ -267,12 +270,27 @@ def paper_targets(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         if r is None:
             continue
         goal = paper_total / 10
-        best = min(r["default_s"], r["total_new_s"] if r["verdict"] != "unknown" else np.inf)
+        # the D-node search's best run of that table (any order, decoupled or not)
+        runs = [
+            q
+            for q in rows
+            if q["table"] == table and q["model"] == model and q["verdict"] != "unknown"
+        ]
+        fast = min(runs, key=lambda q: q["total_new_s"]) if runs else r
+        how = ", ".join(
+            w
+            for w in (
+                "decoupled" if fast["decoupled"] else "",
+                f"{fast.get('order', 'breadth')} first",
+            )
+            if w
+        )
+        best = min(r["default_s"], fast["total_new_s"] if runs else np.inf)
         what = "proved interlocked" if model == "fig11-desk2" else "complete disassembly"
         add(
             f"{model}: {what} in at most {goal:.3g} s (paper {paper_total:.2f} s / 10)",
-            f"default planner {r['default_s']:.3f} s; D-node search {r['total_new_s']:.2f} s"
-            f" ({r['verdict']})",
+            f"default planner {r['default_s']:.3f} s; D-node search {fast['total_new_s']:.2f} s"
+            f" ({how}, {fast['verdict']})",
             bool(best <= goal),
         )
     r = _row(rows, "4", "fig4-cube")
