@@ -372,7 +372,9 @@ def plan(
     decoupling : bool
         translational: split the assembly at a part that separates its reduced D-node graph
         (paper §5.3), plan the groups one by one, and verify the combined plan (falling back to
-        planning them together when it fails).
+        planning them together when it fails); where no part does, peel off the groups that
+        the base and up to two parts separate, each among all the parts held still
+        (:mod:`assemblyplan.planners.peel`; assemblies of 8 parts or more).
     tol : Tolerance
 
     Returns

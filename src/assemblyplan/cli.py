@@ -92,7 +92,7 @@ def _parser() -> argparse.ArgumentParser:
         "--no-decoupling",
         action="store_true",
         help="translational: do not split the assembly at a part that separates its reduced "
-        "D-node graph (paper §5.3, to compare)",
+        "D-node graph (paper §5.3), nor peel groups off a frame of a few parts (to compare)",
     )
     pl.add_argument(
         "--quiet", action="store_true", help="no progress bar on stderr for long searches"
