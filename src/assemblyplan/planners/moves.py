@@ -158,17 +158,23 @@ def _closed_masks(adj: list[int], base: int) -> list[int]:
 
 
 @functools.lru_cache(maxsize=65536)
-def _groups_of(adj: tuple[int, ...], base: int) -> tuple[list[int], NDArray[np.bool_]]:
-    """:func:`_closed_masks` and the same sets as rows of a boolean matrix, remembered (the
-    searches of one complete disassembly meet the same blocking relations again)."""
-    masks = _closed_masks(list(adj), base)
+def _groups_of(adj: tuple[int, ...], base: int) -> list[int]:
+    """:func:`_closed_masks`, remembered (the searches of one complete disassembly meet the
+    same blocking relations again)."""
+    return _closed_masks(list(adj), base)
+
+
+@functools.lru_cache(maxsize=4096)
+def _group_matrix(adj: tuple[int, ...], base: int) -> NDArray[np.bool_]:
+    """The sets of :func:`_groups_of` as rows of a boolean matrix (for many groups at once)."""
+    masks = _groups_of(adj, base)
     k = len(adj)
     if k < 63:
         bits = np.array(masks, dtype=np.int64).reshape(-1, 1) >> np.arange(k, dtype=np.int64)
         G = (bits & 1).astype(bool)
     else:
         G = np.array([[m >> i & 1 for i in range(k)] for m in masks], dtype=bool)
-    return masks, G.reshape(len(masks), k)
+    return G.reshape(len(masks), k)
 
 
 def _closed_groups(blocked: NDArray[np.bool_], base: int) -> list[frozenset[int]]:
@@ -247,28 +253,17 @@ class _Pairs:
         return out
 
 
-def _reach(
-    g: int,
-    e: int,
-    members_of: dict[int, list[int]],
-    incident: list[list[tuple[int, int, int]]],
-    pair_dist: list[list[float]],
-    k: int,
-) -> float:
-    """How far group ``g`` (a bitmask) may move along direction ``e`` before a member meets a
-    part outside it (``inf``: it separates)."""
-    members = members_of.get(g)
-    if members is None:
-        members = members_of[g] = [i for i in range(k) if g >> i & 1]
-    t_max = np.inf
-    for i in members:
-        for idx, j, sign in incident[i]:
-            if g >> j & 1:
-                continue
-            d = pair_dist[idx][e if sign > 0 else e ^ 1]
-            if d < t_max:
-                t_max = d
-    return t_max
+def _crossing(g: int, incident: list[list[tuple[int, int, int]]], k: int) -> list[tuple[int, int]]:
+    """The pairs with one part in group ``g`` (a bitmask) and one outside: ``(pair, flip)``,
+    ``flip`` 1 when the member is the pair's second part (its distances are the opposite
+    direction's)."""
+    out = []
+    for i in range(k):
+        if g >> i & 1:
+            for idx, j, sign in incident[i]:
+                if not g >> j & 1:
+                    out.append((idx, 0 if sign > 0 else 1))
+    return out
 
 
 def _lattice(system: TranslationalSystem, boxes: _Boxes) -> float | None:
@@ -358,6 +353,7 @@ def search_moves(
     flip = np.arange(ndir) ^ 1  # the opposite direction
     cache_get = pairs.cache.get
     members_of: dict[int, list[int]] = {}
+    crossing_of: dict[int, list[tuple[int, int]]] = {}
     while queue:
         if deadline is not None and time.perf_counter() > deadline:
             stats["frontier"] = len(queue)
@@ -383,18 +379,25 @@ def search_moves(
         dist: FloatArray | None = None
         for e in range(ndir):
             a, s = e // 2, (1 if e % 2 == 0 else -1)
-            masks, G = _groups_of(tuple(adj[e]), base)
+            ak = tuple(adj[e])
+            masks = _groups_of(ak, base)
             if not masks:
                 continue
             # per group the least distance of a member to a part outside
             if len(masks) * k < VECTOR_GROUPS:
-                reach = [_reach(g, e, members_of, incident, pair_dist, k) for g in masks]
+                reach = []
+                for g in masks:
+                    cross = crossing_of.get(g)
+                    if cross is None:
+                        cross = crossing_of[g] = _crossing(g, incident, k)
+                    reach.append(min([pair_dist[idx][e ^ f] for idx, f in cross], default=np.inf))
             else:  # all groups at once; dist[e, i, j]: how far i may move along e before j
                 if dist is None:
                     dist = np.full((ndir, k, k), np.inf)
                     PD = np.array(pair_dist)
                     dist[:, pair_i, pair_j] = PD.T
                     dist[:, pair_j, pair_i] = PD[:, flip].T
+                G = _group_matrix(ak, base)
                 across = G[:, :, None] & ~G[:, None, :]
                 reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
             for g, t_max in zip(masks, reach, strict=True):
