@@ -160,23 +160,12 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
         return None
     order = {n: i for i, n in enumerate(assembly.names)}
     tree = _reordered(tree, order)
-    plans = [*subs, rest]
-    totals: dict[str, Any] = {}
-    for p in plans:
-        for key, value in p.stats.get("total", {}).items():
-            if isinstance(value, int | float) and not isinstance(value, bool):
-                totals[key] = totals.get(key, 0) + value
     stats: dict[str, Any] = {
         "decided_by": f"{len(peeled)} groups peeled off {', '.join(frame)}: "
         + str(subs[0].stats.get("decided_by")),
         "engine": subs[0].stats.get("engine"),
         "peeled": {"frame": list(frame), "groups": [list(g) for g in peeled], "rest": stay},
-        "cells_visited": sum(p.stats.get("cells_visited", 0) for p in plans),
-        "unboundedness_tests": sum(p.stats.get("unboundedness_tests", 0) for p in plans),
-        "lp_calls": sum(p.stats.get("lp_calls", 0) for p in plans),
-        "graph_calls": sum(p.stats.get("graph_calls", 0) for p in plans),
-        "utest_seconds": sum(p.stats.get("utest_seconds", 0.0) for p in plans),
-        "total": totals,
+        **_summed([*subs, rest]),
         "seconds": {
             "first_separation": subs[0].stats["seconds"].get("first_separation", 0.0),
             "complete": time.perf_counter() - t0,
@@ -194,6 +183,22 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
     if not verify(assembly, candidate).ok:
         return None  # not expected (see above): plan them together
     return replace(candidate, verified=True)
+
+
+def _summed(plans: list[Plan]) -> dict[str, Any]:
+    """The search counters of several plans added up, with their ``total`` statistics."""
+    totals: dict[str, Any] = {}
+    for p in plans:
+        for key, value in p.stats.get("total", {}).items():
+            if isinstance(value, int | float) and not isinstance(value, bool):
+                totals[key] = totals.get(key, 0) + value
+    out: dict[str, Any] = {
+        key: sum(p.stats.get(key, 0) for p in plans)
+        for key in ("cells_visited", "unboundedness_tests", "lp_calls", "graph_calls")
+    }
+    out["utest_seconds"] = sum(p.stats.get("utest_seconds", 0.0) for p in plans)
+    out["total"] = totals
+    return out
 
 
 def _reordered(node: PlanNode, order: Mapping[str, int]) -> PlanNode:
@@ -236,23 +241,13 @@ def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
     verdict = "disassemblable" if tree.escape is not None else "interlocked"
     if verdict == "interlocked" and skipped:
         return None  # a group left unsearched may still come apart: no proof, plan together
-    totals: dict[str, Any] = {}
-    for p in subs:
-        for key, value in p.stats.get("total", {}).items():
-            if isinstance(value, int | float) and not isinstance(value, bool):
-                totals[key] = totals.get(key, 0) + value
     first = sum(p.stats["seconds"].get("first_separation", 0.0) for p in subs)
     stats: dict[str, Any] = {
         "decided_by": f"decoupled at {shared!r} into {len(groups)} problems: "
         + "; ".join(str(p.stats.get("decided_by")) for p in subs[:1]),
         "engine": subs[0].stats.get("engine"),
         "decoupled": {"shared": shared, "groups": [list(g) for g in groups]},
-        "cells_visited": sum(p.stats.get("cells_visited", 0) for p in subs),
-        "unboundedness_tests": sum(p.stats.get("unboundedness_tests", 0) for p in subs),
-        "lp_calls": sum(p.stats.get("lp_calls", 0) for p in subs),
-        "graph_calls": sum(p.stats.get("graph_calls", 0) for p in subs),
-        "utest_seconds": sum(p.stats.get("utest_seconds", 0.0) for p in subs),
-        "total": totals,
+        **_summed(subs),
         "seconds": {"first_separation": first, "complete": time.perf_counter() - t0},
     }
     extra: dict[str, Any] = {"method": "translational"}

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -102,15 +103,10 @@ def frame_assembly(
         tuple(pc for n in held for pc in assembly.part(n).pieces),
         tuple(pg for n in held for pg in assembly.part(n).polygons),
     )
-    wanted = set(group)
-    parts = (fixed, *(p for p in assembly.parts if p.name in wanted))
-    groups = tuple(
-        tuple(n for n in g if n in wanted)
-        for g in assembly.groups
-        if len(wanted.intersection(g)) > 1
-    )
+    sub = assembly.subassembly(group)
+    parts = (fixed, *sub.parts)
     index = {p.name: i for i, p in enumerate(parts)}
-    return Assembly(assembly.name, assembly.dimension, parts, name, groups, assembly.source, index)
+    return replace(sub, parts=parts, base=name, _index=index)
 
 
 def expand_frame(
