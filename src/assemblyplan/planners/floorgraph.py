@@ -25,8 +25,10 @@ meets (branching over their cells that meet the door) and is reduced. Complete f
 reason as the per-obstacle search: along any free path each pair's offset passes from cell to
 cell through points in both, so one switch at a time follows the path.
 
-Cells are decided by graph algorithms (difference constraints, :mod:`assemblyplan.lp.difference`)
-or by LPs (``cells="lp"``), and every visited cell gets the unboundedness test.
+Cells are decided on per-axis longest-path closures (:mod:`assemblyplan.planners.closure`: a
+pair cell added in ``O(s^2)``, reduction trials closed all at once) or by LPs (``cells="lp"``),
+and every cell gets the unboundedness test when it is first reached; the order (breadth, depth
+or best first) is :func:`assemblyplan.planners.translational.walk`'s.
 
 Examples
 --------
