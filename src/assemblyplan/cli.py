@@ -507,8 +507,10 @@ def _summary_translational(asm: Any, plan: Any) -> str:
         lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
     sec = stats.get("seconds", {})
     unit = "configurations" if stats.get("engine") == "moves" else "cells"
+    split = stats.get("decoupled") or stats.get("peeled")
+    what = "first searches of the problems split off" if split else "first separation"
     lines.append(
-        f"  first separation ({stats.get('engine')}): {stats.get('cells_visited', 0)} {unit}, "
+        f"  {what} ({stats.get('engine')}): {stats.get('cells_visited', 0)} {unit}, "
         f"{stats.get('unboundedness_tests', 0)} U-tests, {stats.get('lp_calls', 0)} LPs"
         + (f", {stats['graph_calls']} graph calls" if stats.get("graph_calls") else "")
         + "; "
