@@ -59,7 +59,6 @@ from assemblyplan.planners.translational import (
     _Undecided,
     make_oracle,
     search,
-    trace_path,
     walk,
 )
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
@@ -569,19 +568,7 @@ def search_pairs(
         ]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
 
-        def visit(node: Node, pending: int) -> SearchResult | None:
-            stats["nodes"] += 1
-            if budget_cells is not None and stats["nodes"] > budget_cells:
-                stats["frontier"] = pending
-                return finish("unknown")
-            if progress is not None and stats["nodes"] % 25 == 0:
-                progress({**stats, "frontier": pending, "utests": oracle.utests})
-            A, _ = rows(node)
-            u = oracle.unbounded(A)
-            if u is not None and (accept is None or accept(u)):
-                stats["frontier"] = pending
-                return finish("disassemblable", path=trace_path(parent, node), direction=u)
-            return None
+        visit = run.visitor(rows, parent, budget_cells, progress, accept)
 
         def successors(node: Node) -> Iterator[tuple[Node, FloatArray]]:
             known = parent.keys()

@@ -495,6 +495,35 @@ class SearchRun:
         )
         return SearchResult(verdict, stats=self.stats, **kw)
 
+    def visitor(
+        self,
+        rows: Callable[[Node], tuple[FloatArray, FloatArray]],
+        parent: dict[Node, tuple[Node | None, FloatArray]],
+        budget_cells: int | None,
+        progress: Callable[[dict[str, Any]], None] | None,
+        accept: Callable[[FloatArray], bool] | None,
+    ) -> Callable[[Node, int], SearchResult | None]:
+        """The ``visit`` of :func:`walk`: count the node, stop at ``budget_cells``, report
+        progress, and give the node's cell (``rows``) the unboundedness test; the result when
+        the cell is unbounded in a direction ``accept`` takes, else ``None``."""
+        stats, oracle = self.stats, self.oracle
+
+        def visit(node: Node, pending: int) -> SearchResult | None:
+            stats["nodes"] += 1
+            if budget_cells is not None and stats["nodes"] > budget_cells:
+                stats["frontier"] = pending
+                return self.finish("unknown")
+            if progress is not None and stats["nodes"] % 25 == 0:
+                progress({**stats, "frontier": pending, "utests": oracle.utests})
+            A, _ = rows(node)
+            u = oracle.unbounded(A)
+            if u is not None and (accept is None or accept(u)):
+                stats["frontier"] = pending
+                return self.finish("disassemblable", path=trace_path(parent, node), direction=u)
+            return None
+
+        return visit
+
 
 def trace_path(parent: dict[Node, tuple[Node | None, FloatArray]], node: Node) -> list[FloatArray]:
     """The door points from the start node to ``node`` through the ``parent`` links."""
@@ -584,19 +613,7 @@ def search(
         stats["start_pairs"] = [[system.names[i], system.names[j]] for i, j in pairs]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
 
-        def visit(node: Node, pending: int) -> SearchResult | None:
-            stats["nodes"] += 1
-            if budget_cells is not None and stats["nodes"] > budget_cells:
-                stats["frontier"] = pending
-                return finish("unknown", direction=None)
-            if progress is not None and stats["nodes"] % 25 == 0:
-                progress({**stats, "frontier": pending, "utests": oracle.utests})
-            A, _ = oracle.rows(node)
-            u = oracle.unbounded(A)
-            if u is not None and (accept is None or accept(u)):
-                stats["frontier"] = pending
-                return finish("disassemblable", path=trace_path(parent, node), direction=u)
-            return None
+        visit = run.visitor(oracle.rows, parent, budget_cells, progress, accept)
 
         def successors(node: Node) -> Iterator[tuple[Node, FloatArray]]:
             for succ, door in _successors(oracle, node, reduction, budget):
