@@ -59,3 +59,17 @@ def test_the_bookcase_is_peeled_shelf_by_shelf():
     for node in _nodes(p.tree):  # every node lists its parts, and every waypoint all of them
         assert all(set(w) == set(node.parts) for w in node.path)
     assert set(p.tree.parts) == set(asm.names)
+
+
+def test_split_problems_share_one_time_budget():
+    import time
+
+    from assemblyplan.api import _time_left
+
+    left = _time_left({"engine": "moves", "time_limit": 1.0})
+    time.sleep(0.2)
+    cut = left()
+    assert cut["engine"] == "moves" and 0.0 < cut["time_limit"] <= 0.8 + 1e-6
+    time.sleep(0.9)
+    assert left()["time_limit"] == 0.0  # spent: the searches answer "unknown" at once
+    assert _time_left({"engine": "moves"})() == {"engine": "moves"}

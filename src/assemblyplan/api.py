@@ -27,7 +27,7 @@ Examples
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Any
 
@@ -96,14 +96,25 @@ def _translational(
 ) -> Plan:
     """``outermost``: a peeled plan is verified here (inside a decoupling or a peeling, the
     plan that contains it is)."""
+    left = _time_left(options)
     if decoupling:
-        decoupled = _decoupled(assembly, options)
+        decoupled = _decoupled(assembly, left())
         if decoupled is not None:
             return decoupled
-        peeled = _peeled(assembly, options, outermost)
+        peeled = _peeled(assembly, left(), outermost)
         if peeled is not None:
             return peeled
-    return _coupled(assembly, options)
+    return _coupled(assembly, left())
+
+
+def _time_left(options: dict[str, Any]) -> Callable[[], dict[str, Any]]:
+    """``options`` with the time limit cut to what is left of it since now (one budget for
+    all the searches of a split problem and its fallback)."""
+    limit = options.get("time_limit")
+    if limit is None:
+        return lambda: options
+    deadline = time.perf_counter() + float(limit)
+    return lambda: {**options, "time_limit": max(deadline - time.perf_counter(), 0.0)}
 
 
 def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> Plan | None:
@@ -123,6 +134,7 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
     )
 
     t0 = time.perf_counter()
+    left = _time_left(options)
     system = compile_translational(assembly)
     engine = options.get("engine", "auto")
     if engine == "auto":
@@ -144,11 +156,11 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
     for t, group in enumerate(peeled):
         later = {n for g in peeled[t + 1 :] for n in g}
         held = [n for n in assembly.names if n in later or n in stay]
-        sub = _translational(frame_assembly(assembly, held, group, name), options, True, False)
+        sub = _translational(frame_assembly(assembly, held, group, name), left(), True, False)
         if sub.verdict != "disassemblable" or sub.tree is None or sub.stuck:
             return None  # held still, the frame proves nothing: plan everything together
         subs.append(sub)
-    rest = _translational(assembly.subassembly(stay), options, True, False)
+    rest = _translational(assembly.subassembly(stay), left(), True, False)
     if rest.tree is None or rest.verdict == "unknown" or rest.stuck:
         return None
     merged = merge_plans([p.tree for p in subs if p.tree is not None], name, assembly.names)
@@ -216,6 +228,7 @@ def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
     from assemblyplan.planners.moves import is_orthogonal
 
     t0 = time.perf_counter()
+    left = _time_left(options)
     system = compile_translational(assembly)
     engine = options.get("engine", "auto")
     if engine == "auto":
@@ -234,7 +247,7 @@ def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
             subs.append(Plan("disassemblable", rest, stats={"seconds": {}}))
             skipped = True
             continue
-        subs.append(_translational(sub, options, True, False))
+        subs.append(_translational(sub, left(), True, False))
     if any(p.verdict == "unknown" or p.tree is None for p in subs):
         return None
     tree = merge_plans([p.tree for p in subs if p.tree is not None], shared, assembly.names)
