@@ -92,18 +92,23 @@ def _mhanded_tree(
 
 
 def _translational(
-    assembly: Assembly, options: dict[str, Any], decoupling: bool, outermost: bool = True
+    assembly: Assembly,
+    options: dict[str, Any],
+    decoupling: bool,
+    outermost: bool = True,
+    peeling: bool = True,
 ) -> Plan:
     """``outermost``: a peeled plan is verified here (inside a decoupling or a peeling, the
     plan that contains it is)."""
     left = _time_left(options)
     if decoupling:
-        decoupled = _decoupled(assembly, left())
+        decoupled = _decoupled(assembly, left(), peeling)
         if decoupled is not None:
             return decoupled
-        peeled = _peeled(assembly, left(), outermost)
-        if peeled is not None:
-            return peeled
+        if peeling:
+            peeled = _peeled(assembly, left(), outermost)
+            if peeled is not None:
+                return peeled
     return _coupled(assembly, left())
 
 
@@ -220,7 +225,7 @@ def _reordered(node: PlanNode, order: Mapping[str, int]) -> PlanNode:
     )
 
 
-def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
+def _decoupled(assembly: Assembly, options: dict[str, Any], peeling: bool = True) -> Plan | None:
     """Plan the groups of a decoupling split one by one (paper §5.3); ``None`` when there is
     no split, a group is undecided, or the combined plan fails verification."""
     from assemblyplan.constraints.translational import compile_translational
@@ -247,7 +252,7 @@ def _decoupled(assembly: Assembly, options: dict[str, Any]) -> Plan | None:
             subs.append(Plan("disassemblable", rest, stats={"seconds": {}}))
             skipped = True
             continue
-        subs.append(_translational(sub, left(), True, False))
+        subs.append(_translational(sub, left(), True, False, peeling))
     if any(p.verdict == "unknown" or p.tree is None for p in subs):
         return None
     tree = merge_plans([p.tree for p in subs if p.tree is not None], shared, assembly.names)
@@ -339,6 +344,7 @@ def plan(
     order: str = "breadth",
     cells: str = "auto",
     decoupling: bool = True,
+    peeling: bool = True,
     tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Plan:
     """Plan the disassembly of an assembly and verify the plan.
@@ -383,6 +389,9 @@ def plan(
         planning them together when it fails); where no part does, peel off the groups that
         the base and up to two parts separate, each among all the parts held still
         (:mod:`assemblyplan.planners.peel`; assemblies of 8 parts or more).
+    peeling : bool
+        translational, with ``decoupling``: whether to peel (off: every split is the paper's;
+        puzzles keep BurrTools' fewest moves per separation that way).
     tol : Tolerance
 
     Returns
@@ -411,7 +420,7 @@ def plan(
             "order": order,
             "cells": cells,
         }
-        result = _translational(assembly, options, decoupling)
+        result = _translational(assembly, options, decoupling, True, peeling)
         return _checked(assembly, result, t0)
     totals: dict[str, Any] = {
         "cells_tested": 0,

@@ -151,6 +151,8 @@ def plan_solution(
     """Plan one stored assembly; ``options`` go to :func:`assemblyplan.api.plan`."""
     t0 = time.perf_counter()
     asm = solution_assembly(puzzle, problem, solution)
+    # a piece peeled off the others held still may take more moves than BurrTools' fewest
+    options.setdefault("peeling", False)
     result = plan_assembly(asm, "translational", **options)
     stored = puzzle.problems[problem].solutions[solution]
     stored_tree: Any = stored.separation or stored.separation_info or None
