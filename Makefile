@@ -45,6 +45,7 @@ bench: $(STAMP)
 	$(VENV)/bin/assemblyplan bench mhanded examples
 	$(VENV)/bin/assemblyplan bench translational examples examples/voxel --runs auto
 	$(VENV)/bin/assemblyplan bench burr examples/burr
+	$(VENV)/bin/assemblyplan bench paper --tables 3,4 --orders breadth,depth --time-limit 60
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache
