@@ -133,7 +133,6 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
     from assemblyplan.planners.moves import is_orthogonal
     from assemblyplan.planners.peel import (
         expand_frame,
-        frame_assembly,
         frame_name,
         separator_split,
     )
@@ -161,7 +160,7 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
     for t, group in enumerate(peeled):
         later = {n for g in peeled[t + 1 :] for n in g}
         held = [n for n in assembly.names if n in later or n in stay]
-        sub = _translational(frame_assembly(assembly, held, group, name), left(), True, False)
+        sub = _translational(assembly.held_still(held, group, name), left(), True, False)
         if sub.verdict != "disassemblable" or sub.tree is None or sub.stuck:
             return None  # held still, the frame proves nothing: plan everything together
         subs.append(sub)

@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -133,6 +133,27 @@ class Assembly:
     def part(self, name: str) -> Part:
         """The part called ``name``."""
         return self.parts[self._index[name]]
+
+    def held_still(self, held: Sequence[str], names: Sequence[str], name: str) -> Assembly:
+        """The parts ``names`` with the parts ``held`` as one part ``name`` (their pieces), the
+        fixed base: the others move among them as if they were one rigid frame.
+
+        Examples
+        --------
+        >>> row = [spatial_part(n, boxes=[[i, 0, 0, i + 1, 1, 1]]) for i, n in enumerate("ABC")]
+        >>> asm = make_assembly("row", 3, row).held_still(["A", "C"], ["B"], "A+C")
+        >>> asm.names, asm.base, len(asm.part("A+C").pieces)
+        (('A+C', 'B'), 'A+C', 2)
+        """
+        fixed = Part(
+            name,
+            self.dimension,
+            tuple(pc for n in held for pc in self.part(n).pieces),
+            tuple(pg for n in held for pg in self.part(n).polygons),
+        )
+        sub = self.subassembly(names)
+        parts = (fixed, *sub.parts)
+        return replace(sub, parts=parts, base=name, _index={p.name: i for i, p in enumerate(parts)})
 
     def subassembly(self, names: Sequence[str]) -> Assembly:
         """The assembly of the parts ``names`` (input order kept), in the same placement.

@@ -14,7 +14,8 @@ comes apart completely, verifies the chained plan, and otherwise plans the parts
 
 * :func:`separator_split`: the base and up to ``max_size`` more parts whose removal leaves the
   most groups (then the smallest largest group) in the interaction graph.
-* :func:`frame_assembly`: a group with the parts held still as one fixed part.
+* :meth:`assemblyplan.problem.Assembly.held_still`: a group with the parts held still as one
+  fixed part.
 * :func:`expand_frame`: the chained plan with the held part replaced by its parts and their
   own plan attached where the groups are done.
 
@@ -31,14 +32,13 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 
 import numpy as np
 
 from assemblyplan.plan import PlanNode, Vector
-from assemblyplan.problem import Assembly, Part
+from assemblyplan.problem import Assembly
 
-__all__ = ["expand_frame", "frame_assembly", "separator_split"]
+__all__ = ["expand_frame", "frame_name", "separator_split"]
 
 MAX_PARTS = 60
 """Assemblies of more parts are not searched for a separator (pairs of parts are tried)."""
@@ -90,23 +90,6 @@ def frame_name(assembly: Assembly, parts: Sequence[str]) -> str:
     while name in assembly.names:
         name += "'"
     return name
-
-
-def frame_assembly(
-    assembly: Assembly, held: Sequence[str], group: Sequence[str], name: str
-) -> Assembly:
-    """The parts ``group`` with the parts ``held`` as one part ``name`` (their pieces), the
-    fixed base."""
-    fixed = Part(
-        name,
-        assembly.dimension,
-        tuple(pc for n in held for pc in assembly.part(n).pieces),
-        tuple(pg for n in held for pg in assembly.part(n).polygons),
-    )
-    sub = assembly.subassembly(group)
-    parts = (fixed, *sub.parts)
-    index = {p.name: i for i, p in enumerate(parts)}
-    return replace(sub, parts=parts, base=name, _index=index)
 
 
 def expand_frame(
