@@ -112,6 +112,19 @@ def _translational(
     return _coupled(assembly, left())
 
 
+def _split_system(assembly: Assembly, options: dict[str, Any]) -> tuple[Any, str]:
+    """The compiled assembly and the graph a split reads: face contacts for the move search,
+    the reduced start D-node otherwise."""
+    from assemblyplan.constraints.translational import compile_translational
+    from assemblyplan.planners.moves import is_orthogonal
+
+    system = compile_translational(assembly)
+    engine = options.get("engine", "auto")
+    if engine == "auto":
+        engine = "moves" if is_orthogonal(system) else "dnodes"
+    return system, "moves" if engine == "moves" else "dnodes"
+
+
 def _time_left(options: dict[str, Any]) -> Callable[[], dict[str, Any]]:
     """``options`` with the time limit cut to what is left of it since now (one budget for
     all the searches of a split problem and its fallback)."""
@@ -128,9 +141,7 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
     group does not come apart completely, or (``check``) the chained plan fails verification.
     Every group is planned among all the parts that stay, so the chain is collision-free by
     construction; the verification is the safety net."""
-    from assemblyplan.constraints.translational import compile_translational
     from assemblyplan.planners.decouple import interaction_graph, merge_plans, tree_stuck
-    from assemblyplan.planners.moves import is_orthogonal
     from assemblyplan.planners.peel import (
         expand_frame,
         frame_name,
@@ -139,11 +150,8 @@ def _peeled(assembly: Assembly, options: dict[str, Any], check: bool = True) -> 
 
     t0 = time.perf_counter()
     left = _time_left(options)
-    system = compile_translational(assembly)
-    engine = options.get("engine", "auto")
-    if engine == "auto":
-        engine = "moves" if is_orthogonal(system) else "dnodes"
-    graph = interaction_graph(system, "moves" if engine == "moves" else "dnodes")
+    system, kind = _split_system(assembly, options)
+    graph = interaction_graph(system, kind)
     if graph is None:
         return None
     split = separator_split(assembly.names, assembly.base, graph)
@@ -227,17 +235,12 @@ def _reordered(node: PlanNode, order: Mapping[str, int]) -> PlanNode:
 def _decoupled(assembly: Assembly, options: dict[str, Any], peeling: bool = True) -> Plan | None:
     """Plan the groups of a decoupling split one by one (paper §5.3); ``None`` when there is
     no split, a group is undecided, or the combined plan fails verification."""
-    from assemblyplan.constraints.translational import compile_translational
     from assemblyplan.planners.decouple import decoupling_split, merge_plans, tree_stuck
-    from assemblyplan.planners.moves import is_orthogonal
 
     t0 = time.perf_counter()
     left = _time_left(options)
-    system = compile_translational(assembly)
-    engine = options.get("engine", "auto")
-    if engine == "auto":
-        engine = "moves" if is_orthogonal(system) else "dnodes"
-    split = decoupling_split(assembly, system, "moves" if engine == "moves" else "dnodes")
+    system, kind = _split_system(assembly, options)
+    split = decoupling_split(assembly, system, kind)
     if split is None:
         return None
     shared, groups = split
