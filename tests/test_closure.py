@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 from assemblyplan.api import load
+from assemblyplan.constraints.cells import make_oracle
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.lp.difference import as_difference, difference_bounds, difference_point
 from assemblyplan.lp.feasibility import feasible_point
 from assemblyplan.lp.status import LPStatus
-from assemblyplan.planners import translational
-from assemblyplan.planners.closure import INTERIOR_MARGIN, AxisClosures
+from assemblyplan.planners.closure import AxisClosures
 from assemblyplan.planners.floorgraph import pair_cover
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -58,13 +58,9 @@ def _start_items(rng, system, cover, k, oracle):
         A, b = _rows(cover, rest, system.d)
         active = {p for p, _ in rest}
         obs = [ob for q in cover if q.index not in active for ob in q.obstacles]
-        if oracle.first_met(A, b, obs, lambda: None) is None:
+        if oracle.first_met(A, b, obs) is None:
             items = rest
     return items
-
-
-def test_the_margins_are_the_searchs():
-    assert INTERIOR_MARGIN == translational.INTERIOR_MARGIN
 
 
 @pytest.mark.parametrize("path", MODELS, ids=lambda p: p.stem)
@@ -124,7 +120,7 @@ def test_adding_one_cell_and_closing_all_but_one_agree_with_closing_anew(path):
 def test_obstacle_questions_agree_with_the_graph_oracle(path):
     """first_met, own_clear and still_clear against the search's oracle, obstacle by obstacle."""
     system, cover, k = _setup(path)
-    oracle = translational.make_oracle(system, "graph", "new", k.tol, None)
+    oracle = make_oracle(system, "graph")
     rng = np.random.default_rng(3)
     met_seen = clear_seen = 0
     for n in range(40):
@@ -139,7 +135,7 @@ def test_obstacle_questions_agree_with_the_graph_oracle(path):
         inactive[[p for p, _ in items]] = False
         A, b = _rows(cover, items, system.d)
         obs = [ob for p in cover if inactive[p.index] for ob in p.obstacles]
-        hit = oracle.first_met(A, b, obs, lambda: None)
+        hit = oracle.first_met(A, b, obs)
         got = k.first_met(L, inactive)
         pair_of = {ob.id: p.index for p in cover for ob in p.obstacles}
         assert got == (None if hit is None else pair_of[hit.id])
@@ -150,14 +146,14 @@ def test_obstacle_questions_agree_with_the_graph_oracle(path):
         own = k.own_clear(Ls, [p for p, _ in items])
         for t, (p, _) in enumerate(items):
             At, bt = _rows(cover, items[:t] + items[t + 1 :], system.d)
-            hit_own = oracle.first_met(At, bt, list(cover[p].obstacles), lambda: None)
+            hit_own = oracle.first_met(At, bt, list(cover[p].obstacles))
             assert bool(own[t]) == (hit_own is None)
     assert met_seen and clear_seen
 
 
 def test_still_clear_looks_only_where_projections_grew_and_is_exact():
     system, cover, k = _setup(MODELS[0])
-    oracle = translational.make_oracle(system, "graph", "new", k.tol, None)
+    oracle = make_oracle(system, "graph")
     rng = np.random.default_rng(5)
     decided = 0
     for _ in range(60):
@@ -177,7 +173,7 @@ def test_still_clear_looks_only_where_projections_grew_and_is_exact():
             inactive_t[p] = True
             At, bt = _rows(cover, rest, system.d)
             obs = [ob for q in cover if inactive_t[q.index] for ob in q.obstacles]
-            want = oracle.first_met(At, bt, obs, lambda: None) is None
+            want = oracle.first_met(At, bt, obs) is None
             assert k.still_clear(Lt, before, inactive_t, p) == want
             decided += 1
     assert decided >= 5

@@ -40,30 +40,33 @@ def test_two_chambers_decouple_into_two_problems(engine):
     assert split == ("frame", (("frame", "L1", "L2"), ("frame", "R1", "R2")))
     graph = interaction_graph(compile_translational(asm), engine)
     assert not graph["L1"] & {"R1", "R2"}  # no edge between the chambers
-    p = plan(asm, engine=engine)
+    p = plan(asm, engine)
     assert p.verdict == "disassemblable" and p.verified and not p.stuck
-    assert p.stats["decoupled"]["groups"] == [["frame", "L1", "L2"], ["frame", "R1", "R2"]]
-    coupled = plan(asm, engine=engine, decoupling=False)
-    assert coupled.verdict == "disassemblable" and "decoupled" not in coupled.stats
+    assert p.extra["decoupled"]["groups"] == [["frame", "L1", "L2"], ["frame", "R1", "R2"]]
+    coupled = plan(asm, engine, decoupling=False)
+    assert coupled.verdict == "disassemblable" and "decoupled" not in coupled.extra
     assert verify(asm, p).ok
 
 
 def test_interlocked_groups_prove_the_whole_interlocked():
     asm = _slots((True, True))
     p = plan(asm)
-    assert p.verdict == "interlocked" and p.stats["decoupled"]["shared"] == "frame"
+    assert p.verdict == "interlocked" and p.extra["decoupled"]["shared"] == "frame"
     assert plan(asm, decoupling=False).verdict == "interlocked"
 
 
 def test_one_closed_chamber_leaves_its_block_stuck():
+    """Partial: the right blocks come out, the left one is proved locked in (a proof that no
+    complete disassembly exists), with the group-move search's closed set as certificate."""
     asm = _slots((True, False))
     p = plan(asm)
-    assert p.verdict == "disassemblable" and p.verified
+    assert p.verdict == "partial" and p.verified
     assert p.stuck == (("frame", "L1"),)
+    report = verify(asm, p)
+    assert report.ok and report.certified
     q = plan(asm, decoupling=False)
-    assert q.verdict == "disassemblable" and set(map(frozenset, q.stuck)) == {
-        frozenset({"frame", "L1"})
-    }
+    assert q.verdict == "partial" and set(map(frozenset, q.stuck)) == {frozenset({"frame", "L1"})}
+    assert verify(asm, q).certified
 
 
 def test_merged_plans_keep_later_parts_still():
@@ -155,8 +158,10 @@ def test_bench_paper_targets_read_the_rows():
 
 def test_an_unsearched_allowed_group_never_makes_an_interlocked_claim():
     """Left chamber open but allowed to stay together, right chamber closed: the decoupled
-    groups alone would say nothing moves; the answer must still find the left block's way out."""
+    groups alone would say nothing moves; the answer must still find the left block's way out,
+    and then the right block is proved locked in: partial, not interlocked."""
     asm = _slots((False, True))
     asm = make_assembly("slots", 3, list(asm.parts), groups=[["frame", "L1"]])
     p = plan(asm)
-    assert p.verdict == "disassemblable" and p.verified
+    assert p.verdict == "partial" and p.verified
+    assert p.tree is not None and p.tree.escape is not None

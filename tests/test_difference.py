@@ -7,6 +7,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.io import load
 from assemblyplan.lp.difference import (
@@ -138,8 +139,8 @@ def test_dnode_search_is_the_same_on_graphs_and_lps(name, reduction):
     """Same decisions, so the same D-nodes in the same order: verdict and counts agree."""
     system = compile_translational(load(f"{EXAMPLES}/{name}.json"))
     assert is_difference_system(system)
-    lp = search(system, cells="lp", reduction=reduction, time_limit=60)
-    graph = search(system, cells="graph", reduction=reduction, time_limit=60)
+    lp = search(system, cells="lp", reduction=reduction, budget=Budget(60))
+    graph = search(system, cells="graph", reduction=reduction, budget=Budget(60))
     assert lp.verdict == graph.verdict != "unknown"
     assert lp.stats["nodes"] == graph.stats["nodes"]
     assert lp.stats["utests"] == graph.stats["utests"]

@@ -20,12 +20,15 @@ from typing import Any
 import numpy as np
 import pytest
 
-from assemblyplan.api import load, plan
+from assemblyplan.api import load, plan, verify
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.mhanded import compile_mhanded
+from assemblyplan.errors import InputError
 from assemblyplan.io.assembly_json import loads_json
 from assemblyplan.lp.implied import implied_inequality
 from assemblyplan.lp.outcome import UStatus
 from assemblyplan.lp.unboundedness import unboundedness_test
+from assemblyplan.planners.mhanded import plan_mhanded
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -50,6 +53,7 @@ KEYS = {
     "engine",
     "decoupling",
     "decoupled_into",
+    "stuck",
     "translational",
     "notes",
 }
@@ -60,8 +64,8 @@ STAT_KEYS = (
     "nonseparated_pairs",
     "disjunctive_pairs",
     "heuristic_settled",
-    "decided_by",
 )
+"""Keys of the first one-shot motion's statistics (``plan.extra["first_separation"]``)."""
 
 
 def _expected(path: Path) -> Path:
@@ -104,10 +108,8 @@ def test_example_matches_expected(path: Path) -> None:
     unknown = set(exp) - KEYS
     assert not unknown, f"{_expected(path).name}: unknown keys {sorted(unknown)}"
     asm = load(str(path))
-    method = exp.get("method", "mhanded")
+    method = exp.get("engine", exp.get("method", "mhanded"))  # an engine is a planner now
     kwargs: dict[str, Any] = {"min_hands": True} if "min_hands" in exp else {}
-    if "engine" in exp:
-        kwargs["engine"] = exp["engine"]
     if "decoupling" in exp:
         kwargs["decoupling"] = exp["decoupling"]
     p = plan(asm, method, **kwargs)
@@ -119,23 +121,29 @@ def test_example_matches_expected(path: Path) -> None:
     for key in ("hands", "min_hands", "min_hands_proved"):
         if key in exp:
             assert p.extra[key] == exp[key], key
+    first = p.extra["first_separation"]
     for key in STAT_KEYS:
         if key in exp:
-            assert p.stats[key] == exp[key], key
-    if "max_cells_tested" in exp:
-        assert p.stats["cells_tested"] <= exp["max_cells_tested"]
+            assert first[key] == exp[key], key
+    if "decided_by" in exp:
+        assert p.extra["decided_by"] == exp["decided_by"]
+    if "max_cells_tested" in exp:  # the first one-shot motion's cells
+        assert first["cells_tested"] <= exp["max_cells_tested"]
     if "projection_settles" in exp:
         assert _projection_settles(asm) == exp["projection_settles"]
     if "moves" in exp:
         assert p.extra["moves"] == exp["moves"]
-    if "max_cells_visited" in exp:
-        assert p.stats["cells_visited"] <= exp["max_cells_visited"]
+    if "stuck" in exp:  # the groups proved interlocked
+        assert sorted(map(list, p.stuck)) == sorted(exp["stuck"])
+        assert verify(asm, p).certified is (p.certificate is not None)
+    if "max_cells_visited" in exp:  # by the first search
+        assert first["cells"] <= exp["max_cells_visited"]
     if "max_unboundedness_tests" in exp:  # over the whole complete disassembly
-        assert p.stats["total"]["utests"] <= exp["max_unboundedness_tests"]
+        assert p.stats.unboundedness_tests <= exp["max_unboundedness_tests"]
     if "start_active_pairs" in exp:
-        assert p.stats["start_active_pairs"] == exp["start_active_pairs"]
+        assert first["start_active_pairs"] == exp["start_active_pairs"]
     if "decoupled_into" in exp:  # group sizes of the decoupling split (paper §5.3)
-        sizes = sorted(len(g) for g in p.stats["decoupled"]["groups"])
+        sizes = sorted(len(g) for g in p.extra["decoupled"]["groups"])
         assert sizes == sorted(exp["decoupled_into"])
     if "translational" in exp:  # the same assembly under the general planner (§4.3)
         other = exp["translational"]
@@ -186,34 +194,38 @@ def _projection_settles(asm: Any) -> int:
 def test_fig9_projection_settles_all_separated_pairs(name: str) -> None:
     asm = load(str(EXAMPLES / f"{name}.json"))
     p = plan(asm, "mhanded")
-    assert p.stats["separated_pairs"] == 14 and p.stats["nonseparated_pairs"] == 14
+    first = p.extra["first_separation"]
+    assert first["separated_pairs"] == 14 and first["nonseparated_pairs"] == 14
     assert _projection_settles(asm) == 14
     # so a single cell, the convex one, decides
-    assert p.stats["cells_tested"] == 1
+    assert first["cells_tested"] == 1
 
 
 def test_fig9b_reduction_against_the_plain_normal_form() -> None:
     asm = load(str(EXAMPLES / "fig9b-blocked.json"))
     fast = plan(asm, "mhanded")
     assert fast.verdict == "interlocked"  # proved: the convex cell is bounded
-    assert fast.stats["decided_by"] == "convex cell bounded"
-    assert fast.stats["cells_tested"] == 1
+    assert fast.extra["decided_by"] == "convex cell bounded"
+    assert fast.stats.cells == 1
     # The planner tests the convex cell of the nonseparated pairs before any search, so even
     # without the heuristic and with the paper's cell-by-cell search it needs one cell here.
     slow = plan(asm, "mhanded", search="dnf", heuristic=False, budget_cells=200)
-    assert slow.verdict == "interlocked" and slow.stats["cells_tested"] == 1
-    # In the paper's order (no convex cell first) the heuristic settles all 14 disjunctions and
-    # one cell decides; without the heuristic the normal form outlasts a budget of 200 cells.
-    paper = plan(asm, "mhanded", search="dnf", convex_first=False)
+    assert slow.verdict == "interlocked" and slow.stats.cells == 1
+    # In the paper's order (no convex cell first, a switch of the benchmarks, not of the
+    # planner) the heuristic settles all 14 disjunctions and one cell decides; without the
+    # heuristic the normal form outlasts a budget of 200 cells.
+    system = compile_mhanded(asm)
+    paper = plan_mhanded(system, search="dnf", convex_first=False)
     assert paper.verdict == "interlocked"
     assert paper.stats["heuristic_settled"] == 14 and paper.stats["cells_tested"] == 1
-    baseline = plan(
-        asm, "mhanded", search="dnf", heuristic=False, convex_first=False, budget_cells=200
+    baseline = plan_mhanded(
+        system, budget=Budget(cells=200), search="dnf", heuristic=False, convex_first=False
     )
-    assert baseline.verdict == "unknown" and baseline.stats["cells_tested"] == 200
+    assert baseline.verdict == "unknown" and baseline.reason == "cell_budget"
+    with pytest.raises(InputError, match="convex_first"):  # not an option of the planner
+        plan(asm, "mhanded", convex_first=False)
     # The paper's baseline without reductions walks the disjunctive normal form: 2^14 cells,
     # one per choice of a cone for each separated pair, every one bounded. The first 200:
-    system = compile_mhanded(asm)
     A, E = _convex_cell(system)
     disjunctive = [p for p in system.pairs if p.kind == "disjunctive"]
     assert len(disjunctive) == 14

@@ -15,6 +15,7 @@ import pytest
 from hypothesis import assume, given, settings
 
 from assemblyplan.api import load, plan
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.planners.floorgraph import free_boxes, search_pairs
 from assemblyplan.planners.moves import search_moves
@@ -104,7 +105,7 @@ def test_floorgraph_search_agrees_with_lattice_search(parts):
     except RuntimeError:
         assume(False)
     for order in ("breadth", "depth"):
-        r = search_pairs(compile_translational(asm), time_limit=60, order=order)
+        r = search_pairs(compile_translational(asm), budget=Budget(60), order=order)
         assert r.verdict != "unknown"
         assert (r.verdict == "disassemblable") == expected
 
@@ -115,8 +116,8 @@ def test_floorgraph_reduced_and_unreduced_agree(parts):
     asm = _assembly(parts)
     assume(asm is not None)
     system = compile_translational(asm)
-    a = search_pairs(system, reduction=True, time_limit=30)
-    b = search_pairs(system, reduction=False, time_limit=30)
+    a = search_pairs(system, reduction=True, budget=Budget(30))
+    b = search_pairs(system, reduction=False, budget=Budget(30))
     if "unknown" not in (a.verdict, b.verdict):
         assert a.verdict == b.verdict
 
@@ -125,8 +126,8 @@ def test_floorgraph_reduced_and_unreduced_agree(parts):
 @given(framed_polycubes())
 def test_floorgraph_agrees_with_the_move_search_in_3d(asm):
     system = compile_translational(asm)
-    m = search_moves(system, time_limit=30)
-    f = search_pairs(system, time_limit=30)
+    m = search_moves(system, budget=Budget(30))
+    f = search_pairs(system, budget=Budget(30))
     assert m.verdict != "unknown"
     assert f.verdict == m.verdict
 

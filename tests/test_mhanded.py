@@ -12,6 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from assemblyplan.api import plan
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.mhanded import compile_mhanded
 from assemblyplan.plan import Plan, PlanNode
 from assemblyplan.planners.mhanded import plan_mhanded
@@ -153,7 +154,8 @@ def test_budget_gives_unknown_never_interlocked():
         planar_part(f"B{i}", sq(2 * i, 0)) for i in range(6)
     ]
     asm = make_assembly("row", 2, parts)
-    r = plan_mhanded(compile_mhanded(asm), heuristic=False, search="dnf", budget_cells=1)
+    budget = Budget(cells=1)
+    r = plan_mhanded(compile_mhanded(asm), budget=budget, heuristic=False, search="dnf")
     assert r.verdict in ("disassemblable", "unknown")
     if r.verdict == "unknown":
-        assert r.stats["cells_tested"] <= 1
+        assert r.reason == "cell_budget" and budget.spent == 2  # the second cell is refused

@@ -37,7 +37,7 @@ def _two_cabinets(shared, groups):
 @pytest.mark.parametrize("name", ["fig11-desk1", "fig11-desk2"])
 def test_the_desk_decouples_into_two_cabinets(name):
     p = plan(load(str(PAPER / f"{name}.json")))
-    _two_cabinets(p.stats["decoupled"]["shared"], p.stats["decoupled"]["groups"])
+    _two_cabinets(p.extra["decoupled"]["shared"], p.extra["decoupled"]["groups"])
 
 
 @pytest.mark.parametrize("name", ["fig11-desk1", "fig11-desk2"])

@@ -9,10 +9,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from assemblyplan.api import _peeled, load, plan
+from assemblyplan.api import load, plan
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
+from assemblyplan.planners.base import Problem
 from assemblyplan.planners.decouple import interaction_graph
 from assemblyplan.planners.peel import separator_split
+from assemblyplan.planners.split import SplitOptions, plan_split
 from assemblyplan.problem import make_assembly, spatial_part
 
 PAPER = Path(__file__).resolve().parents[1] / "examples" / "paper"
@@ -35,10 +38,13 @@ def test_a_held_frame_proves_nothing_the_rack_is_planned_together():
     graph = interaction_graph(compile_translational(asm), "moves")
     frame, groups = separator_split(asm.names, asm.base, graph)
     assert frame == ("floor", "lid") and len(groups) == 6  # the peeling is tried
-    assert _peeled(asm, {}) is None  # every cube is stuck while the lid is held
+    # every cube is stuck while the lid is held: the peeling gives up, the parts are planned
+    # together (with a check that accepts anything, a peeled plan would show)
+    out = plan_split(Problem(asm, check=lambda a, p: True), SplitOptions(engine="moves"))
+    assert "peeled" not in out.details and out.verdict == "disassemblable"
     p = plan(asm)
     assert p.verdict == "disassemblable" and p.verified and not p.stuck
-    assert "peeled" not in p.stats
+    assert "peeled" not in p.extra
 
 
 def _nodes(node):
@@ -51,25 +57,21 @@ def test_the_bookcase_is_peeled_shelf_by_shelf():
     asm = load(str(PAPER / "fig1b-bookcase.json"))
     p = plan(asm)
     assert p.verdict == "disassemblable" and p.verified and not p.stuck
-    peeled = p.stats["peeled"]
+    peeled = p.extra["peeled"]
     assert {"bottom", "back"} <= set(peeled["frame"])
     assert all(len(g) == 1 for g in peeled["groups"]) and len(peeled["groups"]) >= 6
     whole = plan(asm, decoupling=False)
-    assert p.stats["total"]["nodes"] < whole.stats["total"]["nodes"]
+    assert p.stats.cells < whole.stats.cells
     for node in _nodes(p.tree):  # every node lists its parts, and every waypoint all of them
         assert all(set(w) == set(node.parts) for w in node.path)
     assert set(p.tree.parts) == set(asm.names)
 
 
-def test_split_problems_share_one_time_budget():
-    import time
-
-    from assemblyplan.api import _time_left
-
-    left = _time_left({"engine": "moves", "time_limit": 1.0})
-    time.sleep(0.2)
-    cut = left()
-    assert cut["engine"] == "moves" and 0.0 < cut["time_limit"] <= 0.8 + 1e-6
-    time.sleep(0.9)
-    assert left()["time_limit"] == 0.0  # spent: the searches answer "unknown" at once
-    assert _time_left({"engine": "moves"})() == {"engine": "moves"}
+def test_split_problems_share_one_budget():
+    """The searches of a peeling, its groups and the fallback all draw on one budget: a budget
+    spent before the split answers "unknown" at once, with its reason."""
+    asm = load(str(PAPER / "fig1b-bookcase.json"))
+    budget = Budget(cells=5)
+    out = plan_split(Problem(asm, check=lambda a, p: True), SplitOptions(), budget)
+    assert out.verdict == "unknown" and out.reason == "cell_budget"
+    assert budget.spent <= 6  # one cell over the limit raises, nothing more is searched

@@ -12,6 +12,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from assemblyplan.api import load, plan
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.errors import InputError
 from assemblyplan.planners.moves import is_orthogonal, search_moves
@@ -99,11 +100,11 @@ def test_first_separation_agrees_with_lattice_search(parts):
     except RuntimeError:  # the oracle itself gave up
         assume(False)
     system = compile_translational(asm)
-    r = search(system, time_limit=60)
+    r = search(system, budget=Budget(60))
     assert r.verdict != "unknown"
     assert (r.verdict == "disassemblable") == expected
     assert is_orthogonal(system)  # polyominoes are cut into rectangles
-    m = search_moves(system, time_limit=60)
+    m = search_moves(system, budget=Budget(60))
     assert m.verdict == r.verdict
 
 
@@ -112,9 +113,9 @@ def test_first_separation_agrees_with_lattice_search(parts):
 def test_breadth_best_and_depth_first_agree(parts):
     asm = _assembly(parts)
     assume(asm is not None)
-    a = search(compile_translational(asm), order="breadth", time_limit=30)
+    a = search(compile_translational(asm), order="breadth", budget=Budget(30))
     for order in ("best", "depth"):
-        b = search(compile_translational(asm), order=order, time_limit=30)
+        b = search(compile_translational(asm), order=order, budget=Budget(30))
         if "unknown" not in (a.verdict, b.verdict):
             assert a.verdict == b.verdict
 
@@ -124,8 +125,8 @@ def test_breadth_best_and_depth_first_agree(parts):
 def test_reduced_and_unreduced_search_agree(parts):
     asm = _assembly(parts)
     assume(asm is not None)
-    a = search(compile_translational(asm), reduction=True, time_limit=30)
-    b = search(compile_translational(asm), reduction=False, time_limit=30)
+    a = search(compile_translational(asm), reduction=True, budget=Budget(30))
+    b = search(compile_translational(asm), reduction=False, budget=Budget(30))
     if "unknown" not in (a.verdict, b.verdict):
         assert a.verdict == b.verdict
 
@@ -137,12 +138,12 @@ def test_reduced_and_unreduced_search_agree(parts):
 def test_translation_scaling_and_relabelling_keep_the_verdict(parts, dx, dy, scale):
     asm = _assembly(parts)
     assume(asm is not None)
-    base = search(compile_translational(asm), time_limit=30).verdict
+    base = search(compile_translational(asm), budget=Budget(30)).verdict
     moved = _assembly(parts, shift=(dx, dy), scale=scale)
-    assert search(compile_translational(moved), time_limit=30).verdict == base
+    assert search(compile_translational(moved), budget=Budget(30)).verdict == base
     flipped = _assembly(list(reversed(parts)))
     if flipped is not None:
-        assert search(compile_translational(flipped), time_limit=30).verdict == base
+        assert search(compile_translational(flipped), budget=Budget(30)).verdict == base
 
 
 L_FRAME = [[0, 0], [4, 0], [4, 4], [3, 4], [3, 1], [1, 1], [1, 2], [2, 2], [2, 4], [0, 4]]
@@ -165,7 +166,7 @@ def test_closed_pocket_is_interlocked_exhaustively():
     )
     p = plan(asm)
     assert p.verdict == "interlocked" and p.stuck == (("F", "B"),)
-    assert p.stats["frontier"] == 0
+    assert p.extra["first_separation"]["frontier"] == 0
 
 
 def test_complete_disassembly_of_a_row():
@@ -187,21 +188,21 @@ MAZE = Path(__file__).resolve().parents[1] / "examples" / "maze-three-turns.json
 @pytest.mark.parametrize("engine", ["dnodes", "moves"])
 def test_budget_gives_unknown(engine):
     asm = load(str(MAZE))
-    p = plan(asm, budget_cells=1, engine=engine)
-    assert p.verdict == "unknown" and not p.stuck
-    assert plan(asm, engine=engine).verdict == "disassemblable"
+    p = plan(asm, engine, budget_cells=1)
+    assert p.verdict == "unknown" and p.reason == "cell_budget" and not p.stuck
+    assert plan(asm, engine).verdict == "disassemblable"
 
 
 def test_engines_agree_on_the_examples():
     """The group-move search (orthogonal) and the D-node search give the same verdicts."""
     for name in ("maze-three-turns", "shell-closed", "shell-window", "peg-in-hole"):
         asm = load(str(MAZE.with_name(f"{name}.json")))
-        a = plan(asm, engine="dnodes")
-        b = plan(asm, engine="moves")
+        a = plan(asm, "dnodes")
+        b = plan(asm, "moves")
         assert a.verdict == b.verdict, name
         assert a.verified == b.verified
     # the moves are the fewest: three turns in the maze
-    assert plan(load(str(MAZE)), engine="moves").extra["moves"] == 3
+    assert plan(load(str(MAZE)), "moves").extra["moves"] == 3
 
 
 def test_offsets_map_back_to_user_units():
@@ -277,10 +278,10 @@ def test_3d_moves_plans_verify(asm):
     """Caged polycube puzzles in 3D: the moves engine decides, and every plan verifies."""
     system = compile_translational(asm)
     assert is_orthogonal(system)
-    m = search_moves(system, time_limit=30)
+    m = search_moves(system, budget=Budget(30))
     assert m.verdict != "unknown"
     if m.verdict == "disassemblable":
-        assert plan(asm, engine="moves").verified
+        assert plan(asm, "moves").verified
 
 
 @settings(max_examples=5)
@@ -289,8 +290,8 @@ def test_3d_engines_agree(asm):
     """Both complete engines agree in 3D (the D-node search is slow here: few, small cases)."""
     system = compile_translational(asm)
     assume(len(system.obstacles) <= 30)
-    m = search_moves(system, time_limit=5)
-    d = search(system, time_limit=5)
+    m = search_moves(system, budget=Budget(5))
+    d = search(system, budget=Budget(5))
     if "unknown" not in (m.verdict, d.verdict):
         assert m.verdict == d.verdict
 
@@ -308,6 +309,6 @@ def test_voxel_puzzles_first_separation_with_burrtools_move_count(path):
 
     expected = json.loads(path.with_name(path.stem + ".expected.json").read_text())
     system = compile_translational(load(str(path)))
-    r = search_moves(system, time_limit=30)
+    r = search_moves(system, budget=Budget(30))
     assert r.verdict == "disassemblable"
     assert r.stats["moves"] + 1 == expected["burr_moves"]

@@ -45,7 +45,8 @@ def node(
 
 
 def plan(tree: PlanNode | None, verdict: str = "disassemblable", stuck=()) -> Plan:
-    return Plan(verdict, tree, stuck=tuple(tuple(s) for s in stuck))
+    reason = "time_limit" if verdict == "unknown" else None  # an unknown verdict has a reason
+    return Plan(verdict, tree, stuck=tuple(tuple(s) for s in stuck), reason=reason)
 
 
 PAIR = re.compile(r"(\S+) and (\S+) overlap by area ([0-9.e+-]+)")
@@ -377,7 +378,8 @@ def test_structural_faults_are_failures(tree: PlanNode, message: str):
 
 def test_unknown_names_in_stuck_are_failures():
     r = verify(stack(), plan(None, verdict="interlocked", stuck=[["A", "Q"]]))
-    assert r.ok  # no tree: nothing to verify
+    assert not r.ok  # no tree, but the stuck entry is not of this assembly
+    assert any("unknown parts ['Q'] (not parts of assembly 'test')" in f for f in r.failures)
     tree = node(["A", "B", "C"], [still("A", "B", "C")], ROOT_ESC)
     r = verify(stack(), plan(tree, stuck=[["B", "C"], ["Q"]]))
     assert any("unknown parts ['Q']" in f for f in r.failures)

@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
-from assemblyplan import verify as verify_module
 from assemblyplan.plan import Plan, PlanNode
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
-from assemblyplan.verify import VerifyReport, swept_depth, verify
+from assemblyplan.verify import VerifyReport, VerifyTolerance, swept_depth, verify
+from assemblyplan.verify import spatial as spatial_kernel
 
 Vec = tuple[float, float, float]
 ZERO: Vec = (0.0, 0.0, 0.0)
@@ -61,7 +61,8 @@ def node(
 
 
 def plan(tree: PlanNode | None, verdict: str = "disassemblable", stuck=()) -> Plan:
-    return Plan(verdict, tree, stuck=tuple(tuple(s) for s in stuck))
+    reason = "time_limit" if verdict == "unknown" else None  # an unknown verdict has a reason
+    return Plan(verdict, tree, stuck=tuple(tuple(s) for s in stuck), reason=reason)
 
 
 PAIR = re.compile(r"(\S+) and (\S+) penetrate by depth ([0-9.e+-]+)")
@@ -147,7 +148,9 @@ def test_crossed_edges_in_contact_need_the_edge_edge_axes():
     assert depth_of(r) == pytest.approx(0.01)  # pushed 0.01 down: back up is the way out
     # the face normals alone would have seen an overlap (the kernel's first phase)
     pieces = [a.part(n).pieces[0] for n in ("A", "B")]
-    kernel = verify_module._Pieces.build(pieces, [verify_module._hull(p) for p in pieces])
+    vt = VerifyTolerance.of()
+    hulls = [spatial_kernel._hull(p, vt) for p in pieces]
+    kernel = spatial_kernel._Pieces.build(pieces, [h for h in hulls if h is not None], vt)
     one, still3 = np.array([0]), np.zeros((1, 3))
     assert kernel.depths(one, one + 1, still3, still3, math.inf)[0] > 0.1
     assert swept_depth(*pieces, ZERO, ZERO) == pytest.approx(0.0, abs=1e-12)
@@ -573,6 +576,6 @@ def test_chunking_does_not_change_the_answer(monkeypatch: pytest.MonkeyPatch):
         plans.append(one_escape(a, vel))
     base = [verify(a, p) for p in plans]
     assert base[0].ok and not base[1].ok
-    monkeypatch.setattr(verify_module, "_PIECE_PAIRS", 5)  # blocks of one or a few part pairs
-    monkeypatch.setattr(verify_module, "_BUDGET", 1)  # one piece pair per chunk
+    monkeypatch.setattr(spatial_kernel, "_PIECE_PAIRS", 5)  # blocks of one or a few part pairs
+    monkeypatch.setattr(spatial_kernel, "_BUDGET", 1)  # one piece pair per chunk
     assert [verify(a, p) for p in plans] == base

@@ -16,20 +16,145 @@ Examples
 >>> plan = Plan("disassemblable", node, verified=True)
 >>> Plan.from_dict(plan.to_dict()).tree.groups()
 [['A'], ['B']]
+>>> plan.verdict is Verdict.DISASSEMBLABLE, plan.verdict.exit_code
+(True, 0)
+>>> (Stats(cells=3, lp_calls=1) + Stats(cells=2)).cells
+5
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, fields
+from enum import Enum
 from typing import Any
 
 from assemblyplan.errors import InputError
 
-__all__ = ["VERDICTS", "Plan", "PlanNode"]
+__all__ = ["VERDICTS", "Plan", "PlanNode", "Stats", "Verdict"]
 
-VERDICTS = ("disassemblable", "interlocked", "unknown")
 Vector = tuple[float, ...]
+
+
+class Verdict(str, Enum):
+    """What a planner proved (DESIGN.md §4); each has its own exit code."""
+
+    DISASSEMBLABLE = "disassemblable"
+    """Taken apart completely (or as far as the file's ``groups`` allow)."""
+    INTERLOCKED = "interlocked"
+    """Proved: no motion separates any part."""
+    PARTIAL = "partial"
+    """Some groups come apart and a remaining group is proved interlocked; since removing
+    parts only removes obstacles, no complete disassembly exists."""
+    UNKNOWN = "unknown"
+    """Undecided: a budget or the solver gave out (see the plan's ``reason``)."""
+
+    @property
+    def exit_code(self) -> int:
+        """The command line's exit code: 0, 1, 5 or 3."""
+        return _EXIT[self]
+
+    def __str__(self) -> str:
+        return self.value
+
+
+_EXIT = {
+    Verdict.DISASSEMBLABLE: 0,
+    Verdict.INTERLOCKED: 1,
+    Verdict.PARTIAL: 5,
+    Verdict.UNKNOWN: 3,
+}
+VERDICTS = tuple(v.value for v in Verdict)
+
+
+@dataclass(frozen=True)
+class Stats:
+    """What a planner did, with one name per counter.
+
+    Attributes
+    ----------
+    cells : int
+        Cells tested: D-nodes of the D-node search, cells of the m-handed normal form,
+        configurations of the group-move search.
+    unboundedness_tests : int
+        Unboundedness tests run (paper §3).
+    lp_calls : int
+        Linear programs solved.
+    graph_calls : int
+        Cells decided by graph algorithms on difference constraints instead of LPs.
+    heuristic_settled : int
+        m-handed: disjunctions the projection heuristic settled (paper §4.2.1).
+    searches : int
+        Searches run (one per separation tried, sub-problems included).
+    utest_seconds : float
+        Seconds spent in unboundedness tests.
+    seconds : mapping of str to float
+        Seconds per phase (``load``, ``compile``, ``first_separation``, ``search``,
+        ``verify``, ``total``).
+    """
+
+    cells: int = 0
+    unboundedness_tests: int = 0
+    lp_calls: int = 0
+    graph_calls: int = 0
+    heuristic_settled: int = 0
+    searches: int = 0
+    utest_seconds: float = 0.0
+    seconds: Mapping[str, float] = field(default_factory=dict)
+
+    def __add__(self, other: Stats) -> Stats:
+        """Counters added up; seconds added per phase."""
+        if not isinstance(other, Stats):
+            return NotImplemented
+        seconds = dict(self.seconds)
+        for key, sec in other.seconds.items():
+            seconds[key] = seconds.get(key, 0.0) + sec
+        counts = {
+            f.name: getattr(self, f.name) + getattr(other, f.name)
+            for f in fields(self)
+            if f.name != "seconds"
+        }
+        return Stats(**counts, seconds=seconds)
+
+    def with_seconds(self, **phases: float) -> Stats:
+        """The same counters, with these phases' seconds set."""
+        return Stats(
+            **{f.name: getattr(self, f.name) for f in fields(self) if f.name != "seconds"},
+            seconds={**self.seconds, **phases},
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        d = asdict(self)
+        d["seconds"] = dict(self.seconds)
+        return d
+
+    @staticmethod
+    def from_dict(d: Any, where: str = "stats") -> Stats:
+        """Parse the counters of a plan file (unknown keys are ignored)."""
+        if not isinstance(d, Mapping):
+            raise InputError(f"{where} must be an object")
+        kw: dict[str, Any] = {}
+        for f in fields(Stats):
+            if f.name not in d:
+                continue
+            value = d[f.name]
+            if f.name == "seconds":
+                if not isinstance(value, Mapping) or not all(
+                    isinstance(v, int | float) and math.isfinite(v) for v in value.values()
+                ):
+                    raise InputError(f"{where}.seconds must map phases to seconds")
+                kw["seconds"] = {str(k): float(v) for k, v in value.items()}
+            elif f.name == "utest_seconds":
+                if not isinstance(value, int | float) or not math.isfinite(value):
+                    raise InputError(f"{where}.{f.name} must be a number")
+                kw[f.name] = float(value)
+            else:
+                if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                    raise InputError(f"{where}.{f.name} must be a whole number")
+                kw[f.name] = value
+        return Stats(**kw)
 
 
 @dataclass(frozen=True)
@@ -110,39 +235,66 @@ class Plan:
 
     Attributes
     ----------
-    verdict : str
-        ``"disassemblable"``, ``"interlocked"`` (proved) or ``"unknown"`` (budget ran out).
+    verdict : Verdict
+        ``disassemblable``, ``interlocked`` (proved), ``partial`` (some groups come apart, a
+        remaining one is proved interlocked) or ``unknown`` (see ``reason``). A string is
+        accepted and converted.
     tree : PlanNode or None
         The plan; ``None`` when nothing could be separated and nothing is to be shown.
     verified : bool
         Whether the independent verifier accepted the plan.
     stuck : tuple of tuple of str
-        Subassemblies that could not be taken apart.
-    stats : dict
-        What the planner did (cells tested, unboundedness tests, LP calls, seconds per phase).
+        Subassemblies that could not be taken apart (proved interlocked unless listed in
+        ``extra["undecided"]``).
+    stats : Stats
+        What the planner did (a mapping of the same keys is accepted and converted).
     extra : dict
         Planner-specific keys written beside the standard ones (hands, velocities, groups, ...).
+    reason : str or None
+        Why the verdict is ``unknown`` (a :class:`assemblyplan.budget.Reason` value, e.g.
+        ``time_limit``); ``None`` otherwise.
+    certificate : mapping or None
+        For ``interlocked`` and ``partial``: evidence the verifier re-checks without the
+        planners (e.g. the closed set of configurations of the group-move search).
+    assembly : mapping or None
+        Which assembly the plan belongs to: ``name``, ``parts`` and ``fingerprint`` (a
+        digest of the geometry), checked by the verifier.
     """
 
-    verdict: str
+    verdict: Verdict
     tree: PlanNode | None
     verified: bool = False
     stuck: tuple[tuple[str, ...], ...] = ()
-    stats: Mapping[str, Any] = field(default_factory=dict)
+    stats: Stats = field(default_factory=Stats)
     extra: Mapping[str, Any] = field(default_factory=dict)
+    reason: str | None = None
+    certificate: Mapping[str, Any] | None = None
+    assembly: Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
-        if self.verdict not in VERDICTS:
-            raise ValueError(f"verdict must be one of {VERDICTS}; got {self.verdict!r}")
+        if not isinstance(self.verdict, Verdict):
+            if self.verdict not in VERDICTS:
+                raise ValueError(f"verdict must be one of {VERDICTS}; got {self.verdict!r}")
+            object.__setattr__(self, "verdict", Verdict(self.verdict))
+        if not isinstance(self.stats, Stats):
+            object.__setattr__(self, "stats", Stats.from_dict(self.stats))
+        if (self.verdict is Verdict.UNKNOWN) != (self.reason is not None):
+            raise ValueError("an unknown verdict needs a reason, and only it has one")
 
     def to_dict(self) -> dict[str, Any]:
         """The plan file's JSON object."""
-        d: dict[str, Any] = {"verdict": self.verdict, "verified": self.verified}
+        d: dict[str, Any] = {"verdict": self.verdict.value, "verified": self.verified}
+        if self.reason is not None:
+            d["reason"] = self.reason
+        if self.assembly is not None:
+            d["assembly"] = dict(self.assembly)
         d.update(self.extra)
-        d["stats"] = dict(self.stats)
+        d["stats"] = self.stats.to_dict()
         if self.tree is not None:
             d["tree"] = self.tree.to_dict()
         d["stuck"] = [list(s) for s in self.stuck]
+        if self.certificate is not None:
+            d["certificate"] = dict(self.certificate)
         return d
 
     @staticmethod
@@ -155,15 +307,31 @@ class Plan:
             raise InputError(f"{where}.verdict must be one of {list(VERDICTS)}; got {verdict!r}")
         tree = None if d.get("tree") is None else PlanNode.from_dict(d["tree"], f"{where}.tree")
         stuck = d.get("stuck", [])
-        if not isinstance(stuck, list):
+        if not isinstance(stuck, list) or not all(
+            isinstance(s, list) and all(isinstance(n, str) for n in s) for s in stuck
+        ):
             raise InputError(f"{where}.stuck must be a list of lists of part names")
-        known = {"verdict", "verified", "stats", "tree", "stuck"}
-        extra = {k: v for k, v in d.items() if k not in known}
+        reason = d.get("reason")
+        if (verdict == Verdict.UNKNOWN.value) != (reason is not None) or not (
+            reason is None or isinstance(reason, str)
+        ):
+            raise InputError(f"{where}.reason must be given (a string) exactly when unknown")
+        certificate = d.get("certificate")
+        if certificate is not None and not isinstance(certificate, Mapping):
+            raise InputError(f"{where}.certificate must be an object")
+        assembly = d.get("assembly")
+        if assembly is not None and not isinstance(assembly, Mapping):
+            raise InputError(f"{where}.assembly must be an object")
+        known = {"verdict", "verified", "stats", "tree", "stuck", "reason", "certificate"}
+        extra = {k: v for k, v in d.items() if k not in known | {"assembly"}}
         return Plan(
-            verdict,
+            Verdict(verdict),
             tree,
             bool(d.get("verified", False)),
             tuple(tuple(s) for s in stuck),
-            dict(d.get("stats", {})),
+            Stats.from_dict(d.get("stats", {}), f"{where}.stats"),
             extra,
+            reason,
+            certificate,
+            assembly,
         )

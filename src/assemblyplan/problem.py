@@ -57,6 +57,7 @@ from assemblyplan.geometry.polytope import (
     intersection_volume,
     make_polytope,
 )
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["Assembly", "Part", "make_assembly", "planar_part", "spatial_part"]
 
@@ -349,7 +350,7 @@ def make_assembly(
     groups: Sequence[Sequence[str]] = (),
     source: str = "",
     *,
-    overlap_rtol: float = 1e-9,
+    tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Assembly:
     """Validate parts and build an :class:`Assembly`.
 
@@ -365,9 +366,9 @@ def make_assembly(
         Parts that may stay together.
     source : str
         File the assembly came from, for messages.
-    overlap_rtol : float
-        Interiors may overlap by at most ``overlap_rtol * scale**2`` in area (2D) or
-        ``overlap_rtol * scale**3`` in volume (3D); touching parts are legal.
+    tol : Tolerance
+        Interiors may overlap by at most ``tol.contact * scale**2`` in area (2D) or
+        ``tol.contact * scale**3`` in volume (3D); touching parts are legal.
 
     Returns
     -------
@@ -403,12 +404,12 @@ def make_assembly(
         clean_groups.append(tuple(g))
     asm = Assembly(name, dimension, tuple(parts), base_name, tuple(clean_groups), source, seen)
     if dimension == 2:
-        bad = _overlaps(parts, overlap_rtol * asm.scale**2)
+        bad = _overlaps(parts, tol.contact * asm.scale**2)
         if bad:
             listed = ", ".join(f"{a} and {b} (area {area:.6g})" for a, b, area in bad)
             raise InputError(f"{where}: parts overlap in the given placement: {listed}")
     else:
-        bad = _overlaps_3d(parts, overlap_rtol * asm.scale**3, where)
+        bad = _overlaps_3d(parts, tol.contact * asm.scale**3, where)
         if bad:
             listed = ", ".join(f"{a} and {b} (volume {vol:.6g})" for a, b, vol in bad)
             raise InputError(f"{where}: parts overlap in the given placement: {listed}")

@@ -30,7 +30,7 @@ Examples
 ... </shapes><solutions><solution><assembly>0 0 0 0 1 0 0 0</assembly></solution>
 ... </solutions></problem></problems></puzzle>'''
 >>> [r] = plan_puzzle(parse_xmpuzzle(text, "peg.xmpuzzle"))
->>> r.plan.verdict, r.plan.verified, r.moves, r.level
+>>> r.plan.verdict.value, r.plan.verified, r.moves, r.level
 ('disassemblable', True, 1, '1')
 """
 
@@ -42,6 +42,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from assemblyplan.api import plan as plan_assembly
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.errors import InputError
 from assemblyplan.io.xmpuzzle import (
@@ -146,14 +147,31 @@ def select_solutions(puzzle: Puzzle, problem: int = 0, solution: int | None = No
 
 
 def plan_solution(
-    puzzle: Puzzle, problem: int = 0, solution: int = 0, *, fewest: bool = False, **options: Any
+    puzzle: Puzzle,
+    problem: int = 0,
+    solution: int = 0,
+    *,
+    fewest: bool = False,
+    method: str = "translational",
+    time_limit: float | None = None,
+    budget_cells: int | None = None,
+    budget: Budget | None = None,
+    progress: Any = None,
+    **options: Any,
 ) -> PuzzleResult:
-    """Plan one stored assembly; ``options`` go to :func:`assemblyplan.api.plan`."""
+    """Plan one stored assembly with one budget (``budget``, or one made of ``time_limit``
+    and ``budget_cells``); ``options`` go to :func:`assemblyplan.api.plan`."""
     t0 = time.perf_counter()
+    if budget is None:
+        try:
+            budget = Budget(time_limit, budget_cells, progress=progress)
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
     asm = solution_assembly(puzzle, problem, solution)
     # a piece peeled off the others held still may take more moves than BurrTools' fewest
-    options.setdefault("peeling", False)
-    result = plan_assembly(asm, "translational", **options)
+    if method != "mhanded":
+        options.setdefault("peeling", False)
+    result = plan_assembly(asm, method, budget=budget, **options)
     stored = puzzle.problems[problem].solutions[solution]
     stored_tree: Any = stored.separation or stored.separation_info or None
     stored_moves = None if stored_tree is None else first_separation_moves(stored_tree)
@@ -168,7 +186,7 @@ def plan_solution(
     if fewest:
         system = compile_translational(asm)
         if is_orthogonal(system):
-            r = search_moves(system, time_limit=options.get("time_limit"))
+            r = search_moves(system, budget=budget)
             if r.verdict == "disassemblable":
                 fewest_moves = len(r.path)  # the moves before the escape, and the escape
     out = PuzzleResult(

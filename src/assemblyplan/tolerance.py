@@ -58,6 +58,40 @@ class Tolerance:
     positive : float
         Smallest entry accepted as strictly positive in a Stiemke certificate ``z`` scaled to
         ``max(z) = 1``; also the margin by which a Farkas certificate must prove emptiness.
+    roundoff : float
+        Relative round-off below which a computed quantity is exactly zero: velocity
+        components snapped to 0, facets a point satisfies with equality, parallel unit normals,
+        collinear segments, rows with equal coefficients.
+    length : float
+        Lengths in normalised units (the assembly has size 1) closer than this are equal:
+        alignments of faces in the move search, snapped coordinates of floorgraph cells, unit
+        norms of certificate directions, directions that satisfy a pair's cone.
+    contact : float
+        Relative penetration accepted as touching: an overlap area (depth) of two pieces at
+        most ``contact`` times their size squared (size) is a contact, not an overlap. Shortcut
+        segments keep a tenth of it as their margin.
+    interior_margin : float
+        D-node search (normalised units): a cell meets an obstacle's interior only when it
+        reaches at least this deep into it, so cells that only touch an obstacle do not.
+    angle : float
+        Angles (radians) closer than this are equal (forbidden wedges of planar direction
+        cones).
+    integral : float
+        Distance from the nearest integer below which a number read as a grid coordinate (in
+        grid units) is that integer.
+    group : float
+        Relative difference below which two parts' escape velocities are equal (one group).
+    gram_trust : float
+        Relative pivot size below which the Gram-matrix solve of the rank step is not trusted
+        and the SVD is used instead.
+    render : float
+        Pictures only: relative distance below which two facets are drawn as one face.
+    label : float
+        Pictures only: precision of label placement, relative to the part's size.
+    relaxation : float
+        Difference systems: smallest gain (absolute, in the variables' units) by which a
+        Bellman-Ford step must lengthen a path to count when a positive cycle is searched, so
+        that round-off on a zero-weight cycle does not keep relaxing it.
     """
 
     zero_row: float = 1e-200
@@ -66,6 +100,17 @@ class Tolerance:
     dual: float = 1e-7
     ray: float = 1e-9
     positive: float = 1e-9
+    roundoff: float = 1e-12
+    length: float = 1e-9
+    contact: float = 1e-9
+    interior_margin: float = 1e-6
+    angle: float = 1e-10
+    integral: float = 1e-6
+    group: float = 1e-7
+    gram_trust: float = 1e-6
+    render: float = 1e-7
+    label: float = 1e-3
+    relaxation: float = 1e-15
 
     def __post_init__(self) -> None:
         for f in fields(self):

@@ -63,9 +63,10 @@ def run_burr(
                 if progress is not None:
                     progress(f"{path.name} problem {prob.index} solution {sol.index} ...")
                 r = plan_solution(puzzle, prob.index, sol.index, time_limit=time_limit)
-                verdicts[r.plan.verdict] = verdicts.get(r.plan.verdict, 0) + 1
+                verdict = r.plan.verdict.value
+                verdicts[verdict] = verdicts.get(verdict, 0) + 1
                 seconds.append(r.seconds)
-                planning.append(float(r.plan.stats["seconds"].get("complete", 0.0)))
+                planning.append(float(r.plan.stats.seconds.get("complete", 0.0)))
                 levels.append(r.level or "-")
                 if r.stored_moves is not None:
                     stored += 1

@@ -93,10 +93,12 @@ def run_mhanded(
         and the paper's figures.
     """
     from assemblyplan.api import load, plan
+    from assemblyplan.budget import Budget
+    from assemblyplan.constraints.mhanded import compile_mhanded
+    from assemblyplan.planners.mhanded import plan_mhanded
 
-    def planning(p: Any) -> float:
-        sec = p.stats.get("seconds", {})
-        return float(sec.get("total", 0.0) - sec.get("compile", 0.0) - sec.get("verify", 0.0))
+    def planning(r: Any) -> float:
+        return float(r.stats.get("seconds", {}).get("total", 0.0))
 
     files = example_files(paths)
     if files:  # warm up imports, HiGHS and shapely so that the first row is not skewed
@@ -107,21 +109,23 @@ def run_mhanded(
         asm = load(str(path))
         p = plan(asm, "mhanded")
         seconds = time.perf_counter() - t0
-        st = p.stats
+        st = p.extra["first_separation"]
+        # the paper's order (heuristic, then the normal form) and its baseline are switches of
+        # the one-shot planner for comparisons, run here on the compiled system
         t2 = time.perf_counter()
-        ph = plan(asm, "mhanded", convex_first=False)  # the paper's order: heuristic, then DNF
+        system = compile_mhanded(asm)
+        compiling = time.perf_counter() - t2
+        ph = plan_mhanded(system, convex_first=False)
         paper_order = time.perf_counter() - t2
         t1 = time.perf_counter()
-        b = plan(
-            asm,
-            "mhanded",
+        b = plan_mhanded(
+            system,
+            budget=Budget(baseline_seconds, baseline_budget),
             heuristic=False,
             search="dnf",
             convex_first=False,
-            budget_cells=baseline_budget,
-            time_limit=baseline_seconds,
         )
-        base_seconds = time.perf_counter() - t1
+        base_seconds = time.perf_counter() - t1 + compiling  # as if compiled on its own
         s = int(st.get("disjunctive_pairs", 0))
         cells_b = int(b.stats.get("cells_tested", 0))
         complete = b.verdict != "unknown"
@@ -140,7 +144,7 @@ def run_mhanded(
             "cells": st.get("cells_tested"),
             "settled": st.get("heuristic_settled"),
             "utests": st.get("unboundedness_tests"),
-            "decided_by": st.get("decided_by"),
+            "decided_by": p.extra.get("decided_by"),
             "seconds": seconds,
             "heur_cells": ph.stats.get("cells_tested"),
             "heur_settled": ph.stats.get("heuristic_settled"),

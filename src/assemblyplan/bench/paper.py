@@ -31,6 +31,7 @@ Examples
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -39,10 +40,12 @@ from typing import Any
 
 import numpy as np
 
-from assemblyplan.api import load, plan
+from assemblyplan.api import load, plan, run
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.planners.decouple import decoupling_split
 from assemblyplan.planners.floorgraph import search_pairs
+from assemblyplan.planners.split import SplitOptions, plan_split
 from assemblyplan.planners.translational import search
 
 __all__ = ["PAPER", "format_paper", "paper_targets", "run_paper"]
@@ -83,9 +86,9 @@ def _search(system: Any, method: str, limit: float, order: str) -> Any:
     graph algorithms and every U-test by the LP test ``method``."""
     if system.boxes is not None:
         return search_pairs(
-            system, cells="mixed", unbounded_test=method, time_limit=limit, order=order
+            system, cells="mixed", unbounded_test=method, budget=Budget(limit), order=order
         )
-    return search(system, cells="lp", unbounded_test=method, time_limit=limit, order=order)
+    return search(system, cells="lp", unbounded_test=method, budget=Budget(limit), order=order)
 
 
 def _first_cell(
@@ -133,26 +136,23 @@ def _complete(
     """Tables 4 and 5: complete disassembly with the D-node search (LP cells)."""
     asm = load(str(path))
     t0 = time.perf_counter()
-    p = plan(
-        asm,
+    options = SplitOptions(
         engine="dnodes",
-        cells="mixed",
+        cells="mixed",  # a switch for comparisons: graph feasibility, LP unboundedness tests
         unbounded_test=method,
         decoupling=decoupled,
         reduction=reduction,
-        time_limit=limit,
         order=order,
     )
-    seconds = p.stats.get("seconds", {})
-    total = p.stats.get("total", {})
+    p = run(asm, plan_split, options, Budget(limit))
     return {
-        "verdict": p.verdict,
+        "verdict": p.verdict.value,
         "verified": p.verified,
-        "utests": int(total.get("utests", 0)),
-        "utest_seconds": float(total.get("utest_seconds", 0.0)),
-        "seconds": float(seconds.get("complete", time.perf_counter() - t0)),
-        "problems": len(p.stats.get("decoupled", {}).get("groups", [None]))
-        + len(p.stats.get("peeled", {}).get("groups", [])),
+        "utests": p.stats.unboundedness_tests,
+        "utest_seconds": p.stats.utest_seconds,
+        "seconds": float(p.stats.seconds.get("complete", time.perf_counter() - t0)),
+        "problems": len(p.extra.get("decoupled", {}).get("groups", [None]))
+        + len(p.extra.get("peeled", {}).get("groups", [])),
     }
 
 
@@ -166,11 +166,11 @@ def _default(path: Path, limit: float, repeats: int = 3) -> dict[str, Any]:
         p = plan(asm, time_limit=limit)
         best = min(best, time.perf_counter() - t0)
     return {
-        "verdict": p.verdict,
+        "verdict": p.verdict.value,
         "verified": p.verified,
         "seconds": best,
-        "engine": p.stats.get("engine"),
-        "decoupled": p.stats.get("decoupled"),
+        "engine": p.extra.get("engine"),
+        "decoupled": p.extra.get("decoupled"),
     }
 
 
@@ -318,7 +318,7 @@ def paper_targets(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         )
     a, b = _row(rows, "3", "fig11-desk2"), _row(rows, "5", "fig11-desk2")
     if a is not None and b is not None:
-        ratio = b["total_new_s"] / max(a["total_new_s"], 1e-9)
+        ratio = b["total_new_s"] / max(a["total_new_s"], sys.float_info.min)
         bound = "at least " if b["verdict"] == "unknown" else ""
         add(
             "fig11-desk2: reduction at least 100 x faster (Table 5 / Table 3, new test)",
@@ -327,7 +327,7 @@ def paper_targets(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         )
     a, b = _row(rows, "4", "fig11-desk1"), _row(rows, "4", "fig11-desk1", True)
     if a is not None and b is not None:
-        ratio = a["total_new_s"] / max(b["total_new_s"], 1e-9)
+        ratio = a["total_new_s"] / max(b["total_new_s"], sys.float_info.min)
         add(
             "fig11-desk1: decoupling at least 10 x faster (Table 4, new test)",
             f"{ratio:.1f} x ({a['total_new_s']:.2f} s / {b['total_new_s']:.2f} s; U-tests "

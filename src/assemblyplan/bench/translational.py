@@ -13,7 +13,7 @@ moves found.
 Examples
 --------
 >>> from assemblyplan.bench.translational import RUNS
->>> [name for name, _ in RUNS]
+>>> [name for name, _, _ in RUNS]
 ['auto', 'dnodes', 'depth-first', 'no-reduction']
 """
 
@@ -29,12 +29,13 @@ from assemblyplan.errors import InputError
 
 __all__ = ["RUNS", "format_translational", "run_translational"]
 
-RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
-    ("auto", {"engine": "auto"}),
-    ("dnodes", {"engine": "dnodes"}),
-    ("depth-first", {"engine": "dnodes", "order": "depth"}),
-    ("no-reduction", {"engine": "dnodes", "reduction": False}),
+RUNS: tuple[tuple[str, str, dict[str, Any]], ...] = (
+    ("auto", "translational", {}),
+    ("dnodes", "dnodes", {}),
+    ("depth-first", "dnodes", {"order": "depth"}),
+    ("no-reduction", "dnodes", {"reduction": False}),
 )
+"""Per run: its name, the planner and the planner's options."""
 
 
 def _files(paths: Sequence[str | Path]) -> list[tuple[Path, dict[str, Any]]]:
@@ -88,30 +89,30 @@ def run_translational(
         plan(load(str(files[0][0])))  # warm-up: imports, HiGHS, shapely
     rows = []
     for path, expected in files:
-        for run, options in RUNS:
+        for run, method, options in RUNS:
             if run not in runs:
                 continue
             t0 = time.perf_counter()
             asm = load(str(path))
-            p = plan(asm, time_limit=time_limit, **options)
+            p = plan(asm, method, time_limit=time_limit, **options)
             total = time.perf_counter() - t0
-            st = p.stats
-            sec = st.get("seconds", {})
+            first = p.extra.get("first_separation") or {}
+            sec = p.stats.seconds
             row = {
                 "name": path.name.removesuffix(".json"),
                 "run": run,
                 "parts": len(asm.parts),
                 "dimension": asm.dimension,
-                "engine": st.get("engine"),
-                "verdict": p.verdict,
+                "engine": p.extra.get("engine"),
+                "verdict": p.verdict.value,
                 "expected": expected.get("verdict"),
                 "verified": p.verified,
                 "moves": p.extra.get("moves"),
                 "burr_moves": expected.get("burr_moves"),
-                "nodes": st.get("cells_visited"),
-                "utests": st.get("unboundedness_tests"),
-                "lps": st.get("lp_calls"),
-                "start_active": st.get("start_active_obstacles"),
+                "nodes": first.get("cells"),
+                "utests": first.get("unboundedness_tests"),
+                "lps": first.get("lp_calls"),
+                "start_active": first.get("start_active_obstacles"),
                 "first_seconds": sec.get("first_separation"),
                 "planning_seconds": sec.get("complete"),
                 "total_seconds": total,

@@ -37,6 +37,7 @@ from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones import OverlapError, pair_directions
 from assemblyplan.geometry.minkowski import convex_hull_2d
 from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["MHandedSystem", "PairConstraint", "compile_mhanded"]
 
@@ -90,6 +91,8 @@ class MHandedSystem:
         A point inside each part's convex hull (its centroid).
     scale : float
         The assembly's size (bounding-box diagonal).
+    tol : Tolerance
+        The thresholds the planner decides with.
     """
 
     names: tuple[str, ...]
@@ -99,6 +102,7 @@ class MHandedSystem:
     pairs: tuple[PairConstraint, ...]
     reference: FloatArray
     scale: float
+    tol: Tolerance = DEFAULT_TOLERANCE
 
     def relative_map(self, i: int, j: int) -> FloatArray:
         """The ``(2, d)`` matrix ``L`` with ``L x = v_i - v_j``."""
@@ -117,13 +121,15 @@ class MHandedSystem:
         return v
 
 
-def compile_mhanded(assembly: Assembly) -> MHandedSystem:
+def compile_mhanded(assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE) -> MHandedSystem:
     """Compile the pairwise direction constraints of a planar assembly.
 
     Parameters
     ----------
     assembly : Assembly
         A planar assembly (validated: no overlaps).
+    tol : Tolerance
+        Kept on the system.
 
     Returns
     -------
@@ -154,11 +160,11 @@ def compile_mhanded(assembly: Assembly) -> MHandedSystem:
     reference = np.array(
         [np.asarray(s.centroid.coords[0]) * size + centre for s in hull_shapes], dtype=np.float64
     )
-    sys0 = MHandedSystem(assembly.names, base, columns, d, (), reference, size)
+    sys0 = MHandedSystem(assembly.names, base, columns, d, (), reference, size, tol)
     pairs = []
     for i in range(k):
         for j in range(i + 1, k):
-            separated = bool(hull_shapes[i].distance(hull_shapes[j]) > 1e-12)
+            separated = bool(hull_shapes[i].distance(hull_shapes[j]) > tol.roundoff)
             try:
                 pd = pair_directions(pieces[i], pieces[j], separated=separated)
             except OverlapError:
@@ -179,4 +185,4 @@ def compile_mhanded(assembly: Assembly) -> MHandedSystem:
                 rows.setflags(write=False)
                 eq.setflags(write=False)
             pairs.append(PairConstraint(i, j, kind, separated, pd.cones, alts))
-    return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size)
+    return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size, tol)

@@ -34,6 +34,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.geometry.obstacles import box_obstacle, obstacle_halfspaces
 from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["Obstacle", "Obstacles", "TranslationalSystem", "compile_translational"]
 
@@ -178,6 +179,8 @@ class TranslationalSystem:
     boxes : tuple of two (n, D) float arrays, or None
         When every obstacle is an axis-aligned box (all parts unions of boxes): the boxes'
         ``lo`` and ``hi`` corners, in the order of ``obstacles``.
+    tol : Tolerance
+        The thresholds every search on this system decides with.
     """
 
     names: tuple[str, ...]
@@ -190,6 +193,7 @@ class TranslationalSystem:
     fixed: FloatArray
     scale: float
     boxes: tuple[FloatArray, FloatArray] | None = None
+    tol: Tolerance = DEFAULT_TOLERANCE
 
     def offsets(self, x: FloatArray) -> FloatArray:
         """``(k, D)`` offsets of all parts in the user's units at configuration ``x``."""
@@ -210,7 +214,9 @@ class TranslationalSystem:
 
 
 def compile_translational(
-    assembly: Assembly, offsets: Mapping[str, Sequence[float]] | None = None
+    assembly: Assembly,
+    offsets: Mapping[str, Sequence[float]] | None = None,
+    tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> TranslationalSystem:
     """Compile the obstacles of every pair of pieces of an assembly.
 
@@ -219,6 +225,8 @@ def compile_translational(
     assembly : Assembly
     offsets : mapping of part name to offset, or None
         Where the parts are now (user units; missing parts at 0). The start configuration.
+    tol : Tolerance
+        Kept on the system: the searches on it decide with these thresholds.
 
     Returns
     -------
@@ -301,7 +309,7 @@ def compile_translational(
         box_table = (lo_arr, hi_arr)
     start.setflags(write=False)
     return TranslationalSystem(
-        assembly.names, base, D, columns, d, obstacles, start, fixed, scale, box_table
+        assembly.names, base, D, columns, d, obstacles, start, fixed, scale, box_table, tol
     )
 
 

@@ -11,8 +11,9 @@ wedges on the circle: a union of closed arcs, each of which is one convex cone (
 most 180 degrees: two half-planes, one half-plane, or a single ray) or the union of two
 half-planes (an arc wider than 180 degrees, the paper's ``C1 OR C2`` of a separated pair).
 
-Angles are compared with the relative tolerance ``ANGLE_EPS``: two wedges whose ends coincide
-within it leave their common boundary ray allowed (sliding contact), never a false "blocked".
+Angles are compared with the tolerance ``tol.angle`` (:class:`~assemblyplan.tolerance.Tolerance`):
+two wedges whose ends coincide within it leave their common boundary ray allowed (sliding
+contact), never a false "blocked".
 
 Examples
 --------
@@ -39,28 +40,29 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.geometry.minkowski import minkowski_difference
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["ANGLE_EPS", "PairDirections", "forbidden_wedge", "pair_directions"]
+__all__ = ["PairDirections", "forbidden_wedge", "pair_directions"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
-ANGLE_EPS = 1e-10
-"""Angular tolerance (radians) for coinciding wedge ends and for 0 / 180 degree arcs."""
 
 
 class OverlapError(ValueError):
     """The origin lies inside an obstacle: the two parts overlap in the initial placement."""
 
 
-def forbidden_wedge(K: FloatArray, tol: float = 1e-12) -> tuple[float, float]:
+def forbidden_wedge(K: FloatArray, tol: Tolerance = DEFAULT_TOLERANCE) -> tuple[float, float]:
     """The open wedge ``(start, start + width)`` of directions whose ray enters ``int K``.
 
     Parameters
     ----------
     K : (m, 2) float array
         Convex obstacle, ccw.
-    tol : float
-        Vertices closer than ``tol * size(K)`` to the origin count as the origin.
+    tol : Tolerance
+        Vertices closer than ``tol.roundoff * size(K)`` to the origin count as the origin (and
+        the origin is inside ``K`` only when it is that far inside every edge); a wedge wider
+        than a half-plane by at most ``tol.contact`` (radians) is a contact, not an overlap.
 
     Returns
     -------
@@ -85,16 +87,16 @@ def forbidden_wedge(K: FloatArray, tol: float = 1e-12) -> tuple[float, float]:
     edges = np.roll(K, -1, axis=0) - K
     cross = edges[:, 0] * (0.0 - K[:, 1]) - edges[:, 1] * (0.0 - K[:, 0])
     lengths = np.linalg.norm(edges, axis=1)
-    if np.all(cross > tol * size * lengths):
+    if np.all(cross > tol.roundoff * size * lengths):
         raise OverlapError("the origin is inside the obstacle")
     ref = math.atan2(centre[1], centre[0])
-    far = np.linalg.norm(K, axis=1) > tol * size
+    far = np.linalg.norm(K, axis=1) > tol.roundoff * size
     pts = K[far]
     rel = np.arctan2(pts[:, 1], pts[:, 0]) - ref
     rel = (rel + math.pi) % TWO_PI - math.pi
     lo, hi = float(rel.min()), float(rel.max())
     width = hi - lo
-    if width > math.pi + 1e-9:
+    if width > math.pi + tol.contact:
         raise OverlapError("the origin is inside the obstacle")
     return (ref + lo) % TWO_PI, min(width, math.pi)
 
@@ -142,21 +144,30 @@ def _left(theta: float) -> FloatArray:
     return np.array([-math.sin(theta), math.cos(theta)])
 
 
-def arc_cones(start: float, end: float) -> list[FloatArray]:
-    """Convex cones ``{v : R v >= 0}`` whose union is the closed arc from ``start`` to ``end``."""
+def arc_cones(start: float, end: float, tol: Tolerance = DEFAULT_TOLERANCE) -> list[FloatArray]:
+    """Convex cones ``{v : R v >= 0}`` whose union is the closed arc from ``start`` to ``end``.
+
+    Arcs within ``tol.angle`` of 0 or 180 degrees are a ray or a half-plane.
+    """
     width = end - start
-    if width <= ANGLE_EPS:  # a single ray
+    if width <= tol.angle:  # a single ray
         n = _left(start)
         return [np.array([n, -n, _unit(start)])]
-    if abs(width - math.pi) <= ANGLE_EPS:  # a half-plane
+    if abs(width - math.pi) <= tol.angle:  # a half-plane
         return [np.array([_left(start)])]
     if width < math.pi:
         return [np.array([_left(start), -_left(end)])]
     return [np.array([_left(start)]), np.array([-_left(end)])]
 
 
-def _allowed_arcs(wedges: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    """Complement on the circle of a union of open wedges ``(start, width)``."""
+def _allowed_arcs(
+    wedges: list[tuple[float, float]], tol: Tolerance = DEFAULT_TOLERANCE
+) -> list[tuple[float, float]]:
+    """Complement on the circle of a union of open wedges ``(start, width)``.
+
+    Wedge ends within ``tol.angle`` of each other coincide.
+    """
+    eps = tol.angle
     if not wedges:
         return []
     ws = sorted(wedges)
@@ -164,17 +175,17 @@ def _allowed_arcs(wedges: list[tuple[float, float]]) -> list[tuple[float, float]
     blocks: list[list[float]] = []
     for s, w in ws:
         e = s + w
-        if blocks and s < blocks[-1][1] - ANGLE_EPS:
+        if blocks and s < blocks[-1][1] - eps:
             blocks[-1][1] = max(blocks[-1][1], e)
         else:
             blocks.append([s, e])
     # wrap-around: the first blocks may be covered by the last block's end past 2 pi
-    while len(blocks) > 1 and blocks[0][0] + TWO_PI < blocks[-1][1] - ANGLE_EPS:
+    while len(blocks) > 1 and blocks[0][0] + TWO_PI < blocks[-1][1] - eps:
         first = blocks.pop(0)
         blocks[-1][1] = max(blocks[-1][1], first[1] + TWO_PI)
-    if len(blocks) == 1 and blocks[0][1] - blocks[0][0] >= TWO_PI - ANGLE_EPS:
+    if len(blocks) == 1 and blocks[0][1] - blocks[0][0] >= TWO_PI - eps:
         s, e = blocks[0]
-        if e - s > TWO_PI + ANGLE_EPS:
+        if e - s > TWO_PI + eps:
             return []  # everything covered with overlap: no direction left
         return [(e % TWO_PI, e % TWO_PI)]  # ends meet: one ray survives
     arcs = []
@@ -187,7 +198,11 @@ def _allowed_arcs(wedges: list[tuple[float, float]]) -> list[tuple[float, float]
 
 
 def pair_directions(
-    pieces_i: Sequence[FloatArray], pieces_j: Sequence[FloatArray], *, separated: bool = False
+    pieces_i: Sequence[FloatArray],
+    pieces_j: Sequence[FloatArray],
+    *,
+    separated: bool = False,
+    tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> PairDirections:
     """Allowed relative velocities of part ``i`` (pieces ``pieces_i``) against part ``j``.
 
@@ -197,6 +212,9 @@ def pair_directions(
         Convex pieces of the two parts in their current placement.
     separated : bool
         Recorded in the result (computed by the caller from the convex hulls).
+    tol : Tolerance
+        ``tol.roundoff`` and ``tol.contact`` for :func:`forbidden_wedge`, ``tol.angle`` for
+        coinciding wedge ends.
 
     Returns
     -------
@@ -210,13 +228,13 @@ def pair_directions(
     wedges = []
     for A in pieces_i:
         for B in pieces_j:
-            wedges.append(forbidden_wedge(minkowski_difference(A, B)))
+            wedges.append(forbidden_wedge(minkowski_difference(A, B), tol))
     if not wedges:
         return PairDirections((), True, (), separated)
-    arcs = _allowed_arcs(wedges)
+    arcs = _allowed_arcs(wedges, tol)
     cones: list[FloatArray] = []
     for s, e in arcs:
-        for c in arc_cones(s, e):
+        for c in arc_cones(s, e, tol):
             c.setflags(write=False)
             cones.append(c)
     return PairDirections(tuple(arcs), False, tuple(cones), separated)

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.geometry.polygon import PolygonWithHoles, ring_area
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["convex_pieces", "is_convex", "is_rectilinear", "rectangles", "simplify_convex"]
 
@@ -38,8 +39,11 @@ def _cross(o: FloatArray, a: FloatArray, b: FloatArray) -> float:
     return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
 
 
-def is_convex(ring: FloatArray, rtol: float = 1e-12) -> bool:
+def is_convex(ring: FloatArray, *, tol: Tolerance = DEFAULT_TOLERANCE) -> bool:
     """Whether a ccw ring is convex (collinear vertices allowed).
+
+    A turn the wrong way by at most ``tol.roundoff`` times the ring's size squared (a cross
+    product) is collinear.
 
     Examples
     --------
@@ -51,11 +55,17 @@ def is_convex(ring: FloatArray, rtol: float = 1e-12) -> bool:
     """
     m = len(ring)
     scale = float(np.abs(ring - ring.mean(axis=0)).max()) ** 2
+    rtol = tol.roundoff
     return all(_cross(ring[i - 1], ring[i], ring[(i + 1) % m]) >= -rtol * scale for i in range(m))
 
 
-def simplify_convex(ring: FloatArray, rtol: float = 1e-12) -> FloatArray:
-    """Drop collinear vertices of a convex ccw ring; start at the lexicographically least vertex."""
+def simplify_convex(ring: FloatArray, *, tol: Tolerance = DEFAULT_TOLERANCE) -> FloatArray:
+    """Drop collinear vertices of a convex ccw ring; start at the lexicographically least vertex.
+
+    A vertex whose turn (a cross product) is at most ``tol.roundoff`` times the ring's size
+    squared is collinear.
+    """
+    rtol = tol.roundoff
     scale = float(np.abs(ring - ring.mean(axis=0)).max()) ** 2
     pts = list(ring)
     changed = True
@@ -87,7 +97,9 @@ def _triangles(poly: PolygonWithHoles) -> list[list[tuple[float, float]]]:
     return out
 
 
-def _merge(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> list | None:
+def _merge(
+    a: list[tuple[float, float]], b: list[tuple[float, float]], tol: Tolerance
+) -> list | None:
     """Union of two ccw convex rings sharing exactly one edge, if convex; else None."""
     na, nb = len(a), len(b)
     for i in range(na):
@@ -98,7 +110,7 @@ def _merge(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> list |
                 ring = [a[(i + 1 + k) % na] for k in range(na)]  # q ... p
                 ring += [b[(j + 2 + k) % nb] for k in range(nb - 2)]  # after p ... before q
                 arr = np.array(ring)
-                return ring if is_convex(arr) else None
+                return ring if is_convex(arr, tol=tol) else None
     return None
 
 
@@ -166,20 +178,24 @@ def rectangles(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
     return tuple(out)
 
 
-def convex_pieces(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
+def convex_pieces(
+    poly: PolygonWithHoles, *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> tuple[FloatArray, ...]:
     """Convex pieces (ccw ``(m, 2)`` read-only arrays) that tile ``poly``.
 
     Parameters
     ----------
     poly : PolygonWithHoles
+    tol : Tolerance
+        ``tol.roundoff`` decides collinear vertices (:func:`is_convex`, :func:`simplify_convex`).
 
     Returns
     -------
     tuple of (m, 2) float arrays
         A single piece when ``poly`` is convex and has no holes.
     """
-    if not poly.holes and is_convex(poly.exterior):
-        return (simplify_convex(poly.exterior),)
+    if not poly.holes and is_convex(poly.exterior, tol=tol):
+        return (simplify_convex(poly.exterior, tol=tol),)
     if is_rectilinear(poly):  # rectangles: fewer pieces, and axis-aligned obstacles
         return rectangles(poly)
     pieces = _triangles(poly)
@@ -188,7 +204,7 @@ def convex_pieces(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
         merged = False
         for i in range(len(pieces)):
             for j in range(i + 1, len(pieces)):
-                u = _merge(pieces[i], pieces[j])
+                u = _merge(pieces[i], pieces[j], tol)
                 if u is not None:
                     pieces[i] = u
                     del pieces[j]
@@ -196,4 +212,4 @@ def convex_pieces(poly: PolygonWithHoles) -> tuple[FloatArray, ...]:
                     break
             if merged:
                 break
-    return tuple(simplify_convex(np.array(p, dtype=np.float64)) for p in pieces)
+    return tuple(simplify_convex(np.array(p, dtype=np.float64), tol=tol) for p in pieces)

@@ -41,6 +41,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.geometry.minkowski import minkowski_difference
 from assemblyplan.geometry.polytope import ConvexPolytope, make_polytope
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
     "as_box",
@@ -62,7 +63,9 @@ def _vertices(piece: ConvexPolytope | Any, what: str) -> FloatArray:
     return pts
 
 
-def obstacle_polytope(A: ConvexPolytope | Any, B: ConvexPolytope | Any) -> ConvexPolytope:
+def obstacle_polytope(
+    A: ConvexPolytope | Any, B: ConvexPolytope | Any, *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> ConvexPolytope:
     """The obstacle ``K = B (+) (-A)`` of two convex pieces as a :class:`ConvexPolytope`.
 
     Parameters
@@ -71,6 +74,9 @@ def obstacle_polytope(A: ConvexPolytope | Any, B: ConvexPolytope | Any) -> Conve
         Piece of part ``i`` (its vertices, or any points whose hull it is).
     B : ConvexPolytope or (k, D) float array
         Piece of part ``j``, same dimension D = 2 or 3.
+    tol : Tolerance
+        Passed to :func:`~assemblyplan.geometry.polytope.make_polytope` (``tol.length`` merges
+        coplanar facets).
 
     Returns
     -------
@@ -94,13 +100,13 @@ def obstacle_polytope(A: ConvexPolytope | Any, B: ConvexPolytope | Any) -> Conve
     if a.shape[1] != b.shape[1]:
         raise ValueError(f"pieces of different dimension: {a.shape[1]} and {b.shape[1]}")
     if a.shape[1] == 2:
-        return make_polytope(minkowski_difference(a, b), "obstacle")
+        return make_polytope(minkowski_difference(a, b), "obstacle", tol=tol)
     diffs = (b[None, :, :] - a[:, None, :]).reshape(-1, 3)
-    return make_polytope(diffs, "obstacle")
+    return make_polytope(diffs, "obstacle", tol=tol)
 
 
 def obstacle_halfspaces(
-    A: ConvexPolytope | Any, B: ConvexPolytope | Any
+    A: ConvexPolytope | Any, B: ConvexPolytope | Any, *, tol: Tolerance = DEFAULT_TOLERANCE
 ) -> tuple[FloatArray, FloatArray]:
     """The obstacle ``K = B (+) (-A)`` as half-spaces ``{x : N x <= c}``.
 
@@ -110,6 +116,8 @@ def obstacle_halfspaces(
         Piece of part ``i``.
     B : ConvexPolytope or (k, D) float array
         Piece of part ``j``.
+    tol : Tolerance
+        As in :func:`obstacle_polytope`.
 
     Returns
     -------
@@ -130,11 +138,13 @@ def obstacle_halfspaces(
     >>> N.tolist(), c.tolist()
     ([[0.0, -1.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]], [1.0, 2.0, 1.0, 0.0])
     """
-    K = obstacle_polytope(A, B)
+    K = obstacle_polytope(A, B, tol=tol)
     return K.normals, K.offsets
 
 
-def obstacle_vertices(A: ConvexPolytope | Any, B: ConvexPolytope | Any) -> FloatArray:
+def obstacle_vertices(
+    A: ConvexPolytope | Any, B: ConvexPolytope | Any, *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> FloatArray:
     """The vertices of ``K = B (+) (-A)`` (2D: ccw ring as in ``minkowski_difference``).
 
     Examples
@@ -144,7 +154,7 @@ def obstacle_vertices(A: ConvexPolytope | Any, B: ConvexPolytope | Any) -> Float
     >>> len(obstacle_vertices(tet, tet))  # the cuboctahedron
     12
     """
-    return obstacle_polytope(A, B).vertices
+    return obstacle_polytope(A, B, tol=tol).vertices
 
 
 def as_box(vertices: Any) -> tuple[FloatArray, FloatArray] | None:

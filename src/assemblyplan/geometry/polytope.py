@@ -8,8 +8,9 @@ indices of every facet and its volume (area in 2D).
 
 :func:`make_polytope` builds one from a point set with qhull (``scipy.spatial.ConvexHull``; in
 2D the exact monotone chain of :func:`~assemblyplan.geometry.minkowski.convex_hull_2d`). Qhull
-reports a triangulated boundary, so facets whose unit normals and offsets agree within a
-tolerance relative to the polytope's size are merged into one: a cube has 6 facets, not 12.
+reports a triangulated boundary, so facets whose unit normals and offsets agree within
+``tol.length`` (:class:`~assemblyplan.tolerance.Tolerance`) relative to the polytope's size are
+merged into one: a cube has 6 facets, not 12.
 Only corners are kept as vertices (points inside a facet or on an edge are dropped). Degenerate
 point sets (NaN or inf, fewer than ``D + 1`` distinct points, all points on one plane or line,
 zero volume) are refused with a :class:`ValueError` naming the fault; the caller adds the file
@@ -17,8 +18,8 @@ and part. :func:`box_polytope` builds an axis-aligned box exactly.
 
 :func:`intersection_volume` measures the overlap of two convex polytopes without an LP solver,
 by clipping one with the other's half-spaces (Sutherland-Hodgman on the boundary polygon in 2D,
-on every face polygon plus the cut cap in 3D). Vertices within a relative tolerance of a
-clipping plane count as on it, so touching polytopes give exactly ``0.0``.
+on every face polygon plus the cut cap in 3D). Vertices within ``tol.roundoff`` (relative to the
+size of the data) of a clipping plane count as on it, so touching polytopes give exactly ``0.0``.
 
 Examples
 --------
@@ -50,10 +51,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.geometry.minkowski import convex_hull_2d
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
-    "MERGE_RTOL",
-    "TOUCH_RTOL",
     "ConvexPolytope",
     "box_polytope",
     "intersection_volume",
@@ -63,15 +63,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
-
-MERGE_RTOL = 1e-9
-"""Facets whose unit normals differ by at most this (Euclidean norm) and whose offsets differ by
-at most this times the polytope's diameter are one facet; a point set whose extent across its
-thinnest direction is at most this times its diameter is flat (zero volume)."""
-
-TOUCH_RTOL = 1e-12
-"""In :func:`intersection_volume`, a vertex within this times the size of the data (the larger
-of the diameters and the largest coordinate) of a clipping plane counts as on the plane."""
 
 _AXES = "xyz"
 
@@ -355,18 +346,23 @@ def _polyhedron(pts: FloatArray, what: str, rtol: float, diameter: float) -> Con
     return _finish_3d(vertices, normals, offsets, members, volume)
 
 
-def make_polytope(points: Any, what: str = "piece", *, rtol: float = MERGE_RTOL) -> ConvexPolytope:
+def make_polytope(
+    points: Any, what: str = "piece", *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> ConvexPolytope:
     """The convex hull of a point set as a :class:`ConvexPolytope` (D = 2 or 3).
 
     Parameters
     ----------
     points : array_like of shape (n, D)
         Any points (duplicates, points inside, points on faces or edges allowed; points closer
-        than ``rtol`` times the diameter to an earlier one count as duplicates).
+        than ``tol.length`` times the diameter to an earlier one count as duplicates).
     what : str
         Names the point set in error messages (``"piece 3"``).
-    rtol : float
-        Merge and flatness tolerance relative to the diameter (see :data:`MERGE_RTOL`).
+    tol : Tolerance
+        ``tol.length`` is the merge and flatness tolerance relative to the diameter: facets
+        whose unit normals differ by at most it (Euclidean norm) and whose offsets differ by at
+        most it times the diameter are one facet; a point set whose extent across its thinnest
+        direction is at most it times its diameter is flat (zero volume).
 
     Returns
     -------
@@ -412,6 +408,7 @@ def make_polytope(points: Any, what: str = "piece", *, rtol: float = MERGE_RTOL)
     ...
     ValueError: piece: a coordinate is NaN or infinite
     """
+    rtol = tol.length
     pts = _clean_points(points, what)
     d = pts.shape[1]
     if len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d)):
@@ -491,9 +488,11 @@ def box_polytope(lo: Any, hi: Any, what: str = "box") -> ConvexPolytope:
 # intersection
 
 
-def as_polytope(P: ConvexPolytope | Any, what: str = "piece") -> ConvexPolytope:
+def as_polytope(
+    P: ConvexPolytope | Any, what: str = "piece", *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> ConvexPolytope:
     """``P`` itself if it is a :class:`ConvexPolytope`, else :func:`make_polytope` of it."""
-    return P if isinstance(P, ConvexPolytope) else make_polytope(P, what)
+    return P if isinstance(P, ConvexPolytope) else make_polytope(P, what, tol=tol)
 
 
 def _cut(a: FloatArray, b: FloatArray, da: float, db: float) -> FloatArray:
@@ -576,7 +575,7 @@ def _volume_3d(P: ConvexPolytope, Q: ConvexPolytope, eps: float) -> float:
 
 
 def intersection_volume(
-    P: ConvexPolytope | Any, Q: ConvexPolytope | Any, *, rtol: float = TOUCH_RTOL
+    P: ConvexPolytope | Any, Q: ConvexPolytope | Any, *, tol: Tolerance = DEFAULT_TOLERANCE
 ) -> float:
     """Area (2D) or volume (3D) of the intersection of two convex polytopes.
 
@@ -584,9 +583,10 @@ def intersection_volume(
     ----------
     P, Q : ConvexPolytope or array_like of shape (n, D)
         The polytopes (point sets are turned into polytopes with :func:`make_polytope`).
-    rtol : float
-        Points within ``rtol`` times the size of the data of a facet plane count as on it
-        (see :data:`TOUCH_RTOL`), so polytopes that touch give ``0.0``.
+    tol : Tolerance
+        Points within ``tol.roundoff`` times the size of the data (the larger of the diameters
+        and the largest coordinate) of a facet plane count as on it, so polytopes that touch
+        give ``0.0``; point sets are turned into polytopes with ``tol.length``.
 
     Returns
     -------
@@ -613,13 +613,13 @@ def intersection_volume(
     >>> intersection_volume(box_polytope([1, 1], [3, 3]), [[0, 0], [4, 0], [0, 4]])
     2.0
     """
-    P, Q = as_polytope(P), as_polytope(Q)
+    P, Q = as_polytope(P, tol=tol), as_polytope(Q, tol=tol)
     if P.dimension != Q.dimension:
         raise ValueError(f"polytopes of different dimension: {P.dimension} and {Q.dimension}")
     (plo, phi), (qlo, qhi) = P.bounds, Q.bounds
     lo, hi = np.maximum(plo, qlo), np.minimum(phi, qhi)
     coords = max(float(np.abs(P.vertices).max()), float(np.abs(Q.vertices).max()))
-    eps = rtol * max(P.size, Q.size, coords)
+    eps = tol.roundoff * max(P.size, Q.size, coords)
     if np.any(hi - lo <= eps):
         return 0.0
     if _is_box(P) and _is_box(Q):

@@ -86,8 +86,11 @@ def check_point_unit(
 def check_direction_unit(
     A: FloatArray, A_eq: FloatArray, u: FloatArray, tol: Tolerance = DEFAULT_TOLERANCE
 ) -> bool:
-    """Check a direction against unit rows: ``|u| = 1``, ``A u >= -feas``, ``|A_eq u| <= feas``."""
-    if not np.all(np.isfinite(u)) or abs(float(np.linalg.norm(u)) - 1.0) > 1e-9:
+    """Check a direction against unit rows: ``|u| = 1``, ``A u >= -feas``, ``|A_eq u| <= feas``.
+
+    ``|u| = 1`` within ``tol.length``; ``feas`` is ``tol.feasibility``.
+    """
+    if not np.all(np.isfinite(u)) or abs(float(np.linalg.norm(u)) - 1.0) > tol.length:
         return False
     f = tol.feasibility
     return bool(np.all(A @ u >= -f) and np.all(np.abs(A_eq @ u) <= f))

@@ -65,8 +65,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
-STRUCTURE = 1e-12
-"""Relative size below which a coefficient counts as zero when reading a row's structure."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,10 +101,14 @@ class DifferenceSystem:
     blocks: IntArray | None = None
 
 
-def as_difference(A: Any, b: Any, blocks: Any = None) -> DifferenceSystem | None:
+def as_difference(
+    A: Any, b: Any, blocks: Any = None, *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> DifferenceSystem | None:
     """Read ``A x >= b`` as a difference system, or ``None`` when some row is not one.
 
-    ``blocks`` (optional): a label per variable; kept when no row joins two labels.
+    ``blocks`` (optional): a label per variable; kept when no row joins two labels. A
+    coefficient at most ``tol.roundoff`` times its row's largest is zero; the two coefficients
+    of a difference are equal when they differ by at most ``tol.length`` times it.
 
     Examples
     --------
@@ -127,7 +129,7 @@ def as_difference(A: Any, b: Any, blocks: Any = None) -> DifferenceSystem | None
     top = mag.max(axis=1)
     if (top == 0).any():
         return None
-    nz = mag > STRUCTURE * top[:, None]
+    nz = mag > tol.roundoff * top[:, None]
     pos = nz & (A > 0)
     neg = nz & (A < 0)
     npos, nneg = pos.sum(axis=1), neg.sum(axis=1)
@@ -139,7 +141,7 @@ def as_difference(A: Any, b: Any, blocks: Any = None) -> DifferenceSystem | None
     if two.any():
         rows = np.nonzero(two)[0]
         ap, aq = A[rows, p[rows]], -A[rows, q[rows]]
-        if (np.abs(ap - aq) > 1e-9 * top[rows]).any():
+        if (np.abs(ap - aq) > tol.length * top[rows]).any():
             return None
     labels = None
     if blocks is not None:
@@ -233,7 +235,7 @@ def difference_point(
     if float(np.diagonal(L).max()) > tol.feasibility:
         farkas = None
         if certify:
-            y = _positive_cycle(system)
+            y = _positive_cycle(system, tol)
             if y is None:
                 return FeasibilityResult(LPStatus.UNKNOWN, None, None, ("graph:cycle?",), 0)
             farkas = (y, np.zeros(0))
@@ -292,8 +294,13 @@ def difference_bounds(
     return lo, hi
 
 
-def _positive_cycle(system: DifferenceSystem) -> FloatArray | None:
-    """Multipliers of a positive-weight cycle (Bellman-Ford with parents), checked."""
+def _positive_cycle(system: DifferenceSystem, tol: Tolerance) -> FloatArray | None:
+    """Multipliers of a positive-weight cycle (Bellman-Ford with parents), checked.
+
+    A relaxation counts when it gains more than ``tol.relaxation``. The multipliers must cancel
+    within ``tol.length`` (relative to ``max(1, max y)``): the mismatch of the two coefficients
+    of a row that :func:`as_difference` accepts.
+    """
     n, m = system.n, len(system.p)
     dist = np.zeros(n + 1)
     parent = np.full(n + 1, -1, dtype=np.intp)
@@ -303,7 +310,7 @@ def _positive_cycle(system: DifferenceSystem) -> FloatArray | None:
         last = -1
         for r in range(m):
             cand = dist[q[r]] + c[r]
-            if cand > dist[p[r]] + 1e-15:
+            if cand > dist[p[r]] + tol.relaxation:
                 dist[p[r]] = cand
                 parent[p[r]] = r
                 last = p[r]
@@ -322,7 +329,8 @@ def _positive_cycle(system: DifferenceSystem) -> FloatArray | None:
             break
     else:
         return None
-    if np.abs(system.A.T @ y).max(initial=0.0) > 1e-9 * max(1.0, y.max()) or system.b @ y <= 0:
+    resid = float(np.abs(system.A.T @ y).max(initial=0.0))
+    if resid > tol.length * max(1.0, y.max()) or system.b @ y <= 0:
         return None
     return y
 

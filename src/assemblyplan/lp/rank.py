@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["GRAM_TRUST", "RankMethod", "RankStep", "gram_rank_bound", "rank_step"]
+__all__ = ["RankMethod", "RankStep", "gram_rank_bound", "rank_step"]
 
 FloatArray = NDArray[np.float64]
 RankMethod = Literal["auto", "svd", "qr"]
@@ -53,12 +53,6 @@ class RankStep:
     null_vector: FloatArray | None
     conditioning: float
     method: str
-
-
-GRAM_TRUST = 1e-6
-"""The Gram fast path decides only when its certified bound on ``s_min / s_max`` is at least
-this: the Gram matrix is formed in floating point with errors near ``k * eps``, so it cannot
-resolve conditioning much below ``sqrt(eps)``; anything smaller goes to the SVD."""
 
 
 def gram_rank_bound(M: FloatArray) -> float:
@@ -103,7 +97,10 @@ def rank_step(
     M : (k, d) float array
         The stacked inequality and equality rows (unit norm, no zero rows).
     tol : Tolerance
-        ``tol.rank`` is the relative cutoff.
+        ``tol.rank`` is the relative cutoff. The Gram fast path decides only when its certified
+        bound on ``s_min / s_max`` is at least ``tol.gram_trust``: the Gram matrix is formed in
+        floating point with errors near ``k * eps``, so it cannot resolve conditioning much
+        below ``sqrt(eps)``; anything smaller goes to the SVD.
     method : {"auto", "svd", "qr"}
         ``"auto"`` first tries the Gram fast path (:func:`gram_rank_bound`), which certifies
         full rank of well-conditioned systems with one d x d Cholesky factorisation; when it
@@ -121,7 +118,7 @@ def rank_step(
     if method == "auto":
         if k >= d:
             bound = gram_rank_bound(M)
-            if bound >= GRAM_TRUST:
+            if bound >= tol.gram_trust:
                 return RankStep(d, None, bound, "gram")
         method = "svd" if d < 100 else "qr"
     if method == "svd":

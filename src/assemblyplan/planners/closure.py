@@ -44,24 +44,41 @@ None
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.constraints.translational import TranslationalSystem
-from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 
-if TYPE_CHECKING:
-    from assemblyplan.planners.floorgraph import _Pair
-
-__all__ = ["AxisClosures"]
+__all__ = ["AxisClosures", "PairCells"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
-INTERIOR_MARGIN = 1e-6
-"""As :data:`assemblyplan.planners.translational.INTERIOR_MARGIN` (kept equal by a test)."""
+
+
+@dataclass(frozen=True, eq=False)
+class PairCells:
+    """One pair of parts: its obstacles and its floorgraph cells as rows ``A x >= b``
+    (made by :func:`assemblyplan.planners.floorgraph.pair_cover`)."""
+
+    index: int
+    i: int
+    j: int
+    obstacles: tuple[Obstacle, ...]
+    rows: tuple[FloatArray, ...]
+    rhs: tuple[FloatArray, ...]
+    lo: FloatArray
+    """``(cells, D)``: the cells as boxes of ``y = p_i - p_j`` (``-inf`` / ``inf`` open)."""
+    hi: FloatArray
+    pv: NDArray[np.intp]
+    """``(D,)``: the variable of ``p_i`` per axis (``d`` for the base), and of ``p_j``."""
+    qv: NDArray[np.intp]
+    shift: FloatArray
+    """``(D,)``: ``y = x[pv] - x[qv] + shift`` (the base's offset folded in)."""
+    diff: tuple[tuple[NDArray[np.intp], NDArray[np.intp], FloatArray], ...] = ()
+    """Per cell its rows as differences ``x_p - x_q >= c`` (``d`` for the origin)."""
 
 
 class AxisClosures:
@@ -70,20 +87,17 @@ class AxisClosures:
     Parameters
     ----------
     system : TranslationalSystem
-        An orthogonal system (every obstacle a box).
-    cover : sequence of _Pair
+        An orthogonal system (every obstacle a box). Its ``tol`` decides: a cycle above
+        ``tol.feasibility`` is positive, a cell meets an obstacle's interior when it reaches
+        in by ``tol.interior_margin`` (``tol.roundoff`` for round-off), a projection grew when
+        it did by more than ``tol.roundoff``.
+    cover : sequence of PairCells
         Its floorgraph cells per pair (:func:`assemblyplan.planners.floorgraph.pair_cover`).
-    tol : Tolerance
     """
 
-    def __init__(
-        self,
-        system: TranslationalSystem,
-        cover: Sequence[_Pair],
-        tol: Tolerance = DEFAULT_TOLERANCE,
-    ) -> None:
+    def __init__(self, system: TranslationalSystem, cover: Sequence[PairCells]) -> None:
         assert system.boxes is not None
-        self.system, self.cover, self.tol = system, cover, tol
+        self.system, self.cover, self.tol = system, cover, system.tol
         D = self.D = system.dimension
         self.s = len(system.columns) + 1  # the parts that move, then the origin
         self.closure_bytes = 8 * D * self.s * self.s
@@ -129,9 +143,9 @@ class AxisClosures:
         self.ob_pair = np.array(
             [p.index for p in cover for _ in p.obstacles], dtype=np.intp
         ).reshape(-1)
-        m = INTERIOR_MARGIN
-        self.ob_lo = box_lo[ids] + m - 1e-12 if ids else np.zeros((0, D))
-        self.ob_hi = box_hi[ids] - m + 1e-12 if ids else np.zeros((0, D))
+        m, r = self.tol.interior_margin, self.tol.roundoff
+        self.ob_lo = box_lo[ids] + m - r if ids else np.zeros((0, D))
+        self.ob_hi = box_hi[ids] - m + r if ids else np.zeros((0, D))
         ok = np.all(box_lo[ids] + m <= box_hi[ids] - m, axis=1) if ids else np.zeros(0, bool)
         self.ob_ok: BoolArray = np.asarray(ok, dtype=bool)
         sizes = np.array([len(p.obstacles) for p in cover], dtype=np.intp)
@@ -313,7 +327,7 @@ class AxisClosures:
         projection grew, and ``dropped``, are looked at."""
         self.calls += 1
         lo, hi = self.projections(L)
-        eps = 1e-12
+        eps = self.tol.roundoff
         grew = np.any((lo < before[0] - eps) | (hi > before[1] + eps), axis=1)
         if self._met(lo, hi, np.array([dropped], dtype=np.intp)) is not None:
             return False  # the usual case: the dropped pair's own obstacles

@@ -1,20 +1,27 @@
-"""Complete translational disassembly (paper §5.3): search, separate, recurse, backtrack.
+"""Complete translational disassembly (paper §5.3): search, separate, recurse.
 
-The D-node search (:mod:`assemblyplan.planners.translational`) finds a path to an unbounded
-cell; along its direction the parts of equal velocity form groups that come apart. Each group of
-more than one part is then a new assembly in its current (displaced) placement and is solved the
-same way, unless the assembly's ``groups`` allow its parts to stay together. When a group gets
-stuck, the search of its parent goes on to the next unbounded cell
-with a different separation (neither the paper nor BurrTools does this); when no separation lets
-every group come apart, the first one found is kept and the stuck groups are reported.
+The search (the D-node search of :mod:`assemblyplan.planners.translational` and
+:mod:`assemblyplan.planners.floorgraph`, or the group moves of
+:mod:`assemblyplan.planners.moves`) finds a path to an unbounded cell; along its direction
+the parts of equal velocity form groups that come apart. Each group of more than one part is
+then a new assembly in its current (displaced) placement and is solved the same way, unless
+the assembly's ``groups`` allow its parts to stay together.
+
+A group proved interlocked where it was left is a proof that no complete disassembly exists
+(removing parts only removes obstacles, and every motion of the group among the others is a
+motion of the group alone): the search stops there, with the verdict ``partial``, and does not
+try other separations. Only when a group was left undecided by a solver (not by the budget,
+which every later try would share) does the search of its parent go on to the next unbounded
+cell with a different separation.
 
 Examples
 --------
 >>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.planners.base import Problem
 >>> from assemblyplan.planners.complete import disassemble
 >>> sq = lambda x, y: [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]
 >>> asm = make_assembly("row", 2, [planar_part(n, sq(i, 0)) for i, n in enumerate("ABC")])
->>> out = disassemble(asm)
+>>> out = disassemble(Problem(asm))
 >>> out.node.groups(), [c.parts for c in out.node.children], out.stuck
 ([['A', 'B'], ['C']], [('A', 'B')], [])
 """
@@ -22,37 +29,51 @@ Examples
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.constraints.translational import TranslationalSystem, compile_translational
+from assemblyplan.budget import Budget
+from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.plan import PlanNode
+from assemblyplan.planners.base import Problem
 from assemblyplan.planners.floorgraph import search_pairs
 from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.shortcut import shortcut_path
 from assemblyplan.planners.translational import SearchResult, search
-from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import Tolerance
 
-__all__ = ["Disassembly", "disassemble", "simplify_path"]
+__all__ = ["ENGINES", "Disassembly", "disassemble", "simplify_path"]
 
 FloatArray = NDArray[np.float64]
+ENGINES = ("auto", "dnodes", "facets", "moves")
 
 
 @dataclass
 class Disassembly:
-    """A plan tree with what it cost."""
+    """A plan tree with what it cost and what it proved."""
 
     node: PlanNode
     stuck: list[tuple[str, ...]]
     root: SearchResult
     stats: dict[str, Any] = field(default_factory=dict)
     undecided: list[tuple[str, ...]] = field(default_factory=list)
-    """Stuck subassemblies whose search ran out of time or budget (not proved interlocked)."""
+    """Stuck subassemblies whose search gave out (not proved interlocked)."""
+    reason: str | None = None
+    """Why the first undecided search gave out."""
+    certificates: list[dict[str, Any]] = field(default_factory=list)
+    """The certificates of the groups proved interlocked, where their search gives one."""
+    uncertified: list[tuple[str, ...]] = field(default_factory=list)
+    """Groups proved interlocked by a search that gives no certificate."""
+
+    @property
+    def proved(self) -> list[tuple[str, ...]]:
+        """The stuck groups proved interlocked."""
+        return [s for s in self.stuck if s not in set(self.undecided)]
 
 
 def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, list[list[int]]]:
@@ -60,8 +81,8 @@ def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, lis
     v = system.velocities(u)
     top = float(np.abs(v).max(initial=0.0))
     v = v / top if top > 0 else v
-    v[np.abs(v) <= 1e-12] = 0.0
-    members = velocity_groups(v, system.base)
+    v[np.abs(v) <= system.tol.roundoff] = 0.0
+    members = velocity_groups(v, system.base, system.tol)
     snapped = v.copy()
     for idxs in members:
         rep = np.zeros(system.dimension) if system.base in idxs else v[idxs[0]]
@@ -70,27 +91,29 @@ def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, lis
     return snapped, members
 
 
-def simplify_path(points: list[FloatArray], atol: float = 1e-12) -> list[FloatArray]:
+def simplify_path(points: list[FloatArray], tol: Tolerance) -> list[FloatArray]:
     """Drop repeated waypoints and merge consecutive segments of the same direction.
 
     The motion is unchanged (a waypoint between two collinear segments of one direction lies on
-    the straight segment that replaces them), so the plan stays collision-free.
+    the straight segment that replaces them), so the plan stays collision-free. Waypoints
+    closer than ``tol.roundoff`` are one; unit directions closer than ``tol.length`` are one.
 
     Examples
     --------
     >>> import numpy as np
+    >>> from assemblyplan.tolerance import DEFAULT_TOLERANCE
     >>> pts = [np.array(p, dtype=float) for p in ([0, 0], [0, 0], [1, 0], [3, 0], [3, 2])]
-    >>> [p.tolist() for p in simplify_path(pts)]
+    >>> [p.tolist() for p in simplify_path(pts, DEFAULT_TOLERANCE)]
     [[0.0, 0.0], [3.0, 0.0], [3.0, 2.0]]
     """
     out: list[FloatArray] = []
     for p in points:
-        if out and float(np.abs(p - out[-1]).max()) <= atol:
+        if out and float(np.abs(p - out[-1]).max()) <= tol.roundoff:
             continue
         if len(out) >= 2:
             a, b = out[-1] - out[-2], p - out[-1]
             na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
-            if na > 0 and nb > 0 and float(np.abs(a / na - b / nb).max()) <= 1e-9:
+            if na > 0 and nb > 0 and float(np.abs(a / na - b / nb).max()) <= tol.length:
                 out[-1] = p
                 continue
         out.append(p)
@@ -102,66 +125,51 @@ def _vec(x: FloatArray) -> tuple[float, ...]:
 
 
 def disassemble(
-    assembly: Assembly,
-    offsets: Mapping[str, Sequence[float]] | None = None,
+    problem: Problem,
     *,
-    reduction: bool = True,
-    time_limit: float | None = None,
-    budget_cells: int | None = None,
-    max_separations: int = 8,
-    progress: Callable[[dict[str, Any]], None] | None = None,
-    unbounded_test: str = "new",
+    budget: Budget | None = None,
     engine: str = "auto",
+    reduction: bool = True,
+    unbounded_test: str = "new",
     order: str = "breadth",
     cells: str = "auto",
-    _deadline: float | None = None,
+    max_separations: int = 8,
 ) -> Disassembly:
     """Take an assembly apart completely, as far as translations allow.
 
     Parameters
     ----------
-    assembly : Assembly
-    offsets : mapping or None
-        Current offsets of the parts from their input placement (user units).
-    reduction : bool
-        D-node reduction.
-    time_limit : float or None
-        Seconds for everything; when it runs out, what is left is "unknown" (listed as stuck,
-        and the root's verdict says "unknown" if the root itself was not decided).
-    budget_cells : int or None
-        Most D-nodes per search.
-    max_separations : int
-        How many separations of one subassembly to try when a group gets stuck.
-    progress : callable or None
-        Passed to the search.
-    unbounded_test : {"new", "simple"}
-        Passed to the D-node search.
+    problem : Problem
+        The assembly, where its parts are now (``problem.offsets``) and the tolerance.
+    budget : Budget or None
+        Bounds every search of the recursion (``None``: no limit). When it gives out, what is
+        left is undecided: listed in ``stuck`` and ``undecided``, with the ``reason``.
     engine : {"auto", "dnodes", "facets", "moves"}
         ``"dnodes"``: the D-node search (§4.3): over per-pair floorgraph cells when every
-        obstacle is a box (:mod:`assemblyplan.planners.floorgraph`), over one
-        facet per obstacle otherwise (:mod:`assemblyplan.planners.translational`);
-        ``"facets"``: one facet per obstacle always (to compare); ``"moves"``: group moves
+        obstacle is a box (:mod:`assemblyplan.planners.floorgraph`), over one facet per
+        obstacle otherwise (:mod:`assemblyplan.planners.translational`); ``"facets"``: one
+        facet per obstacle always (to compare, benchmarks only); ``"moves"``: group moves
         along the axes (:mod:`assemblyplan.planners.moves`, orthogonal assemblies only);
         ``"auto"``: moves when the subassembly is orthogonal, D-nodes otherwise.
-    order : {"breadth", "depth", "best"}
-        Order of the D-node search.
-    cells : {"auto", "lp", "graph"}
-        How the D-node search decides cells (:func:`assemblyplan.planners.translational.search`).
+    reduction, unbounded_test, order, cells
+        Passed to the D-node search (``cells`` other than ``"auto"``: benchmarks only).
+    max_separations : int
+        How many separations of one subassembly to try while its groups are left undecided
+        by a solver.
 
     Returns
     -------
     Disassembly
     """
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}; got {engine!r}")
+    budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
-    deadline = _deadline
-    if deadline is None and time_limit is not None:
-        deadline = t0 + time_limit
+    assembly = problem.assembly
     names = assembly.names
-    start = {
-        n: tuple(float(t) for t in (offsets or {}).get(n, (0.0,) * assembly.dimension))
-        for n in names
-    }
-    system = compile_translational(assembly, start)
+    zero = (0.0,) * assembly.dimension
+    start = {n: tuple(float(t) for t in (problem.offsets or {}).get(n, zero)) for n in names}
+    system = problem.translational()
     totals: dict[str, Any] = {
         "nodes": 0,
         "utests": 0,
@@ -170,12 +178,10 @@ def disassemble(
         "utest_seconds": 0.0,
         "searches": 0,
     }
-    tried: list[
-        tuple[frozenset[frozenset[str]], PlanNode, list[tuple[str, ...]], list[tuple[str, ...]]]
-    ] = []
+    tried: list[tuple[frozenset[frozenset[str]], PlanNode, Disassembly]] = []
 
     def add(stats: Mapping[str, Any]) -> None:
-        for key in ("nodes", "utests", "lp_calls", "graph_calls"):
+        for key in ("nodes", "utests", "lp_calls", "graph_calls", "searches"):
             totals[key] += int(stats.get(key, 0))
         totals["utest_seconds"] += float(stats.get("utest_seconds", 0.0))
 
@@ -184,30 +190,19 @@ def disassemble(
         key = frozenset(frozenset(names[i] for i in g) for g in members)
         return all(key != t[0] for t in tried)
 
-    if engine not in ("auto", "dnodes", "facets", "moves"):
-        raise ValueError(f"engine must be 'auto', 'dnodes', 'facets' or 'moves'; got {engine!r}")
     use_moves = engine == "moves" or (engine == "auto" and is_orthogonal(system))
     use_pairs = not use_moves and engine != "facets" and system.boxes is not None
     totals["engine"] = "moves" if use_moves else "floorgraph" if use_pairs else "dnodes"
     first: SearchResult | None = None
     while len(tried) < max_separations:
-        remaining = None if deadline is None else max(deadline - time.perf_counter(), 0.0)
         if use_moves:
-            r = search_moves(
-                system,
-                time_limit=remaining,
-                budget_states=budget_cells,
-                progress=progress,
-                accept=accept,
-            )
+            r = search_moves(system, budget=budget, accept=accept if tried else None)
         else:
             r = (search_pairs if use_pairs else search)(
                 system,
+                budget=budget,
                 reduction=reduction,
-                time_limit=remaining,
-                budget_cells=budget_cells,
-                progress=progress,
-                accept=accept,
+                accept=accept if tried else None,
                 unbounded_test=unbounded_test,
                 cells=cells,
                 order=order,
@@ -220,52 +215,73 @@ def disassemble(
             break
         assert r.direction is not None
         vel, members = _groups(system, r.direction)
-        points = simplify_path(r.path)
+        points = simplify_path(r.path, system.tol)
         if not use_moves:  # cell paths turn at every door: straighten them
-            points = simplify_path(shortcut_path(system, points))
+            points = simplify_path(shortcut_path(system, points), system.tol)
         path = tuple(
             {n: _vec(o) for n, o in zip(names, system.offsets(p), strict=True)} for p in points
         )
         escape = {n: _vec(vel[i]) for i, n in enumerate(names)}
-        children = []
-        stuck: list[tuple[str, ...]] = []
-        undecided: list[tuple[str, ...]] = []
         last = path[-1]
+        subs: list[Disassembly] = []
+        left: list[tuple[str, ...]] = []  # groups not searched once something proved stuck
         for g in members:
-            if len(g) < 2:
-                continue
             group = [names[i] for i in g]
-            if any(set(group) <= set(allowed) for allowed in assembly.groups):
-                continue  # the file allows these parts to stay together
+            if len(g) < 2 or any(set(group) <= set(allowed) for allowed in assembly.groups):
+                continue  # apart, or the file allows these parts to stay together
+            if any(s.proved for s in subs) or budget.expired() is not None:
+                left.append(tuple(group))
+                continue
             sub = disassemble(
-                assembly.subassembly(group),
-                {n: last[n] for n in group},
-                reduction=reduction,
-                budget_cells=budget_cells,
-                max_separations=max_separations,
-                progress=progress,
-                unbounded_test=unbounded_test,
+                problem.sub(group, offsets={n: last[n] for n in group}),
+                budget=budget,
                 engine=engine,
+                reduction=reduction,
+                unbounded_test=unbounded_test,
                 order=order,
                 cells=cells,
-                _deadline=deadline,
+                max_separations=max_separations,
             )
-            add({**sub.stats, "utest_seconds": sub.stats.get("utest_seconds", 0.0)})
-            totals["searches"] += sub.stats.get("searches", 0)
-            children.append(sub.node)
-            stuck.extend(sub.stuck)
-            undecided.extend(sub.undecided)
-        node = PlanNode(tuple(names), path, escape, tuple(children))
+            add(sub.stats)
+            subs.append(sub)
+        node = PlanNode(tuple(names), path, escape, tuple(s.node for s in subs))
         key = frozenset(frozenset(names[i] for i in g) for g in members)
-        tried.append((key, node, stuck, undecided))
-        if not stuck:
+        joined = _joined(node, subs, r)
+        joined.stuck.extend(left)
+        joined.undecided.extend(left)
+        tried.append((key, node, joined))
+        outcome = tried[-1][2]
+        if not outcome.stuck or outcome.proved or budget.expired() is not None:
             break
     assert first is not None
     totals["seconds"] = time.perf_counter() - t0
     if not tried:  # the search itself found nothing: this subassembly is stuck (or unknown)
-        zero = {n: start[n] for n in names}
-        node = PlanNode(tuple(names), (zero,))
-        undecided = [tuple(names)] if first.verdict == "unknown" else []
-        return Disassembly(node, [tuple(names)], first, totals, undecided)
-    best = min(tried, key=lambda t: len(t[2]))
-    return Disassembly(replace(best[1]), best[2], first, totals, best[3])
+        node = PlanNode(tuple(names), (dict(start),))
+        out = Disassembly(node, [tuple(names)], first, totals)
+        if first.verdict == "unknown":
+            out.undecided = [tuple(names)]
+            out.reason = first.reason
+        elif first.certificate is not None:
+            out.certificates = [{**first.certificate, "start": [list(start[n]) for n in names]}]
+        else:
+            out.uncertified = [tuple(names)]
+        return out
+    best = tried[-1][2] if tried[-1][2].proved else min((t[2] for t in tried), key=_rank)
+    best.root, best.stats = first, totals
+    return best
+
+
+def _rank(d: Disassembly) -> tuple[int, int]:
+    return (len(d.stuck), len(d.undecided))
+
+
+def _joined(node: PlanNode, subs: list[Disassembly], root: SearchResult) -> Disassembly:
+    """One separation's node with what its groups' disassemblies found."""
+    out = Disassembly(node, [], root)
+    for sub in subs:
+        out.stuck.extend(sub.stuck)
+        out.undecided.extend(sub.undecided)
+        out.certificates.extend(sub.certificates)
+        out.uncertified.extend(sub.uncertified)
+        out.reason = out.reason or sub.reason
+    return out

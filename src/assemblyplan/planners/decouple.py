@@ -38,18 +38,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.planners.moves import contact_pairs
 from assemblyplan.planners.translational import reduced_start_pairs
 from assemblyplan.problem import Assembly
-from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["decoupling_split", "interaction_graph", "merge_plans", "touching_pairs", "tree_stuck"]
 
 
 def interaction_graph(
-    system: TranslationalSystem, engine: str = "dnodes"
+    system: TranslationalSystem, engine: str = "dnodes", budget: Budget | None = None
 ) -> dict[str, set[str]] | None:
     """The reduced start D-node as a graph: part name to the parts it has a constraint with.
 
@@ -59,14 +59,16 @@ def interaction_graph(
     obstacle interiors the cell reaches into (:func:`reduced_start_pairs`), so the graph adds
     the pairs in contact at the start (:func:`touching_pairs`). With ``engine="moves"``
     (orthogonal assemblies, the group-move search) it is the graph of face contacts alone,
-    which costs no cell computation. ``None`` when an LP of the reduction was undecided.
+    which costs no cell computation. ``None`` when an LP of the reduction was undecided or
+    the ``budget`` gave out.
     """
+    budget = Budget() if budget is None else budget
     if engine == "moves":
         pairs: list[tuple[int, int]] | None = contact_pairs(system)
     else:
-        pairs = _floorgraph_start(system) if system.boxes is not None else None
+        pairs = _floorgraph_start(system, budget) if system.boxes is not None else None
         if pairs is None:
-            pairs = reduced_start_pairs(system)
+            pairs = reduced_start_pairs(system, budget=budget)
         if pairs is not None:
             pairs = sorted(set(pairs) | set(touching_pairs(system)))
     if pairs is None:
@@ -79,12 +81,12 @@ def interaction_graph(
     return graph
 
 
-def _floorgraph_start(system: TranslationalSystem) -> list[tuple[int, int]] | None:
+def _floorgraph_start(system: TranslationalSystem, budget: Budget) -> list[tuple[int, int]] | None:
     """The pairs of the floorgraph search's reduced start D-node (orthogonal assemblies; its
     pair cells are computed once and kept for the search that follows)."""
     from assemblyplan.planners.floorgraph import search_pairs
 
-    r = search_pairs(system, budget_cells=0)
+    r = search_pairs(system, budget=budget.child(cells=0))
     names = r.stats.get("start_pairs")
     if names is None or r.stats.get("undecided"):
         return None
@@ -92,9 +94,7 @@ def _floorgraph_start(system: TranslationalSystem) -> list[tuple[int, int]] | No
     return sorted((index[a], index[b]) for a, b in names)
 
 
-def touching_pairs(
-    system: TranslationalSystem, tol: Tolerance = DEFAULT_TOLERANCE
-) -> list[tuple[int, int]]:
+def touching_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
     """The pairs of parts in contact at the start: the start lies on one of their obstacles.
 
     Examples
@@ -106,6 +106,7 @@ def touching_pairs(
     []
     """
     out = set()
+    tol = system.tol
     for ob in system.obstacles:
         if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= tol.feasibility:
             out.add((ob.i, ob.j))
@@ -113,13 +114,18 @@ def touching_pairs(
 
 
 def decoupling_split(
-    assembly: Assembly, system: TranslationalSystem, engine: str = "dnodes"
+    assembly: Assembly,
+    system: TranslationalSystem,
+    engine: str = "dnodes",
+    budget: Budget | None = None,
 ) -> tuple[str, tuple[tuple[str, ...], ...]] | None:
     """``(shared part, groups)``: the groups (each with the shared part, in input order) that
     a part splits the :func:`interaction_graph` into, or ``None`` when no part does."""
     import networkx as nx
 
-    graph = interaction_graph(system, engine)
+    if len(assembly.parts) < 3:
+        return None
+    graph = interaction_graph(system, engine, budget)
     if graph is None or len(assembly.parts) < 3:
         return None
     G = nx.Graph()

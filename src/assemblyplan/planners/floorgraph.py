@@ -42,40 +42,36 @@ Examples
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable, Collection, Iterator
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
+from assemblyplan.budget import Budget, Exhausted
+from assemblyplan.constraints.cells import UndecidedLP, make_oracle
+from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.lp.highs import HighsBackend
-from assemblyplan.planners.closure import AxisClosures
-from assemblyplan.planners.translational import (
-    SearchResult,
-    SearchRun,
-    _GraphCells,
-    _Undecided,
-    make_oracle,
-    search,
-    walk,
-)
+from assemblyplan.planners.closure import AxisClosures, PairCells
+from assemblyplan.planners.translational import SearchResult, SearchRun, search, walk
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["free_boxes", "pair_cover", "search_pairs"]
 
 FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
-SNAP = 1e-9
-"""Coordinates closer than this (normalised units) are one (sums of rounded box corners)."""
+SNAP = DEFAULT_TOLERANCE.length
+"""The default snap of :func:`free_boxes` (``Tolerance.length``), for tests/grid_free_boxes.py."""
 CLOSURE_CACHE_BYTES = 256 * 2**20
 """Memory for the closures a search keeps before it forgets them (7 kB each for 17 parts)."""
 MAX_CELLS = 20_000
 """Free boxes a pair may have before its cells fall back to the obstacles' facets."""
 
 
-def free_boxes(lo: FloatArray, hi: FloatArray) -> list[tuple[FloatArray, FloatArray]] | None:
+def free_boxes(
+    lo: FloatArray, hi: FloatArray, tol: Tolerance = DEFAULT_TOLERANCE
+) -> list[tuple[FloatArray, FloatArray]] | None:
     """The maximal closed axis-parallel boxes meeting no interior of the boxes ``[lo, hi]``.
 
     Lower-dimensional ones count: between two obstacles that touch, the free space is a face
@@ -87,15 +83,16 @@ def free_boxes(lo: FloatArray, hi: FloatArray) -> list[tuple[FloatArray, FloatAr
     (``y_a <= lo_a`` or ``y_a >= hi_a``; a part is a face where the box starts on the facet),
     and parts inside another box are dropped. A box that avoids an open box lies beyond one of
     its facets, so every maximal free box of the obstacles so far is found this way. The
-    obstacles' coordinates are first merged within :data:`SNAP`, so that two copies of one
-    coordinate leave a face between them, not a sliver. The cells come sorted by their bounds,
-    axis by axis.
+    obstacles' coordinates are first merged within ``tol.length``, so that two copies of one
+    coordinate (sums of rounded box corners) leave a face between them, not a sliver. The
+    cells come sorted by their bounds, axis by axis.
     """
     m, D = lo.shape
+    snap = tol.length
     snapped = []
     for a in range(D):
-        coords = _merged(np.concatenate([lo[:, a], hi[:, a]]))
-        snapped.append((_merged_near(lo[:, a], coords), _merged_near(hi[:, a], coords)))
+        coords = _merged(np.concatenate([lo[:, a], hi[:, a]]), snap)
+        snapped.append((_merged_near(lo[:, a], coords, snap), _merged_near(hi[:, a], coords, snap)))
     olo = np.stack([c[0] for c in snapped], axis=1)
     ohi = np.stack([c[1] for c in snapped], axis=1)
     cl = np.full((1, D), -np.inf)  # the cells so far, as lower and upper corners
@@ -150,15 +147,17 @@ def free_boxes(lo: FloatArray, hi: FloatArray) -> list[tuple[FloatArray, FloatAr
 
 
 def _cached_free_boxes(
-    lo: FloatArray, hi: FloatArray, scale: float
+    lo: FloatArray, hi: FloatArray, scale: float, tol: Tolerance
 ) -> list[tuple[FloatArray, FloatArray]] | None:
     """:func:`free_boxes`, remembered by the pair's geometry in user units up to translation
     (a subassembly in another normalisation, the same pair in the next search, or another pair
-    of the same shapes, such as a desk's drawers in their container, reuses it)."""
-    ulo, uhi = np.round(lo * scale, 9), np.round(hi * scale, 9)
+    of the same shapes, such as a desk's drawers in their container, reuses it). The corners
+    are rounded to the decimals of ``tol.length`` first."""
+    places = max(0, round(-math.log10(tol.length)))
+    ulo, uhi = np.round(lo * scale, places), np.round(hi * scale, places)
     origin: FloatArray = ulo.min(axis=0) if len(ulo) else np.zeros(lo.shape[1])
-    ulo, uhi = np.round(ulo - origin, 9), np.round(uhi - origin, 9)
-    boxes = _free_boxes_of(ulo.tobytes(), uhi.tobytes(), ulo.shape)
+    ulo, uhi = np.round(ulo - origin, places), np.round(uhi - origin, places)
+    boxes = _free_boxes_of(ulo.tobytes(), uhi.tobytes(), ulo.shape, tol)
     if boxes is None:
         return None
     return [((c_lo + origin) / scale, (c_hi + origin) / scale) for c_lo, c_hi in boxes]
@@ -166,50 +165,29 @@ def _cached_free_boxes(
 
 @functools.lru_cache(maxsize=4096)
 def _free_boxes_of(
-    lo: bytes, hi: bytes, shape: tuple[int, ...]
+    lo: bytes, hi: bytes, shape: tuple[int, ...], tol: Tolerance
 ) -> list[tuple[FloatArray, FloatArray]] | None:
     return free_boxes(
         np.frombuffer(lo, dtype=np.float64).reshape(shape),
         np.frombuffer(hi, dtype=np.float64).reshape(shape),
+        tol,
     )
 
 
-def _merged_near(values: FloatArray, coords: FloatArray) -> FloatArray:
-    """The entries of ``coords`` that some value is within :data:`SNAP` of."""
-    idx = np.clip(np.searchsorted(coords, values - SNAP), 0, len(coords) - 1)
+def _merged_near(values: FloatArray, coords: FloatArray, snap: float = SNAP) -> FloatArray:
+    """The entries of ``coords`` that some value is within ``snap`` of."""
+    idx = np.clip(np.searchsorted(coords, values - snap), 0, len(coords) - 1)
     return coords[idx]
 
 
-def _merged(values: FloatArray) -> FloatArray:
-    """Sorted distinct coordinates, those closer than :data:`SNAP` taken as one."""
+def _merged(values: FloatArray, snap: float = SNAP) -> FloatArray:
+    """Sorted distinct coordinates, those closer than ``snap`` taken as one."""
     v = np.sort(values)
-    keep = np.concatenate([[True], np.diff(v) > SNAP])
+    keep = np.concatenate([[True], np.diff(v) > snap])
     return v[keep]
 
 
-@dataclass(frozen=True, eq=False)
-class _Pair:
-    """One pair of parts: its obstacles and its floorgraph cells as rows ``A x >= b``."""
-
-    index: int
-    i: int
-    j: int
-    obstacles: tuple[Obstacle, ...]
-    rows: tuple[FloatArray, ...]
-    rhs: tuple[FloatArray, ...]
-    lo: FloatArray
-    """``(cells, D)``: the cells as boxes of ``y = p_i - p_j`` (``-inf`` / ``inf`` open)."""
-    hi: FloatArray
-    pv: NDArray[np.intp]
-    """``(D,)``: the variable of ``p_i`` per axis (``d`` for the base), and of ``p_j``."""
-    qv: NDArray[np.intp]
-    shift: FloatArray
-    """``(D,)``: ``y = x[pv] - x[qv] + shift`` (the base's offset folded in)."""
-    diff: tuple[tuple[NDArray[np.intp], NDArray[np.intp], FloatArray], ...] = ()
-    """Per cell its rows as differences ``x_p - x_q >= c`` (``d`` for the origin)."""
-
-
-def pair_cover(system: TranslationalSystem) -> list[_Pair] | None:
+def pair_cover(system: TranslationalSystem) -> list[PairCells] | None:
     """Floorgraph cells of every pair of parts (``None`` unless every obstacle is a box)."""
     if system.boxes is None:
         return None
@@ -218,7 +196,7 @@ def pair_cover(system: TranslationalSystem) -> list[_Pair] | None:
     by_pair: dict[tuple[int, int], list[int]] = {}
     for ob in system.obstacles:
         by_pair.setdefault((ob.i, ob.j), []).append(ob.id)
-    out: list[_Pair] = []
+    out: list[PairCells] = []
     for (i, j), ids in sorted(by_pair.items()):
         obs = tuple(system.obstacles[o] for o in ids)
         shift = np.zeros(D)
@@ -231,7 +209,7 @@ def pair_cover(system: TranslationalSystem) -> list[_Pair] | None:
             base_rows[:, system.columns[i] : system.columns[i] + D] += np.eye(D)
         if j in system.columns:
             base_rows[:, system.columns[j] : system.columns[j] + D] -= np.eye(D)
-        boxes = _cached_free_boxes(lo_all[ids], hi_all[ids], system.scale)
+        boxes = _cached_free_boxes(lo_all[ids], hi_all[ids], system.scale, system.tol)
         rows: list[FloatArray] = []
         rhs: list[FloatArray] = []
         if boxes is None:  # too many candidates: the caller uses one facet per obstacle
@@ -267,7 +245,7 @@ def pair_cover(system: TranslationalSystem) -> list[_Pair] | None:
                     dc.append(-(chi[a] - shift[a]))
             diff.append((np.array(dp, dtype=np.intp), np.array(dq, dtype=np.intp), np.array(dc)))
         out.append(
-            _Pair(
+            PairCells(
                 len(out),
                 i,
                 j,
@@ -288,12 +266,9 @@ def pair_cover(system: TranslationalSystem) -> list[_Pair] | None:
 def search_pairs(
     system: TranslationalSystem,
     *,
+    budget: Budget | None = None,
     reduction: bool = True,
-    time_limit: float | None = None,
-    budget_cells: int | None = None,
-    tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
-    progress: Callable[[dict[str, Any]], None] | None = None,
     accept: Callable[[FloatArray], bool] | None = None,
     unbounded_test: str = "new",
     cells: str = "auto",
@@ -302,35 +277,35 @@ def search_pairs(
     """Search of reduced D-nodes over floorgraph cells (orthogonal assemblies), breadth,
     depth or best first (``order``, as in the facet search).
 
-    Parameters and result as :func:`assemblyplan.planners.translational.search`. When an
-    obstacle is not a box, or a pair's cover would be too large (:data:`MAX_CELLS`),
-    the search over one facet per obstacle answers instead.
+    Parameters and result as :func:`assemblyplan.planners.translational.search` (``budget``
+    spent once per D-node visited; ``None``: no limit). When an obstacle is not a box, or a
+    pair's cover would be too large (:data:`MAX_CELLS`), the search over one facet per
+    obstacle answers instead.
     """
+    budget = Budget() if budget is None else budget
     cover = pair_cover(system)
     if cover is None:
         return search(
             system,
+            budget=budget,
             reduction=reduction,
-            time_limit=time_limit,
-            budget_cells=budget_cells,
-            tol=tol,
             backend=backend,
-            progress=progress,
             accept=accept,
             unbounded_test=unbounded_test,
             cells=cells,
             order=order,
         )
-    oracle = make_oracle(system, cells, unbounded_test, tol, backend)
-    graph = isinstance(oracle, _GraphCells)
+    tol = system.tol
+    oracle = make_oracle(system, cells, unbounded_test, backend)
+    graph = oracle.kind == "graph"
     stats: dict[str, Any] = {
         "nodes": 0,
         "obstacles": len(system.obstacles),
         "pairs": len(cover),
         "pair_cells": sum(len(p.rows) for p in cover),
     }
-    run = SearchRun(oracle, time_limit, stats)
-    budget, finish = run.budget, run.finish
+    run = SearchRun(oracle, budget, stats)
+    finish = run.finish
     of_obstacle = {ob.id: p.index for p in cover for ob in p.obstacles}
 
     def rows(node: Node) -> tuple[FloatArray, FloatArray]:
@@ -343,7 +318,7 @@ def search_pairs(
 
     met_memo: dict[Node, int | None] = {}
     reduce_memo: dict[Node, Node] = {}
-    kernel = AxisClosures(system, cover, tol) if graph else None
+    kernel = AxisClosures(system, cover) if graph else None
     closures: dict[Node, FloatArray | None] = {}
 
     def closure_of(node: Node) -> FloatArray | None:
@@ -365,14 +340,14 @@ def search_pairs(
         """The first inactive pair whose obstacles the node's cell reaches (remembered)."""
         if node not in met_memo:
             if kernel is not None:
-                budget()
+                budget.check()
                 L = closure_of(node)
                 met_memo[node] = None if L is None else kernel.first_met(L, inactive(node))
             else:
                 A, b = rows(node)
                 active = {p for p, _ in node}
                 obs = [ob for p in cover if p.index not in active for ob in p.obstacles]
-                hit = oracle.first_met(A, b, obs, budget)
+                hit = oracle.first_met(A, b, obs, budget=budget)
                 met_memo[node] = None if hit is None else of_obstacle[hit.id]
         return met_memo[node]
 
@@ -388,7 +363,7 @@ def search_pairs(
             return
         pair = cover[met]
         for c in range(len(pair.rows)):
-            budget()
+            budget.check()
             if point is not None:
                 ok = bool(np.all(pair.rows[c] @ point >= pair.rhs[c] - tol.feasibility))
             else:
@@ -409,7 +384,7 @@ def search_pairs(
             return
         fits = kernel.fits(La, met)
         for c in np.nonzero(fits)[0].tolist():
-            budget()
+            budget.check()
             La2 = kernel.add(La, met, c)
             if La2 is None:
                 continue
@@ -428,7 +403,7 @@ def search_pairs(
             before = kernel.projections(L)
             pos = 0
             while pos < len(order):  # the trials after the last drop, closed all at once
-                budget()
+                budget.check()
                 kept = [it for it in order if it in current]
                 at = {it: n for n, it in enumerate(kept)}
                 Ls, ok = kernel.closures_without(kept, [at[it] for it in order[pos:]])
@@ -494,7 +469,7 @@ def search_pairs(
             for c2 in np.nonzero(kernel.fits(L, p))[0].tolist():
                 if c2 == c:
                     continue
-                budget()
+                budget.check()
                 Ld = kernel.add(L, p, c2)
                 if Ld is None:
                     continue
@@ -523,7 +498,7 @@ def search_pairs(
             for c2 in range(len(pair.rows)):
                 if c2 == c:
                     continue
-                budget()
+                budget.check()
                 dA = np.vstack([A, pair.rows[c2]])
                 db = np.concatenate([b, pair.rhs[c2]])
                 if oracle.point(dA, db) is None:
@@ -568,7 +543,7 @@ def search_pairs(
         ]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
 
-        visit = run.visitor(rows, parent, budget_cells, progress, accept)
+        visit = run.visitor(rows, parent, accept)
 
         def successors(node: Node) -> Iterator[tuple[Node, FloatArray]]:
             known = parent.keys()
@@ -582,9 +557,5 @@ def search_pairs(
             return done
         stats["frontier"] = 0
         return finish("interlocked")
-    except TimeoutError:
-        stats["frontier"] = -1
-        return finish("unknown")
-    except _Undecided:
-        stats["undecided"] = True
-        return finish("unknown")
+    except (Exhausted, UndecidedLP) as exc:
+        return run.stop(exc)

@@ -17,13 +17,14 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["GROUP_RTOL", "velocity_groups"]
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-GROUP_RTOL = 1e-7
-"""Velocities closer than this, relative to the fastest part, belong to one group."""
+__all__ = ["velocity_groups"]
 
 
-def velocity_groups(v: NDArray[np.float64], base: int) -> list[list[int]]:
+def velocity_groups(
+    v: NDArray[np.float64], base: int, tol: Tolerance = DEFAULT_TOLERANCE
+) -> list[list[int]]:
     """Parts of equal velocity (``(k, D)`` array ``v``); the base's group (velocity 0) first.
 
     Parameters
@@ -32,6 +33,8 @@ def velocity_groups(v: NDArray[np.float64], base: int) -> list[list[int]]:
         One velocity per part.
     base : int
         The fixed part; parts at rest join its group.
+    tol : Tolerance
+        Velocities closer than ``tol.group``, relative to the fastest part, are one group.
 
     Returns
     -------
@@ -46,7 +49,7 @@ def velocity_groups(v: NDArray[np.float64], base: int) -> list[list[int]]:
             members[0].append(idx)
             continue
         for g, rep in enumerate(reps):
-            if float(np.abs(v[idx] - rep).max()) <= GROUP_RTOL * speed:
+            if float(np.abs(v[idx] - rep).max()) <= tol.group * speed:
                 members[g].append(idx)
                 break
         else:

@@ -42,6 +42,7 @@ Examples
 from __future__ import annotations
 
 import itertools
+import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -50,6 +51,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget, Exhausted, Reason
 from assemblyplan.constraints.mhanded import MHandedSystem, PairConstraint
 from assemblyplan.lp.highs import HighsBackend, default_backend
 from assemblyplan.lp.implied import implied_inequality
@@ -57,24 +59,12 @@ from assemblyplan.lp.outcome import UStatus
 from assemblyplan.lp.unboundedness import unboundedness_test
 from assemblyplan.plan import PlanNode
 from assemblyplan.planners.groups import velocity_groups
-from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.tolerance import Tolerance
 
 __all__ = ["SEARCHES", "MHandedResult", "min_hands_search", "plan_mhanded", "to_node"]
 
 FloatArray = NDArray[np.float64]
 SEARCHES = ("backtrack", "dnf")
-
-
-@dataclass
-class _Budget:
-    cells: int | None
-    deadline: float | None
-    tested: int = 0
-
-    def exhausted(self) -> bool:
-        if self.cells is not None and self.tested >= self.cells:
-            return True
-        return self.deadline is not None and time.perf_counter() > self.deadline
 
 
 @dataclass
@@ -100,6 +90,8 @@ class MHandedResult:
         ``cells_tested``, ``heuristic_settled``, ``disjunctive_pairs``, ``separated_pairs``,
         ``nonseparated_pairs``, ``unboundedness_tests``, ``lp_calls``, ``seconds`` per phase,
         ``decided_by`` and, for "unknown", what was explored.
+    reason : str or None
+        Why the verdict is "unknown" (a :class:`assemblyplan.budget.Reason` value).
     """
 
     verdict: str
@@ -109,6 +101,7 @@ class MHandedResult:
     min_hands: int | None = None
     min_hands_proved: bool = False
     stats: dict[str, Any] = field(default_factory=dict)
+    reason: str | None = None
 
 
 def _stack(
@@ -126,7 +119,7 @@ def _satisfies(system: MHandedSystem, pair: PairConstraint, x: FloatArray, tol: 
     if pair.kind == "free":
         return True
     rel = system.relative_map(pair.i, pair.j) @ x
-    scale = max(float(np.abs(x).max(initial=0.0)), 1e-300)
+    scale = max(float(np.abs(x).max(initial=0.0)), sys.float_info.min)  # x = 0: no division
     if pair.kind == "blocked":
         return float(np.abs(rel).max()) <= tol * scale
     return any(bool(np.all(c @ rel >= -tol * scale)) for c in pair.rel_cones)
@@ -200,17 +193,16 @@ def _search_backtrack(
     base: list[tuple[FloatArray, FloatArray]],
     pairs: list[PairConstraint],
     tester: _Tester,
-    budget: _Budget,
+    budget: Budget,
 ) -> tuple[str, FloatArray | None]:
     d = system.d
+    tol = system.tol.length
     explored_all = True
     stack: list[tuple[tuple[FloatArray, FloatArray], ...]] = [()]
     while stack:
-        if budget.exhausted():
-            return "unknown", None
         chosen = stack.pop()
         A, E = _stack([*base, *chosen], d)
-        budget.tested += 1
+        budget.spend()
         verdict, u = tester.test(A, E)
         if verdict == "bounded":
             continue
@@ -218,7 +210,7 @@ def _search_backtrack(
             explored_all = False  # cannot prune on an undecided cell, nor conclude from it
             continue
         assert u is not None
-        open_pairs = [p for p in pairs if not _satisfies(system, p, u, 1e-9)]
+        open_pairs = [p for p in pairs if not _satisfies(system, p, u, tol)]
         if not open_pairs:
             return "found", u
         # branch on the open pair with the fewest alternatives
@@ -233,14 +225,12 @@ def _search_dnf(
     base: list[tuple[FloatArray, FloatArray]],
     pairs: list[PairConstraint],
     tester: _Tester,
-    budget: _Budget,
+    budget: Budget,
 ) -> tuple[str, FloatArray | None]:
     explored_all = True
     for combo in itertools.product(*(p.alternatives for p in pairs)):
-        if budget.exhausted():
-            return "unknown", None
         A, E = _stack([*base, *combo], system.d)
-        budget.tested += 1
+        budget.spend()
         verdict, u = tester.test(A, E)
         if verdict == "unbounded":
             return "found", u
@@ -261,8 +251,8 @@ def _finish(
     speed = float(np.abs(v).max(initial=0.0))
     if speed > 0:
         v = v / speed
-    v[np.abs(v) <= 1e-12] = 0.0  # round-off of the LP, not motion
-    members = velocity_groups(v, system.base)
+    v[np.abs(v) <= system.tol.roundoff] = 0.0  # round-off of the LP, not motion
+    members = velocity_groups(v, system.base, system.tol)
     snapped = v.copy()
     for g, idxs in enumerate(members):
         rep = np.zeros(2) if g == 0 else v[idxs[0]]
@@ -271,7 +261,7 @@ def _finish(
     flat = np.zeros(system.d)
     for part, c in system.columns.items():
         flat[c : c + 2] = snapped[part]
-    if all(_satisfies(system, p, flat, 1e-9) for p in system.pairs):
+    if all(_satisfies(system, p, flat, system.tol.length) for p in system.pairs):
         v = snapped
     else:  # snapping broke a constraint: keep the exact velocities, every part its own group
         members = [[system.base]] + [[i] for i in range(len(v)) if i != system.base]
@@ -281,15 +271,13 @@ def _finish(
 def plan_mhanded(
     system: MHandedSystem,
     *,
+    budget: Budget | None = None,
     heuristic: bool = True,
     search: str = "backtrack",
-    time_limit: float | None = None,
-    budget_cells: int | None = None,
     min_hands: bool = False,
     unbounded_test: str = "new",
     extra_equalities: FloatArray | None = None,
     convex_first: bool = True,
-    tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
 ) -> MHandedResult:
     """Find a one-shot separating motion, or prove that none exists.
@@ -297,15 +285,13 @@ def plan_mhanded(
     Parameters
     ----------
     system : MHandedSystem
-        From :func:`assemblyplan.constraints.mhanded.compile_mhanded`.
+        From :func:`assemblyplan.constraints.mhanded.compile_mhanded` (with the tolerance).
+    budget : Budget or None
+        Every cell tested is spent on it; running out answers "unknown" (``None``: no limit).
     heuristic : bool
         Use the paper's projection heuristic to drop implied disjunctions.
     search : {"backtrack", "dnf"}
         How the disjunctive normal form is explored.
-    time_limit : float or None
-        Seconds; running out answers "unknown".
-    budget_cells : int or None
-        Most cells tested; running out answers "unknown".
     min_hands : bool
         Also search for the fewest hands (:func:`min_hands_search`).
     unbounded_test : {"new", "simple"}
@@ -316,7 +302,6 @@ def plan_mhanded(
         Test the convex cell of the single-cone pairs before anything else (step 2 of the
         module docstring). Off, the planner runs as the paper describes it: the heuristic, then
         the normal form (with ``heuristic=False, search="dnf"``: the paper's baseline).
-    tol : Tolerance
     backend : HighsBackend or None
 
     Returns
@@ -326,30 +311,20 @@ def plan_mhanded(
     if search not in SEARCHES:
         raise ValueError(f"search must be one of {SEARCHES}; got {search!r}")
     be = backend if backend is not None else default_backend()
+    budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
-    deadline = None if time_limit is None else t0 + time_limit
     res = _decide(
-        system,
-        heuristic,
-        search,
-        deadline,
-        budget_cells,
-        unbounded_test,
-        extra_equalities,
-        convex_first,
-        tol,
-        be,
+        system, heuristic, search, budget, unbounded_test, extra_equalities, convex_first, be
     )
     if min_hands and res.verdict == "disassemblable":
         t = time.perf_counter()
         best, proved, explored = min_hands_search(
             system,
             res,
+            budget=budget,
             heuristic=heuristic,
             search=search,
-            deadline=deadline,
             unbounded_test=unbounded_test,
-            tol=tol,
             backend=be,
         )
         res.min_hands, res.min_hands_proved = best, proved
@@ -363,16 +338,34 @@ def _decide(
     system: MHandedSystem,
     heuristic: bool,
     search: str,
-    deadline: float | None,
-    budget_cells: int | None,
+    budget: Budget,
     unbounded_test: str,
     extra_equalities: FloatArray | None,
     convex_first: bool,
-    tol: Tolerance,
+    be: HighsBackend,
+) -> MHandedResult:
+    try:
+        return _decide_within(
+            system, heuristic, search, budget, unbounded_test, extra_equalities, convex_first, be
+        )
+    except Exhausted as exc:
+        stats = {"decided_by": f"stopped ({exc.reason.value})", "seconds": {}}
+        return MHandedResult("unknown", stats=stats, reason=exc.reason.value)
+
+
+def _decide_within(
+    system: MHandedSystem,
+    heuristic: bool,
+    search: str,
+    budget: Budget,
+    unbounded_test: str,
+    extra_equalities: FloatArray | None,
+    convex_first: bool,
     be: HighsBackend,
 ) -> MHandedResult:
     t0 = time.perf_counter()
-    budget = _Budget(budget_cells, deadline)
+    tol = system.tol
+    spent0 = budget.spent
     calls0 = be.calls
     d = system.d
     seconds: dict[str, float] = {}
@@ -390,13 +383,17 @@ def _decide(
     }
 
     def done(
-        verdict: str, x: FloatArray | None = None, v: FloatArray | None = None, **kw: Any
+        verdict: str,
+        x: FloatArray | None = None,
+        v: FloatArray | None = None,
+        reason: str | None = None,
+        **kw: Any,
     ) -> MHandedResult:
-        stats["cells_tested"] = budget.tested
+        stats["cells_tested"] = budget.spent - spent0
         stats["unboundedness_tests"] = tester.tests
         stats["lp_calls"] = be.calls - calls0
         stats.update(kw)
-        res = MHandedResult(verdict, stats=stats)
+        res = MHandedResult(verdict, stats=stats, reason=reason)
         if verdict == "disassemblable":
             vel, members = _finish(system, x, v)
             res.velocities = vel
@@ -421,15 +418,19 @@ def _decide(
     A, E = _stack(base_blocks, d)
     if convex_first:
         t = time.perf_counter()
-        budget.tested += 1
+        budget.spend()
         verdict, u = tester.test(A, E)
         seconds["convex_cell"] = time.perf_counter() - t
         if verdict == "bounded":
             return done("interlocked", decided_by="convex cell bounded")
         if verdict == "unknown":
-            return done("unknown", decided_by="convex cell undecided (numerical)")
+            return done(
+                "unknown",
+                reason=Reason.UNDECIDED_LP.value,
+                decided_by="convex cell undecided (numerical)",
+            )
         assert u is not None
-        if all(_satisfies(system, p, u, 1e-9) for p in disjunctive):
+        if all(_satisfies(system, p, u, system.tol.length) for p in disjunctive):
             return done("disassemblable", x=u, decided_by="convex cell")
     if heuristic:
         t = time.perf_counter()
@@ -447,8 +448,11 @@ def _decide(
     elif outcome == "exhausted":
         res = done("interlocked", decided_by=f"{search} search exhausted")
     else:
-        why = "budget" if budget.exhausted() else "numerical trouble in some cells"
-        res = done("unknown", decided_by=f"{search} search stopped ({why})")
+        res = done(
+            "unknown",
+            reason=Reason.UNDECIDED_LP.value,
+            decided_by=f"{search} search stopped (numerical trouble in some cells)",
+        )
     return res
 
 
@@ -470,11 +474,10 @@ def min_hands_search(
     system: MHandedSystem,
     found: MHandedResult,
     *,
+    budget: Budget | None = None,
     heuristic: bool = True,
     search: str = "backtrack",
-    deadline: float | None = None,
     unbounded_test: str = "new",
-    tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
 ) -> tuple[int, bool, int]:
     """Fewest hands of a one-shot separating motion: ``(hands, proved, assignments tried)``.
@@ -484,9 +487,11 @@ def min_hands_search(
     assignment adds the equalities ``v_p = v_q`` of equal labels, and when the m-handed search
     proves that no motion satisfies them, no completion can either, so the branch is pruned. A
     complete assignment with a motion proves ``h`` hands suffice. The answer is proved optimal
-    when every smaller ``h`` was refuted exhaustively; otherwise it is an upper bound.
+    when every smaller ``h`` was refuted exhaustively; otherwise (the ``budget`` gave out) it is
+    an upper bound.
     """
     assert found.hands is not None
+    budget = Budget() if budget is None else budget
     best = found.hands
     movable = [i for i in range(len(system.names)) if i != system.base]
     explored = 0
@@ -496,20 +501,19 @@ def min_hands_search(
         stack: list[tuple[int, ...]] = [()]
         complete = True
         while stack and not feasible_h:
-            if deadline is not None and time.perf_counter() > deadline:
+            if budget.expired() is not None:
                 return best, False, explored
             labels = stack.pop()
             explored += 1
             E = _merge_rows(system, labels, movable)
             r = plan_mhanded(
                 system,
+                budget=budget,
                 heuristic=heuristic,
                 search=search,
                 extra_equalities=E,
                 unbounded_test=unbounded_test,
-                tol=tol,
                 backend=backend,
-                time_limit=None if deadline is None else max(deadline - time.perf_counter(), 0),
             )
             if r.verdict == "interlocked":
                 continue  # no motion with these merges: prune

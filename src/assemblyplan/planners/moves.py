@@ -22,6 +22,16 @@ continuous model exactly; it is BurrTools' move model, made exact for any box co
   separation: the group and the rest come apart.
 * Breadth first, so the first separation found uses the fewest moves (one move = one group
   along one axis, as BurrTools counts them).
+* When the queue runs out the configurations visited are closed under every move and none of
+  them lets a group escape: the answer ``interlocked`` comes with that set as its certificate
+  (``SearchResult.certificate``, kind ``closed_moves``, see :func:`search_moves`), which
+  :func:`assemblyplan.verify.moves_certificate.check_closed_moves` re-expands without the
+  planners.
+
+Every threshold comes from the system's :class:`~assemblyplan.tolerance.Tolerance`
+(``system.tol``): ``length`` for alignments and for the identity of configurations,
+``roundoff`` for the test that an obstacle's normals are the axes, ``integral`` for the test
+that every coordinate lies on a lattice (then all arithmetic is on integers, exactly).
 
 Examples
 --------
@@ -38,6 +48,21 @@ True
 >>> r = search_moves(system)
 >>> r.verdict, len(r.path) - 1, r.direction.round(6).tolist()
 ('disassemblable', 0, [1.0, 0.0, 0.0])
+
+With the window shut (a cube of side 1 in a cavity of side 2) the cube has 8 places, and the
+certificate lists them, in whole steps of 1 (the lattice of the coordinates):
+
+>>> shut = make_assembly("shut", 3, [spatial_part("shell", boxes=[*shell, [3, 1, 1, 4, 3, 3]]),
+...                                  spatial_part("cube", boxes=[[1, 1, 1, 2, 2, 2]])])
+>>> r = search_moves(compile_translational(shut))
+>>> r.verdict, r.certificate["kind"], r.certificate["step"], len(r.certificate["configurations"])
+('interlocked', 'closed_moves', 1.0, 8)
+>>> r.certificate["configurations"][:2]
+[[[0, 0, 0], [0, 0, 0]], [[0, 0, 0], [1, 0, 0]]]
+>>> from assemblyplan.budget import Budget
+>>> r = search_moves(compile_translational(shut), budget=Budget(cells=1))
+>>> r.verdict, r.reason, r.certificate
+('unknown', 'cell_budget', None)
 """
 
 from __future__ import annotations
@@ -53,18 +78,22 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners.translational import SearchResult
+from assemblyplan.tolerance import Tolerance
 
 __all__ = ["contact_pairs", "is_orthogonal", "search_moves"]
 
 FloatArray = NDArray[np.float64]
-EPS = 1e-9
-"""Length tolerance in normalised units (the assembly has size 1)."""
 VECTOR_GROUPS = 400
 """Groups times parts from which a node's reaches are computed with arrays, not loops."""
-KEY_SCALE = 1e6
-"""Configurations are identified by their offsets rounded to ``1 / KEY_SCALE``."""
+LATTICE_DIVISIONS = (1, 2, 4, 5, 8, 10, 16, 20, 32, 64, 100, 1000)
+"""Lattices tried: steps of ``1 / m`` user units for these ``m``, coarsest first."""
+LATTICE_RANGE = 2**40
+"""Largest coordinate in lattice steps (beyond it a float search is kept)."""
+CERTIFICATE_LIMIT = 200_000
+"""Most configurations written into an ``interlocked`` certificate."""
 
 
 @dataclass(frozen=True)
@@ -93,7 +122,8 @@ def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
     mag = np.abs(N)
     axis = mag.argmax(axis=2)  # (n, 2D)
     top = np.take_along_axis(N, axis[:, :, None], axis=2)[:, :, 0]
-    if (np.abs(np.abs(top) - 1.0) > 1e-12).any() or (mag.sum(axis=2) - 1.0 > 1e-12).any():
+    rtol = system.tol.roundoff
+    if (np.abs(np.abs(top) - 1.0) > rtol).any() or (mag.sum(axis=2) - 1.0 > rtol).any():
         return None
     lo = np.full((n, D), np.nan)
     hi = np.full((n, D), np.nan)
@@ -203,8 +233,10 @@ class _Pairs:
     is an integer multiple of it the values are ``int`` and everything is exact (``eps = 0``).
     """
 
-    def __init__(self, boxes: _Boxes, k: int, D: int, unit: float, exact: bool) -> None:
-        self.D, self.eps = D, 0.0 if exact else EPS / unit
+    def __init__(
+        self, boxes: _Boxes, k: int, D: int, unit: float, exact: bool, tol: Tolerance
+    ) -> None:
+        self.D, self.eps = D, 0.0 if exact else tol.length / unit
         conv = (lambda v: np.round(v / unit)) if exact else (lambda v: v / unit)
         self.lo: dict[tuple[int, int], FloatArray] = {}
         self.hi: dict[tuple[int, int], FloatArray] = {}
@@ -266,24 +298,29 @@ def _crossing(g: int, incident: list[list[tuple[int, int, int]]], k: int) -> lis
     return out
 
 
-def _lattice(system: TranslationalSystem, boxes: _Boxes) -> float | None:
-    """A length of which every box face and start offset is an integer multiple, if small."""
+def _lattice(system: TranslationalSystem, boxes: _Boxes) -> int | None:
+    """``m`` such that every box face (from the assembly's centre) and start offset is a whole
+    multiple of ``1 / m`` user units, if one of :data:`LATTICE_DIVISIONS` fits."""
     values = np.concatenate([boxes.lo.ravel(), boxes.hi.ravel(), system.start, system.fixed])
-    base_unit = 1.0 / system.scale
-    for m in (1, 2, 4, 5, 8, 10, 16, 20, 32, 64, 100, 1000):
-        unit = base_unit / m
-        v = values / unit
-        if np.abs(v - np.round(v)).max(initial=0.0) <= 1e-7 and np.abs(v).max(initial=0) < 2**40:
-            return unit
+    for m in LATTICE_DIVISIONS:
+        v = values / _unit(system, m)
+        if (
+            np.abs(v - np.round(v)).max(initial=0.0) <= system.tol.integral
+            and np.abs(v).max(initial=0) < LATTICE_RANGE
+        ):
+            return m
     return None
+
+
+def _unit(system: TranslationalSystem, lattice: int | None) -> float:
+    """The search's unit of length (normalised): the lattice step, or 1 without a lattice."""
+    return 1.0 if lattice is None else 1.0 / system.scale / lattice
 
 
 def search_moves(
     system: TranslationalSystem,
     *,
-    time_limit: float | None = None,
-    budget_states: int | None = None,
-    progress: Callable[[dict[str, Any]], None] | None = None,
+    budget: Budget | None = None,
     accept: Callable[[FloatArray], bool] | None = None,
 ) -> SearchResult:
     """Fewest group moves along the axes to the first separation of an orthogonal assembly.
@@ -291,13 +328,11 @@ def search_moves(
     Parameters
     ----------
     system : TranslationalSystem
-        Must be orthogonal (:func:`is_orthogonal`).
-    time_limit : float or None
-        Seconds; running out gives "unknown".
-    budget_states : int or None
-        Most configurations expanded; running out gives "unknown".
-    progress : callable or None
-        Called now and then with the statistics so far.
+        Must be orthogonal (:func:`is_orthogonal`). Its ``tol`` gives every threshold.
+    budget : Budget or None
+        Spent once per configuration expanded and checked for the time; running out gives
+        "unknown" with the budget's reason. Its progress callback gets the statistics every
+        few hundred configurations. ``None``: no limit.
     accept : callable or None
         Called with each separating direction found; the search ends at the first one
         accepted (default: the first one) and goes on past the others.
@@ -307,21 +342,36 @@ def search_moves(
     SearchResult
         ``path``: the configurations after each move (normalised); ``direction``: the escape
         (the moving group along one axis); ``stats["nodes"]`` counts configurations expanded,
-        ``stats["moves"]`` the moves of the path.
+        ``stats["moves"]`` the moves of the path; ``reason`` for "unknown".
+
+        For "interlocked" (and only when ``accept`` rejected no separation: otherwise the
+        set is not escape-free) ``certificate`` is the closed set of configurations::
+
+            {"kind": "closed_moves", "parts": [names in system order], "base": name,
+             "step": s or None, "start": [offset per part],
+             "configurations": [[offset per part] per configuration]}
+
+        Offsets are each part's offset from its placement in the input, in the user's units;
+        on a lattice (``step`` a number) they are whole numbers of steps (offset ``step * n``,
+        so a checker can be exact). ``start`` is where the search began (one of the
+        configurations). Beyond :data:`CERTIFICATE_LIMIT` configurations there is no
+        certificate and ``stats["certificate"]`` is ``"too large"``.
     """
     boxes = _as_boxes(system)
     if boxes is None:
         raise ValueError("search_moves needs an orthogonal assembly (axis-aligned boxes)")
+    budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
-    deadline = None if time_limit is None else t0 + time_limit
+    tol = system.tol
     D, k, base = system.dimension, len(system.names), system.base
     stats: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles), "utests": 0}
     lattice = _lattice(system, boxes)
     exact = lattice is not None
-    unit = lattice if lattice is not None else 1.0
+    unit = _unit(system, lattice)
     stats["exact"] = exact
-    pairs = _Pairs(boxes, k, D, unit, exact)
+    pairs = _Pairs(boxes, k, D, unit, exact, tol)
     eps = pairs.eps
+    key_step = tol.length / unit  # configurations closer than this are one
     plist = sorted(pairs.lo)
     ndir = 2 * D
 
@@ -334,7 +384,7 @@ def search_moves(
     def key(state: State) -> State:
         if exact:
             return state
-        return tuple(tuple(round(v * unit * KEY_SCALE) for v in p) for p in state)
+        return tuple(tuple(round(v / key_step) for v in p) for p in state)
 
     P0 = _positions(system, system.start) / unit
     start: State = tuple(
@@ -354,111 +404,151 @@ def search_moves(
     cache_get = pairs.cache.get
     members_of: dict[int, list[int]] = {}
     crossing_of: dict[int, list[tuple[int, int]]] = {}
-    while queue:
-        if deadline is not None and time.perf_counter() > deadline:
-            stats["frontier"] = len(queue)
-            return finish("unknown")
-        if budget_states is not None and stats["nodes"] >= budget_states:
-            stats["frontier"] = len(queue)
-            return finish("unknown")
-        node = queue.popleft()
-        pos = parent[node][1]
-        stats["nodes"] += 1
-        if progress is not None and stats["nodes"] % 200 == 0:
-            progress({**stats, "frontier": len(queue)})
-        # per pair: free distances; per direction: who blocks whom (adj[e][i] bits j)
-        pair_dist = []
-        adj = [[0] * k for _ in range(ndir)]
-        for i, j in plist:
-            hit = cache_get((i, j, pos[i], pos[j]))
-            dd, blocked = hit if hit is not None else pairs.dist(i, j, pos[i], pos[j])
-            pair_dist.append(dd)
-            for e in blocked:
-                adj[e][i] |= 1 << j  # i moving along e pushes j
-                adj[e ^ 1][j] |= 1 << i  # j moving against e pushes i
-        dist: FloatArray | None = None
-        for e in range(ndir):
-            a, s = e // 2, (1 if e % 2 == 0 else -1)
-            ak = tuple(adj[e])
-            masks = _groups_of(ak, base)
-            if not masks:
-                continue
-            # per group the least distance of a member to a part outside
-            if len(masks) * k < VECTOR_GROUPS:
-                reach = []
-                for g in masks:
-                    cross = crossing_of.get(g)
-                    if cross is None:
-                        cross = crossing_of[g] = _crossing(g, incident, k)
-                    reach.append(min([pair_dist[idx][e ^ f] for idx, f in cross], default=np.inf))
-            else:  # all groups at once; dist[e, i, j]: how far i may move along e before j
-                if dist is None:
-                    dist = np.full((ndir, k, k), np.inf)
-                    PD = np.array(pair_dist)
-                    dist[:, pair_i, pair_j] = PD.T
-                    dist[:, pair_j, pair_i] = PD[:, flip].T
-                G = _group_matrix(ak, base)
-                across = G[:, :, None] & ~G[:, None, :]
-                reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
-            for g, t_max in zip(masks, reach, strict=True):
-                if t_max <= eps:
+    rejected = False  # an escape that ``accept`` turned down: the set is not escape-free
+    try:
+        budget.check()
+        while queue:
+            budget.spend()
+            node = queue.popleft()
+            pos = parent[node][1]
+            stats["nodes"] += 1
+            if stats["nodes"] % 200 == 0:
+                budget.report({**stats, "frontier": len(queue)})
+            # per pair: free distances; per direction: who blocks whom (adj[e][i] bits j)
+            pair_dist = []
+            adj = [[0] * k for _ in range(ndir)]
+            for i, j in plist:
+                hit = cache_get((i, j, pos[i], pos[j]))
+                dd, blocked = hit if hit is not None else pairs.dist(i, j, pos[i], pos[j])
+                pair_dist.append(dd)
+                for e in blocked:
+                    adj[e][i] |= 1 << j  # i moving along e pushes j
+                    adj[e ^ 1][j] |= 1 << i  # j moving against e pushes i
+            dist: FloatArray | None = None
+            for e in range(ndir):
+                a, s = e // 2, (1 if e % 2 == 0 else -1)
+                ak = tuple(adj[e])
+                masks = _groups_of(ak, base)
+                if not masks:
                     continue
-                members = members_of.get(g)
-                if members is None:
-                    members = members_of[g] = [i for i in range(k) if g >> i & 1]
-                if t_max == np.inf:
-                    u = np.zeros(system.d)
-                    for part in members:
-                        u[system.columns[part] + a] = s
-                    u /= np.linalg.norm(u)
-                    if accept is not None and not accept(u):
+                # per group the least distance of a member to a part outside
+                if len(masks) * k < VECTOR_GROUPS:
+                    reach = []
+                    for g in masks:
+                        cross = crossing_of.get(g)
+                        if cross is None:
+                            cross = crossing_of[g] = _crossing(g, incident, k)
+                        reach.append(
+                            min([pair_dist[idx][e ^ f] for idx, f in cross], default=np.inf)
+                        )
+                else:  # all groups at once; dist[e, i, j]: how far i may move along e before j
+                    budget.check()
+                    if dist is None:
+                        dist = np.full((ndir, k, k), np.inf)
+                        PD = np.array(pair_dist)
+                        dist[:, pair_i, pair_j] = PD.T
+                        dist[:, pair_j, pair_i] = PD[:, flip].T
+                    G = _group_matrix(ak, base)
+                    across = G[:, :, None] & ~G[:, None, :]
+                    reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
+                for g, t_max in zip(masks, reach, strict=True):
+                    if t_max <= eps:
                         continue
-                    path = []
-                    cur: State | None = node
-                    while cur is not None:
-                        prev, Q = parent[cur]
-                        path.append(_config(system, np.array(Q, dtype=np.float64) * unit))
-                        cur = prev
-                    path.reverse()
-                    stats["frontier"] = len(queue)
-                    stats["moves"] = len(path) - 1
-                    return finish("disassemblable", path=path, direction=u)
-                steps: Any
-                if t_max <= small_steps:
-                    # lattice: every whole step is a configuration of the edge (BurrTools' moves)
-                    steps = range(1, int(t_max) + 1)
-                else:
-                    # stops: every alignment of a moving face with a standing one, up to t_max
-                    stops: set[float] = set()
-                    crossing = [
-                        (idx, i) for i in members for idx, j, _ in incident[i] if not g >> j & 1
-                    ]
-                    for idx, i in crossing:
-                        pi, pj = plist[idx]
-                        fa = pairs.face_list(pi, pj, a)
-                        ya = pos[pi][a] - pos[pj][a]
-                        if (pi == i) == (s > 0):
-                            lo_i = bisect_right(fa, ya + eps)
-                            hi_i = bisect_right(fa, ya + t_max + eps)
-                            stops.update(f - ya for f in fa[lo_i:hi_i])
-                        else:
-                            lo_i = bisect_left(fa, ya - t_max - eps)
-                            hi_i = bisect_left(fa, ya - eps)
-                            stops.update(ya - f for f in fa[lo_i:hi_i])
-                    steps = sorted(stops if exact else {round(t, 9) for t in stops})
-                for t in steps:
-                    q = list(pos)
-                    st = s * t
-                    for i in members:
-                        p = q[i]
-                        q[i] = (*p[:a], p[a] + st, *p[a + 1 :])
-                    nq = tuple(q)
-                    kq = nq if exact else key(nq)
-                    if kq not in parent:
-                        parent[kq] = (node, nq)
-                        queue.append(kq)
+                    members = members_of.get(g)
+                    if members is None:
+                        members = members_of[g] = [i for i in range(k) if g >> i & 1]
+                    if t_max == np.inf:
+                        u = np.zeros(system.d)
+                        for part in members:
+                            u[system.columns[part] + a] = s
+                        u /= np.linalg.norm(u)
+                        if accept is not None and not accept(u):
+                            rejected = True
+                            continue
+                        path = []
+                        cur: State | None = node
+                        while cur is not None:
+                            prev, Q = parent[cur]
+                            path.append(_config(system, np.array(Q, dtype=np.float64) * unit))
+                            cur = prev
+                        path.reverse()
+                        stats["frontier"] = len(queue)
+                        stats["moves"] = len(path) - 1
+                        return finish("disassemblable", path=path, direction=u)
+                    steps: Any
+                    if t_max <= small_steps:
+                        # lattice: every whole step is a configuration of the edge (BurrTools)
+                        steps = range(1, int(t_max) + 1)
+                    else:
+                        # stops: every alignment of a moving face with a standing one
+                        stops: dict[Any, float] = {}
+                        crossing = [
+                            (idx, i) for i in members for idx, j, _ in incident[i] if not g >> j & 1
+                        ]
+                        for idx, i in crossing:
+                            pi, pj = plist[idx]
+                            fa = pairs.face_list(pi, pj, a)
+                            ya = pos[pi][a] - pos[pj][a]
+                            if (pi == i) == (s > 0):
+                                lo_i = bisect_right(fa, ya + eps)
+                                hi_i = bisect_right(fa, ya + t_max + eps)
+                                found = [f - ya for f in fa[lo_i:hi_i]]
+                            else:
+                                lo_i = bisect_left(fa, ya - t_max - eps)
+                                hi_i = bisect_left(fa, ya - eps)
+                                found = [ya - f for f in fa[lo_i:hi_i]]
+                            for t in found:  # one stop per alignment (within the tolerance)
+                                stops.setdefault(t if exact else round(t / key_step), t)
+                        steps = sorted(stops.values())
+                    for t in steps:
+                        q = list(pos)
+                        st = s * t
+                        for i in members:
+                            p = q[i]
+                            q[i] = (*p[:a], p[a] + st, *p[a + 1 :])
+                        nq = tuple(q)
+                        kq = nq if exact else key(nq)
+                        if kq not in parent:
+                            parent[kq] = (node, nq)
+                            queue.append(kq)
+    except Exhausted as exc:
+        stats["frontier"] = len(queue)
+        return finish("unknown", reason=exc.reason.value)
     stats["frontier"] = 0
-    return finish("interlocked")
+    certificate = None
+    if rejected:
+        stats["certificate"] = "escapes rejected"
+    elif len(parent) > CERTIFICATE_LIMIT:
+        stats["certificate"] = "too large"
+    else:
+        certificate = _certificate(system, [p for _, p in parent.values()], start, lattice)
+    return finish("interlocked", certificate=certificate)
+
+
+def _certificate(
+    system: TranslationalSystem,
+    states: list[tuple[tuple[float, ...], ...]],
+    start: tuple[tuple[float, ...], ...],
+    lattice: int | None,
+) -> dict[str, Any]:
+    """The closed set of configurations in the user's units (whole steps on a lattice)."""
+    if lattice is not None:  # positions are already whole numbers of steps
+        configurations: list[Any] = [[list(map(int, p)) for p in q] for q in states]
+        first: Any = [list(map(int, p)) for p in start]
+        step: float | None = 1.0 / lattice
+    else:
+        scale = system.scale
+        configurations = (np.array(states, dtype=np.float64) * scale).tolist()
+        first = (np.array(start, dtype=np.float64) * scale).tolist()
+        step = None
+    return {
+        "kind": "closed_moves",
+        "parts": list(system.names),
+        "base": system.names[system.base],
+        "step": step,
+        "start": first,
+        "configurations": configurations,
+    }
 
 
 def contact_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
@@ -480,8 +570,8 @@ def contact_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
         raise ValueError("contact_pairs needs an orthogonal assembly (axis-aligned boxes)")
     D, k = system.dimension, len(system.names)
     lattice = _lattice(system, boxes)
-    unit = lattice if lattice is not None else 1.0
-    pairs = _Pairs(boxes, k, D, unit, lattice is not None)
+    unit = _unit(system, lattice)
+    pairs = _Pairs(boxes, k, D, unit, lattice is not None, system.tol)
     P = _positions(system, system.start) / unit
     if lattice is not None:
         P = np.round(P)

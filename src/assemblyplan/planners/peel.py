@@ -37,6 +37,7 @@ import numpy as np
 
 from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import Tolerance
 
 __all__ = ["expand_frame", "frame_name", "separator_split"]
 
@@ -93,13 +94,14 @@ def frame_name(assembly: Assembly, parts: Sequence[str]) -> str:
 
 
 def expand_frame(
-    tree: PlanNode, name: str, frame: Sequence[str], tail: PlanNode
+    tree: PlanNode, name: str, frame: Sequence[str], tail: PlanNode, tol: Tolerance
 ) -> PlanNode | None:
     """The plan ``tree`` (with the frame as the one part ``name``) for the real parts: the
     frame part's offsets and velocities given to each of ``frame``, and the node where the
     frame part is left alone (a child of its own, or the group it escapes alone in) replaced
-    by ``tail``, the frame's own plan. ``None`` when the frame part is never left alone (some
-    group did not come off it)."""
+    by ``tail``, the frame's own plan (which must start where the groups leave the frame, up
+    to ``tol.roundoff``). ``None`` when the frame part is never left alone (some group did not
+    come off it)."""
     done = [False]
 
     def walk(node: PlanNode) -> PlanNode:
@@ -107,7 +109,8 @@ def expand_frame(
             done[0] = True
             start = node.path[-1][name]
             if any(
-                float(np.max(np.abs(np.subtract(tail.path[0][n], start)))) > 1e-12 for n in frame
+                float(np.max(np.abs(np.subtract(tail.path[0][n], start)))) > tol.roundoff
+                for n in frame
             ):
                 raise ValueError("the frame's plan does not start where the groups leave it")
             return tail

@@ -10,7 +10,8 @@ A segment ``x(t) = a + t (b - a)``, ``t`` in ``[0, 1]``, meets the interior of a
 ``K = {y : N y <= c}`` of the pair ``(i, j)`` (unit normals ``N``; ``y = p_i - p_j``) exactly
 when some ``t`` has ``N_f y(t) < c_f`` on every facet ``f``: an interval of ``t`` per facet,
 intersected. With a margin ``eps`` (every facet by more than ``eps``), a segment passed as
-free penetrates no obstacle by more than ``eps``: the verifier's measure of overlap. Box
+free penetrates no obstacle by more than ``eps``: the verifier's measure of overlap. The
+margin is a tenth of the contact tolerance, ``system.tol.contact / 10``, unless given. Box
 obstacles are tested all at once per axis (slabs), others facet by facet.
 
 Examples
@@ -39,16 +40,20 @@ from numpy.typing import NDArray
 
 from assemblyplan.constraints.translational import TranslationalSystem
 
-__all__ = ["SHORTCUT_MARGIN", "segment_free", "shortcut_path"]
+__all__ = ["segment_free", "shortcut_margin", "shortcut_path"]
 
 FloatArray = NDArray[np.float64]
-SHORTCUT_MARGIN = 1e-10
-"""Penetration a shortcut may have (normalised units): a tenth of the verifier's ``1e-9``."""
 
 
 _Table = tuple[
     NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray, FloatArray, NDArray[np.intp]
 ]
+
+
+def shortcut_margin(system: TranslationalSystem) -> float:
+    """Penetration a shortcut may have (normalised units): a tenth of the contact tolerance
+    the verifier accepts, ``system.tol.contact / 10``."""
+    return system.tol.contact / 10
 
 
 def _box_table(system: TranslationalSystem) -> _Table:
@@ -72,11 +77,13 @@ def segment_free(
     system: TranslationalSystem,
     a: FloatArray,
     b: FloatArray,
-    eps: float = SHORTCUT_MARGIN,
+    eps: float | None = None,
     _table: _Table | None = None,
 ) -> bool:
     """Whether the straight motion from ``a`` to ``b`` meets no obstacle's interior by more
-    than ``eps`` (normalised units)."""
+    than ``eps`` (normalised units; ``None``: :func:`shortcut_margin`)."""
+    if eps is None:
+        eps = shortcut_margin(system)
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     if system.boxes is not None:
         pv, qv, shift, lo, hi, cols = _table if _table is not None else _box_table(system)
@@ -120,11 +127,14 @@ def segment_free(
 
 
 def shortcut_path(
-    system: TranslationalSystem, points: Sequence[FloatArray], eps: float = SHORTCUT_MARGIN
+    system: TranslationalSystem, points: Sequence[FloatArray], eps: float | None = None
 ) -> list[FloatArray]:
     """The path with every stretch that one free straight segment can replace replaced: from
     each kept waypoint, on to the last of the following ones that a free segment reaches
-    without a blocked one before it. The ends stay."""
+    without a blocked one before it (by more than ``eps``; ``None``: :func:`shortcut_margin`).
+    The ends stay."""
+    if eps is None:
+        eps = shortcut_margin(system)
     pts = [np.asarray(p, dtype=np.float64) for p in points]
     if len(pts) <= 2:
         return pts

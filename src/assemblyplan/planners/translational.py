@@ -39,42 +39,35 @@ from __future__ import annotations
 import heapq
 import time
 from collections import deque
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
-from assemblyplan.lp.difference import (
-    DifferenceSystem,
-    as_difference,
-    difference_bounds,
-    difference_point,
-    recession_direction,
+from assemblyplan.budget import Budget, Exhausted, Reason
+from assemblyplan.constraints.cells import (
+    CellOracle,
+    UndecidedLP,
+    is_difference_system,
+    make_oracle,
 )
-from assemblyplan.lp.feasibility import feasible_point
-from assemblyplan.lp.highs import HighsBackend, default_backend
-from assemblyplan.lp.outcome import UStatus
-from assemblyplan.lp.status import LPStatus
-from assemblyplan.lp.unboundedness import unboundedness_test
-from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
+from assemblyplan.lp.highs import HighsBackend
 
 __all__ = [
     "SearchResult",
     "SearchRun",
     "is_difference_system",
-    "make_oracle",
     "reduced_start_pairs",
     "search",
     "trace_path",
+    "walk",
 ]
 
 FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
-INTERIOR_MARGIN = 1e-6
-"""Depth (normalised units) by which a cell must reach into an obstacle to "meet its interior"."""
 
 
 class _Frontier:
@@ -113,7 +106,7 @@ def walk(
     successors: Callable[[Node], Iterator[tuple[Node, FloatArray]]],
     visit: Callable[[Node, int], SearchResult | None],
     order: str,
-    budget: Callable[[], None],
+    budget: Budget,
 ) -> SearchResult | None:
     """Visit the D-nodes reachable from ``first`` in ``order``; ``None`` when all are done.
 
@@ -126,7 +119,7 @@ def walk(
     490 expansions instead of 3,993). Breadth and best first keep a frontier; depth first
     keeps a stack of successor generators, so a node's successors are built only as far as
     they are taken. All three visit every reachable node before giving up: the answer
-    "interlocked" does not depend on the order.
+    "interlocked" does not depend on the order. ``budget.check()`` before every expansion.
     """
     if order == "depth":
         done = visit(first, 0)
@@ -134,7 +127,7 @@ def walk(
             return done
         stack = [(first, successors(first))]
         while stack:
-            budget()
+            budget.check()
             node, gen = stack[-1]
             nxt = next(gen, None)
             if nxt is None:
@@ -155,7 +148,7 @@ def walk(
     if done is not None:
         return done
     while queue:
-        budget()
+        budget.check()
         node, depth = queue.pop()
         for succ, door in successors(node):
             if succ not in parent:
@@ -165,10 +158,6 @@ def walk(
                     return done
                 queue.push(succ, depth + 1)
     return None
-
-
-class _Undecided(Exception):
-    """An LP could not be decided: the search cannot claim exhaustiveness."""
 
 
 @dataclass
@@ -185,228 +174,43 @@ class SearchResult:
         The unbounded direction of the last cell.
     stats : dict
         ``nodes`` (D-nodes visited), ``utests``, ``lp_calls``, ``frontier``, ``seconds``,
-        ``start_active`` (obstacles active in the reduced start node) and ``obstacles``.
+        ``start_active`` (obstacles active in the reduced start node) and ``obstacles``;
+        ``undecided`` when an LP was left undecided.
+    reason : str or None
+        Why the verdict is ``"unknown"`` (a :class:`assemblyplan.budget.Reason` value).
+    certificate : dict or None
+        Evidence for ``"interlocked"`` that the verifier re-checks without the planners,
+        where the search can give one (the group-move search: its closed set).
     """
 
     verdict: str
     path: list[FloatArray] = field(default_factory=list)
     direction: FloatArray | None = None
     stats: dict[str, Any] = field(default_factory=dict)
+    reason: str | None = None
+    certificate: dict[str, Any] | None = None
 
 
-class _Cells:
-    """LP questions about cells, with counters."""
-
-    def __init__(
-        self,
-        system: TranslationalSystem,
-        tol: Tolerance,
-        backend: HighsBackend,
-        method: str = "new",
-    ) -> None:
-        self.system, self.tol, self.backend, self.method = system, tol, backend, method
-        self.lp_calls = 0
-        self.utests = 0
-        self.utest_seconds = 0.0
-
-    def rows(self, node: Node) -> tuple[FloatArray, FloatArray]:
-        obs = self.system.obstacles
-        if not node:
-            return np.zeros((0, self.system.d)), np.zeros(0)
-        items = sorted(node)
-        A = np.array([obs[o].rows[f] for o, f in items])
-        b = np.array([obs[o].rhs[f] for o, f in items])
-        return A, b
-
-    def point(self, A: FloatArray, b: FloatArray) -> FloatArray | None:
-        """A point of ``{A x >= b}``, ``None`` if empty; raises when undecided."""
-        if len(A) == 0:
-            return self.system.start.copy()
-        self.lp_calls += 1
-        r = feasible_point(A, b, tol=self.tol, backend=self.backend)
-        if r.status is LPStatus.FEASIBLE:
-            assert r.point is not None
-            return r.point
-        if r.status is LPStatus.INFEASIBLE:
-            return None
-        raise _Undecided()
-
-    def meets_interior(self, A: FloatArray, b: FloatArray, ob: Obstacle) -> bool:
-        """Whether ``{A x >= b}`` reaches into the interior of ``ob`` by the margin."""
-        A2 = np.vstack([A, -ob.rows]) if len(A) else -ob.rows
-        b2 = np.concatenate([b, -ob.rhs + INTERIOR_MARGIN])
-        return self.point(A2, b2) is not None
-
-    def first_met(
-        self,
-        A: FloatArray,
-        b: FloatArray,
-        obstacles: Sequence[Obstacle],
-        budget: Callable[[], None],
-        dsys: Any = None,
-    ) -> Obstacle | None:
-        """The first of ``obstacles`` whose interior ``{A x >= b}`` meets, or ``None``
-        (``dsys``: the rows as a difference system, used by the graph answers)."""
-        for ob in obstacles:
-            budget()
-            if self.meets_interior(A, b, ob):
-                return ob
-        return None
-
-    def unbounded(self, A: FloatArray) -> FloatArray | None:
-        self.utests += 1
-        if len(A) == 0:
-            u = np.zeros(self.system.d)
-            u[0] = 1.0
-            return u
-        t0 = time.perf_counter()
-        r = unboundedness_test(A, method=self.method, tol=self.tol, backend=self.backend)
-        self.utest_seconds += time.perf_counter() - t0
-        if r.status is UStatus.UNBOUNDED:
-            return r.direction
-        if r.status is UStatus.BOUNDED:
-            return None
-        raise _Undecided()
-
-
-class _GraphCells(_Cells):
-    """The same questions answered by graph algorithms (:mod:`assemblyplan.lp.difference`).
-
-    For orthogonal assemblies every cell is a difference system; a question the graph cannot
-    settle (a point or cycle failing its check, a row of another shape) goes to the LP.
-    """
-
-    def __init__(self, *args: Any, lp_utests: bool = False, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        self.graph_calls = 0
-        self.lp_utests = lp_utests  # "mixed": graph feasibility, the LP unboundedness test
-        self.blocks = np.arange(self.system.d) % self.system.dimension  # one block per axis
-        self._table: (
-            tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray, FloatArray] | None
-        ) = None
-
-    def point(self, A: FloatArray, b: FloatArray) -> FloatArray | None:
-        if len(A) == 0:
-            return self.system.start.copy()
-        dsys = as_difference(A, b, self.blocks)
-        if dsys is not None:
-            self.graph_calls += 1
-            r = difference_point(dsys, tol=self.tol)
-            if r.status is LPStatus.FEASIBLE:
-                assert r.point is not None
-                return r.point
-            if r.status is LPStatus.INFEASIBLE:
-                return None
-        return super().point(A, b)
-
-    def first_met(
-        self,
-        A: FloatArray,
-        b: FloatArray,
-        obstacles: Sequence[Obstacle],
-        budget: Callable[[], None],
-        dsys: DifferenceSystem | None = None,
-    ) -> Obstacle | None:
-        """All at once for box obstacles: a difference cell's projection on ``p_i - p_j`` is
-        the box of its per-axis bounds (longest paths), and it meets an obstacle's interior
-        exactly when that box reaches into the obstacle's by the margin on every axis.
-        ``dsys``: the rows already read as a difference system."""
-        table = self._box_table()
-        if table is None or not obstacles:
-            return super().first_met(A, b, obstacles, budget)
-        budget()
-        if len(A) == 0:
-            return obstacles[0]  # the whole space meets every obstacle
-        if dsys is None:
-            dsys = as_difference(A, b, self.blocks)
-        if dsys is None:
-            return super().first_met(A, b, obstacles, budget)
-        self.graph_calls += 1
-        ids = np.array([ob.id for ob in obstacles], dtype=np.intp)
-        pv, qv = table[0][ids], table[1][ids]
-        shift, lo, hi = table[2][ids], table[3][ids], table[4][ids]
-        bounds = difference_bounds(dsys, pv.ravel(), qv.ravel(), tol=self.tol)
-        if bounds is None:  # an empty cell: let the LP say what it says
-            return super().first_met(A, b, obstacles, budget)
-        ylo = bounds[0].reshape(pv.shape) + shift
-        yhi = bounds[1].reshape(pv.shape) + shift
-        m = INTERIOR_MARGIN
-        meets = ((ylo <= hi - m + 1e-12) & (yhi >= lo + m - 1e-12) & (lo + m <= hi - m)).all(axis=1)
-        hit = np.nonzero(meets)[0]
-        return obstacles[int(hit[0])] if len(hit) else None
-
-    def _box_table(
-        self,
-    ) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray, FloatArray] | None:
-        """Per obstacle and axis: the variables of ``p_i`` and ``p_j`` (``d`` for the base),
-        the base's offset folded in, and the box."""
-        sysm = self.system
-        if self._table is not None or sysm.boxes is None:
-            return self._table
-        D, n = sysm.dimension, len(sysm.obstacles)
-        pv = np.full((n, D), sysm.d, dtype=np.intp)
-        qv = np.full((n, D), sysm.d, dtype=np.intp)
-        shift = np.zeros((n, D))
-        for o, ob in enumerate(sysm.obstacles):
-            if ob.i in sysm.columns:
-                pv[o] = sysm.columns[ob.i] + np.arange(D)
-            else:
-                shift[o] += sysm.fixed
-            if ob.j in sysm.columns:
-                qv[o] = sysm.columns[ob.j] + np.arange(D)
-            else:
-                shift[o] -= sysm.fixed
-        box_lo, box_hi = sysm.boxes
-        self._table = (pv, qv, shift, box_lo, box_hi)
-        return self._table
-
-    def unbounded(self, A: FloatArray) -> FloatArray | None:
-        dsys = as_difference(A, np.zeros(len(A))) if len(A) and not self.lp_utests else None
-        if dsys is None:
-            return super().unbounded(A)
-        self.utests += 1
-        self.graph_calls += 1
-        t0 = time.perf_counter()
-        u = recession_direction(dsys)
-        self.utest_seconds += time.perf_counter() - t0
-        return u
-
-
-def is_difference_system(system: TranslationalSystem) -> bool:
-    """Whether every obstacle facet bounds one difference of two coordinates (orthogonal parts).
-
-    Examples
-    --------
-    >>> from assemblyplan.problem import make_assembly, spatial_part
-    >>> from assemblyplan.constraints.translational import compile_translational
-    >>> asm = make_assembly("pair", 3, [spatial_part("A", boxes=[[0, 0, 0, 1, 1, 1]]),
-    ...                                spatial_part("B", boxes=[[1, 0, 0, 2, 1, 1]])])
-    >>> is_difference_system(compile_translational(asm))
-    True
-    """
-    if system.boxes is not None:
-        return True
-    return all(as_difference(ob.rows, ob.rhs) is not None for ob in system.obstacles)
-
-
-def _satisfied_facets(ob: Obstacle, x: FloatArray, slack: float = 1e-12) -> list[int]:
+def _satisfied_facets(ob: Obstacle, x: FloatArray, slack: float) -> list[int]:
+    """The facets of ``ob`` that ``x`` satisfies within ``slack``, most satisfied first."""
     vals = ob.rows @ x - ob.rhs
     order = np.argsort(-vals)
     return [int(f) for f in order if vals[f] >= -slack]
 
 
 def _generate(
-    cells: _Cells,
+    cells: CellOracle,
     node: Node,
     anchor_rows: tuple[FloatArray, FloatArray],
-    budget: Callable[[], None],
+    budget: Budget,
 ) -> Iterator[Node]:
     """Complete ``node`` by constraint generation: add met inactive obstacles, branching over
     the facets that keep the anchor (a door or the start point) nonempty."""
     system = cells.system
     A, b = cells.rows(node)
     active = {o for o, _ in node}
-    met = cells.first_met(A, b, [ob for ob in system.obstacles if ob.id not in active], budget)
+    inactive = [ob for ob in system.obstacles if ob.id not in active]
+    met = cells.first_met(A, b, inactive, budget=budget)
     if met is None:
         yield node
         return
@@ -438,7 +242,7 @@ def _anchor_point(anchor_rows: tuple[FloatArray, FloatArray]) -> FloatArray | No
     return np.asarray(ab[:d])
 
 
-def _reduce(cells: _Cells, node: Node, budget: Callable[[], None]) -> Node:
+def _reduce(cells: CellOracle, node: Node, budget: Budget) -> Node:
     """Drop every active constraint whose removal keeps the cell clear of all inactive obstacles."""
     system = cells.system
     current = set(node)
@@ -447,40 +251,28 @@ def _reduce(cells: _Cells, node: Node, budget: Callable[[], None]) -> Node:
         A, b = cells.rows(trial)
         active = {o for o, _ in trial}
         inactive = [ob for ob in system.obstacles if ob.id not in active]
-        if cells.first_met(A, b, inactive, budget) is None:
+        if cells.first_met(A, b, inactive, budget=budget) is None:
             current.discard(item)
     return frozenset(current)
 
 
-def make_oracle(
-    system: TranslationalSystem,
-    cells: str,
-    unbounded_test: str,
-    tol: Tolerance,
-    backend: HighsBackend | None,
-) -> _Cells:
-    """The cell questions of a search, answered as ``cells`` says (see :func:`search`)."""
-    be = backend if backend is not None else default_backend()
-    if cells not in ("auto", "lp", "graph", "mixed"):
-        raise ValueError(f"cells must be 'auto', 'lp', 'graph' or 'mixed'; got {cells!r}")
-    if cells in ("graph", "mixed") or (cells == "auto" and is_difference_system(system)):
-        return _GraphCells(system, tol, be, unbounded_test, lp_utests=cells == "mixed")
-    return _Cells(system, tol, be, unbounded_test)
-
-
 class SearchRun:
-    """The clock, budget and statistics of one D-node search."""
+    """The budget, clock and statistics of one D-node search.
 
-    def __init__(self, oracle: _Cells, time_limit: float | None, stats: dict[str, Any]):
-        self.oracle, self.stats = oracle, stats
+    Parameters
+    ----------
+    oracle : CellOracle
+        Answers the search's cell questions; its counters go into the statistics.
+    budget : Budget
+        Spent once per D-node visited, checked in the inner loops.
+    stats : dict
+        The statistics, filled in as the search goes.
+    """
+
+    def __init__(self, oracle: CellOracle, budget: Budget, stats: dict[str, Any]):
+        self.oracle, self.budget, self.stats = oracle, budget, stats
         self.t0 = time.perf_counter()
-        self.deadline = None if time_limit is None else self.t0 + time_limit
         self.calls0 = oracle.backend.calls
-
-    def budget(self) -> None:
-        """Raise :class:`TimeoutError` when the time limit has passed."""
-        if self.deadline is not None and time.perf_counter() > self.deadline:
-            raise TimeoutError
 
     def finish(self, verdict: str, **kw: Any) -> SearchResult:
         """The result, with the oracle's counters and the time in the statistics."""
@@ -489,32 +281,42 @@ class SearchRun:
             utests=o.utests,
             utest_seconds=o.utest_seconds,
             lp_calls=o.backend.calls - self.calls0,
-            graph_calls=getattr(o, "graph_calls", 0),
-            cells="graph" if isinstance(o, _GraphCells) else "lp",
+            graph_calls=o.graph_calls,
+            cells=o.kind,
             seconds=time.perf_counter() - self.t0,
         )
         return SearchResult(verdict, stats=self.stats, **kw)
+
+    def stop(self, exc: Exception) -> SearchResult:
+        """The ``"unknown"`` result for a budget run out (:class:`Exhausted`) or an LP left
+        undecided (:class:`UndecidedLP`); the reason is a :class:`Reason` value."""
+        if isinstance(exc, Exhausted):
+            self.stats.setdefault("frontier", -1)
+            return self.finish("unknown", reason=exc.reason.value)
+        self.stats["undecided"] = True
+        return self.finish("unknown", reason=Reason.UNDECIDED_LP.value)
 
     def visitor(
         self,
         rows: Callable[[Node], tuple[FloatArray, FloatArray]],
         parent: dict[Node, tuple[Node | None, FloatArray]],
-        budget_cells: int | None,
-        progress: Callable[[dict[str, Any]], None] | None,
         accept: Callable[[FloatArray], bool] | None,
     ) -> Callable[[Node, int], SearchResult | None]:
-        """The ``visit`` of :func:`walk`: count the node, stop at ``budget_cells``, report
-        progress, and give the node's cell (``rows``) the unboundedness test; the result when
-        the cell is unbounded in a direction ``accept`` takes, else ``None``."""
-        stats, oracle = self.stats, self.oracle
+        """The ``visit`` of :func:`walk`: count the node (``budget.spend()``, which raises
+        :class:`Exhausted` once the budget is gone), report progress (``budget.report``), and
+        give the node's cell (``rows``) the unboundedness test; the result when the cell is
+        unbounded in a direction ``accept`` takes, else ``None``."""
+        stats, oracle, budget = self.stats, self.oracle, self.budget
 
         def visit(node: Node, pending: int) -> SearchResult | None:
             stats["nodes"] += 1
-            if budget_cells is not None and stats["nodes"] > budget_cells:
+            try:
+                budget.spend()
+            except Exhausted:
                 stats["frontier"] = pending
-                return self.finish("unknown")
-            if progress is not None and stats["nodes"] % 25 == 0:
-                progress({**stats, "frontier": pending, "utests": oracle.utests})
+                raise
+            if stats["nodes"] % 25 == 0:
+                budget.report({**stats, "frontier": pending, "utests": oracle.utests})
             A, _ = rows(node)
             u = oracle.unbounded(A)
             if u is not None and (accept is None or accept(u)):
@@ -540,12 +342,9 @@ def trace_path(parent: dict[Node, tuple[Node | None, FloatArray]], node: Node) -
 def search(
     system: TranslationalSystem,
     *,
+    budget: Budget | None = None,
     reduction: bool = True,
-    time_limit: float | None = None,
-    budget_cells: int | None = None,
-    tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
-    progress: Callable[[dict[str, Any]], None] | None = None,
     accept: Callable[[FloatArray], bool] | None = None,
     unbounded_test: str = "new",
     order: str = "breadth",
@@ -556,16 +355,15 @@ def search(
     Parameters
     ----------
     system : TranslationalSystem
+        Its ``tol`` decides every cell question (``tol.interior_margin``: how deep a cell
+        must reach into an obstacle to meet its interior).
+    budget : Budget or None
+        Spent once per D-node visited (the cell count), checked in the inner loops; its
+        progress callback gets the statistics every 25 D-nodes. Running out gives "unknown"
+        with the reason. ``None``: no limit.
     reduction : bool
         D-node reduction (§4.3.5). Without it every obstacle stays active.
-    time_limit : float or None
-        Seconds; running out gives "unknown".
-    budget_cells : int or None
-        Most D-nodes visited; running out gives "unknown".
-    tol : Tolerance
     backend : HighsBackend or None
-    progress : callable or None
-        Called now and then with the statistics so far.
     accept : callable or None
         Called with the direction of each unbounded cell found; the search ends at the first
         one accepted (default: the first one) and goes on past the others.
@@ -582,16 +380,20 @@ def search(
         constraints (:mod:`assemblyplan.lp.difference`; orthogonal assemblies, anything else
         falls back to LPs); ``"mixed"``: graph feasibility, the LP unboundedness test (to
         measure the tests of §3 on orthogonal assemblies); ``"auto"``: graph when every facet
-        is a difference constraint.
+        is a difference constraint (:func:`assemblyplan.constraints.cells.make_oracle`).
 
     Returns
     -------
     SearchResult
+        ``reason`` is ``"time_limit"`` or ``"cell_budget"`` when the budget ran out,
+        ``"undecided_lp"`` (and ``stats["undecided"]``) when an LP was undecided; no
+        certificate.
     """
-    oracle = make_oracle(system, cells, unbounded_test, tol, backend)
+    budget = Budget() if budget is None else budget
+    oracle = make_oracle(system, cells, unbounded_test, backend)
     stats: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles)}
-    run = SearchRun(oracle, time_limit, stats)
-    budget, finish = run.budget, run.finish
+    run = SearchRun(oracle, budget, stats)
+    finish = run.finish
 
     start = system.start
     # anchor of the start node: the start point itself, as the box x = start
@@ -604,7 +406,7 @@ def search(
         else:
             items = []
             for ob in system.obstacles:
-                fs = _satisfied_facets(ob, start)
+                fs = _satisfied_facets(ob, start, system.tol.roundoff)
                 items.append((ob.id, fs[0]))
             first = frozenset(items)
         stats["start_active"] = len(first)
@@ -613,7 +415,7 @@ def search(
         stats["start_pairs"] = [[system.names[i], system.names[j]] for i, j in pairs]
         parent: dict[Node, tuple[Node | None, FloatArray]] = {first: (None, start.copy())}
 
-        visit = run.visitor(oracle.rows, parent, budget_cells, progress, accept)
+        visit = run.visitor(oracle.rows, parent, accept)
 
         def successors(node: Node) -> Iterator[tuple[Node, FloatArray]]:
             for succ, door in _successors(oracle, node, reduction, budget):
@@ -625,25 +427,23 @@ def search(
             return done
         stats["frontier"] = 0
         return finish("interlocked")
-    except TimeoutError:
-        stats["frontier"] = -1
-        return finish("unknown")
-    except _Undecided:
-        stats["undecided"] = True
-        return finish("unknown")
+    except (Exhausted, UndecidedLP) as exc:
+        return run.stop(exc)
 
 
 def reduced_start_pairs(
     system: TranslationalSystem,
     *,
+    budget: Budget | None = None,
     cells: str = "auto",
-    tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
 ) -> list[tuple[int, int]] | None:
     """The pairs of parts with a constraint in the reduced start D-node (paper §4.3.5, Fig. 7c).
 
     This is the paper's "reduced D-node graph" of the start configuration: parts as nodes, an
-    edge for every pair whose constraint the start cell needs. ``None`` when an LP was undecided.
+    edge for every pair whose constraint the start cell needs. ``None`` when an LP was
+    undecided. ``budget`` is checked as the start node is built (no D-node is visited, so
+    none is spent); running out raises :class:`assemblyplan.budget.Exhausted`.
 
     Examples
     --------
@@ -653,23 +453,20 @@ def reduced_start_pairs(
     >>> reduced_start_pairs(compile_translational(make_assembly("row", 3, row)))
     [(0, 1), (1, 2)]
     """
-    oracle = make_oracle(system, cells, "new", tol, backend)
+    budget = Budget() if budget is None else budget
+    oracle = make_oracle(system, cells, "new", backend)
     eye = np.eye(system.d)
     anchor = (np.vstack([eye, -eye]), np.concatenate([system.start, -system.start]))
-
-    def budget() -> None:
-        return None
-
     try:
         first = _reduce(oracle, next(_generate(oracle, frozenset(), anchor, budget)), budget)
-    except _Undecided:
+    except UndecidedLP:
         return None
     obs = system.obstacles
     return sorted({(obs[o].i, obs[o].j) for o, _ in first})
 
 
 def _successors(
-    cells: _Cells, node: Node, reduction: bool, budget: Callable[[], None]
+    cells: CellOracle, node: Node, reduction: bool, budget: Budget
 ) -> Iterator[tuple[Node, FloatArray]]:
     system = cells.system
     A, b = cells.rows(node)
@@ -678,7 +475,7 @@ def _successors(
         for g in range(len(ob.rhs)):
             if g == f:
                 continue
-            budget()
+            budget.check()
             door_A = np.vstack([A, ob.rows[g : g + 1]])
             door_b = np.concatenate([b, ob.rhs[g : g + 1]])
             if cells.point(door_A, door_b) is None:

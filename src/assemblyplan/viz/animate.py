@@ -61,15 +61,8 @@ import numpy as np
 from assemblyplan.errors import InputError
 from assemblyplan.plan import Plan
 from assemblyplan.problem import Assembly
-from assemblyplan.viz.draw import (
-    INSTALL_HINT,
-    Scene,
-    arrow_starts,
-    check_dimension,
-    new_figure,
-    require_matplotlib,
-    scene_limits,
-)
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.viz.draw import Scene
 from assemblyplan.viz.draw3d import (
     VIEW,
     Scene3D,
@@ -78,6 +71,14 @@ from assemblyplan.viz.draw3d import (
     content_points,
     fit_limits,
     projected_aspect,
+)
+from assemblyplan.viz.frame import (
+    INSTALL_HINT,
+    arrow_starts,
+    check_dimension,
+    new_figure,
+    require_matplotlib,
+    scene_limits,
 )
 from assemblyplan.viz.shapes import Outline, outline
 from assemblyplan.viz.solids import Solid, solid
@@ -266,6 +267,7 @@ def animate(
     seconds: float = 4.0,
     dpi: float = 100,
     view: tuple[float, float] = VIEW,
+    tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Path:
     """Write an animation (``.gif``, ``.mp4``) or a storyboard (``.png``) of a plan.
 
@@ -289,6 +291,9 @@ def animate(
     view : (float, float)
         Elevation and azimuth of the camera in degrees, for a 3D assembly (checked, but not
         used, for a planar one).
+    tol : Tolerance
+        Pictures' thresholds: ``tol.render`` (coplanar faces of 3D parts drawn as one),
+        ``tol.label`` (precision of planar label points).
 
     Returns
     -------
@@ -312,9 +317,9 @@ def animate(
     timeline = make_timeline(assembly, plan, fps=fps, seconds=seconds)
     shapes: Shapes
     if assembly.dimension == 3:
-        shapes = {p.name: solid(p) for p in assembly.parts}
+        shapes = {p.name: solid(p, tol) for p in assembly.parts}
     else:
-        shapes = {p.name: outline(p) for p in assembly.parts}
+        shapes = {p.name: outline(p, tol) for p in assembly.parts}
     frames = timeline.frames()
     shown = _view(shapes, frames + timeline.key_frames(), camera)
     if suffix == ".png":

@@ -1,8 +1,9 @@
 """Drawing an assembly with matplotlib: coloured parts with holes, the base, labels, arrows.
 
-This module draws planar assemblies and holds what both kinds of picture share (colours,
-limits, arrow positions); 3D assemblies are drawn by :mod:`assemblyplan.viz.draw3d`, and
-:func:`draw_assembly` picks by the assembly's dimension. Each planar part is one
+This module draws planar assemblies; 3D assemblies are drawn by
+:mod:`assemblyplan.viz.draw3d`, what both kinds of picture share (colours, limits, arrow
+positions) is in :mod:`assemblyplan.viz.frame`, and :func:`draw_assembly` picks by the
+assembly's dimension. Each planar part is one
 ``PathPatch`` (its polygons and their holes in one compound path), coloured from the
 ``tab20`` cycle (dark shades first, so neighbours in the input differ strongly), with its name
 at its label point. The base (the part held fixed) is drawn with a dark hatch and
@@ -40,12 +41,22 @@ from numpy.typing import NDArray
 
 from assemblyplan.errors import InputError
 from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.viz.draw3d import VIEW, Scene3D, check_view, content_points, fit_limits
+from assemblyplan.viz.frame import (
+    DARK,
+    INSTALL_HINT,
+    arrow_starts,
+    check_dimension,
+    new_figure,
+    part_colours,
+    require_matplotlib,
+    scene_limits,
+)
 from assemblyplan.viz.shapes import Outline, outline
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
-
-    from assemblyplan.viz.solids import Solid
 
 __all__ = [
     "INSTALL_HINT",
@@ -59,26 +70,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-INSTALL_HINT = "install the viz extra: pip install 'assemblyplan[viz]'"
 FADED_ALPHA = 0.22
 BASE_HATCH = "///"
-DARK = "0.12"
-
-
-def require_matplotlib() -> None:
-    """Raise :class:`ImportError` with the install hint when matplotlib is missing."""
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError as exc:
-        raise ImportError(INSTALL_HINT) from exc
-
-
-def check_dimension(assembly: Assembly) -> None:
-    """Raise :class:`InputError` unless ``assembly`` is 2D or 3D (the pictures that exist)."""
-    if assembly.dimension not in (2, 3):
-        raise InputError(
-            f"pictures are made of 2D and 3D assemblies; {assembly.name!r} is {assembly.dimension}D"
-        )
 
 
 def check_planar(assembly: Assembly) -> None:
@@ -87,34 +80,6 @@ def check_planar(assembly: Assembly) -> None:
         raise InputError(
             f"{assembly.name!r} is {assembly.dimension}D; a planar Scene draws 2D assemblies"
         )
-
-
-def new_figure(width: float, height: float, dpi: float) -> Any:
-    """A matplotlib ``Figure`` on its own Agg canvas (no pyplot, no global state)."""
-    require_matplotlib()
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width, height), dpi=dpi)
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def part_colours(n: int) -> list[tuple[float, float, float, float]]:
-    """``n`` RGBA colours from the ``tab20`` cycle, its ten dark shades before the light ones.
-
-    Examples
-    --------
-    >>> cs = part_colours(21)
-    >>> len(set(cs[:20])), cs[0] == cs[20]
-    (20, True)
-    """
-    require_matplotlib()
-    from matplotlib import colormaps
-
-    cmap = colormaps["tab20"]
-    order = [*range(0, 20, 2), *range(1, 20, 2)]
-    return [tuple(float(c) for c in cmap(order[i % 20])) for i in range(n)]  # type: ignore[misc]
 
 
 def _path(outline_: Outline) -> Any:
@@ -129,51 +94,6 @@ def _path(outline_: Outline) -> Any:
     return Path(np.vstack(verts), codes)
 
 
-def scene_limits(
-    outlines: Mapping[str, Outline | Solid],
-    poses: Sequence[tuple[Mapping[str, FloatArray], Sequence[tuple[FloatArray, FloatArray]]]],
-    margin: float = 0.06,
-) -> FloatArray:
-    """``(2, D)`` box holding every part at every pose and every arrow, with a margin.
-
-    ``outlines`` are the parts' planar outlines or 3D solids (only their ``bounds`` are
-    read); ``poses`` lists ``(offsets, [(arrow start, arrow vector), ...])``; the margin is a
-    fraction of the box's largest side.
-    """
-    lows, highs = [], []
-    for offsets, arrows in poses:
-        for name, o in outlines.items():
-            off = np.asarray(offsets.get(name, np.zeros(o.bounds.shape[1])), dtype=np.float64)
-            lows.append(o.bounds[0] + off)
-            highs.append(o.bounds[1] + off)
-        for origin, vec in arrows:
-            lows.extend([origin, origin + vec])
-            highs.extend([origin, origin + vec])
-    lo, hi = np.min(lows, axis=0), np.max(highs, axis=0)
-    pad = margin * float(max(hi - lo)) or 1.0
-    return np.array([lo - pad, hi + pad])
-
-
-def arrow_starts(
-    outlines: Mapping[str, Outline | Solid],
-    offsets: Mapping[str, FloatArray],
-    arrows: Sequence[tuple[Sequence[str], FloatArray]],
-) -> list[tuple[FloatArray, FloatArray]]:
-    """``(start, vector)`` of every arrow drawn for ``arrows`` (group, vector).
-
-    A group's vector is drawn once for each of its parts, from the part's label point (the
-    centroid of a group can lie outside all of its parts); ``outlines`` are planar outlines or
-    3D solids.
-    """
-    out = []
-    for group, vec in arrows:
-        for name in group:
-            point = outlines[name].label_point
-            off = np.asarray(offsets.get(name, np.zeros_like(point)), dtype=np.float64)
-            out.append((point + off, vec))
-    return out
-
-
 class Scene:
     """The artists of one planar assembly on one Axes, moved by :meth:`update`.
 
@@ -186,6 +106,8 @@ class Scene:
         Size of the part labels in points.
     outlines : mapping of str to Outline or None
         The parts' outlines when already computed (:func:`assemblyplan.viz.shapes.outline`).
+    tol : Tolerance
+        For the outlines computed here (``tol.label``: precision of the label points).
     """
 
     def __init__(
@@ -194,13 +116,16 @@ class Scene:
         assembly: Assembly,
         fontsize: float = 7.0,
         outlines: Mapping[str, Outline] | None = None,
+        tol: Tolerance = DEFAULT_TOLERANCE,
     ) -> None:
         from matplotlib.patches import PathPatch
 
         check_planar(assembly)
         self.ax = ax
         self.assembly = assembly
-        self.outlines = dict(outlines) if outlines else {p.name: outline(p) for p in assembly.parts}
+        self.outlines = (
+            dict(outlines) if outlines else {p.name: outline(p, tol) for p in assembly.parts}
+        )
         self.patches: dict[str, Any] = {}
         self.labels: dict[str, Any] = {}
         self._arrows: list[Any] = []
@@ -290,6 +215,7 @@ def draw_assembly(
     *,
     faded: Collection[str] = (),
     view: tuple[float, float] | None = None,
+    tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> Axes:
     """Draw one snapshot of a planar or 3D assembly.
 
@@ -307,6 +233,9 @@ def draw_assembly(
     view : (float, float) or None
         Elevation and azimuth of the camera in degrees (used in 3D, checked always); ``None``
         is :data:`assemblyplan.viz.draw3d.VIEW`.
+    tol : Tolerance
+        Pictures' thresholds: ``tol.render`` (coplanar faces of 3D parts drawn as one),
+        ``tol.label`` (precision of planar label points).
 
     Returns
     -------
@@ -332,14 +261,12 @@ def draw_assembly(
     wrong = sorted(n for n, v in moved.items() if v.shape != (assembly.dimension,))
     if wrong:
         raise InputError(f"offsets of {wrong} must have {assembly.dimension} numbers each")
-    from assemblyplan.viz.draw3d import VIEW, Scene3D, check_view, content_points, fit_limits
-
     camera = check_view(VIEW if view is None else view)
     if assembly.dimension == 3:
         if ax is None:
             ax = new_figure(5.0, 4.0, 100).add_subplot(projection="3d")
             assert ax is not None
-        scene3d = Scene3D(ax, assembly, view=camera)
+        scene3d = Scene3D(ax, assembly, view=camera, tol=tol)
         scene3d.update(moved, faded)
         content = content_points(scene3d.solids, [(moved, [])])
         scene3d.set_limits(fit_limits(content, camera), content)
@@ -347,7 +274,7 @@ def draw_assembly(
         if ax is None:
             ax = new_figure(5.0, 4.0, 100).add_subplot()
             assert ax is not None
-        scene = Scene(ax, assembly)
+        scene = Scene(ax, assembly, tol=tol)
         scene.update(moved, faded)
         scene.set_limits(scene_limits(scene.outlines, [(moved, [])]))
     ax.set_title(assembly.name)

@@ -45,7 +45,8 @@ from numpy.typing import NDArray
 
 from assemblyplan.errors import InputError
 from assemblyplan.problem import Assembly
-from assemblyplan.viz.draw import DARK, arrow_starts, part_colours
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.viz.frame import DARK, arrow_starts, part_colours
 from assemblyplan.viz.solids import Solid, solid
 
 __all__ = [
@@ -141,7 +142,7 @@ def content_points(
     """``(n, 3)`` points a picture must show: every part's vertices at every pose, every arrow.
 
     ``poses`` lists ``(offsets, [(arrow start, arrow vector), ...])`` as for
-    :func:`~assemblyplan.viz.draw.scene_limits`.
+    :func:`~assemblyplan.viz.frame.scene_limits`.
     """
     corners = {n: np.vstack([np.vstack(f) for f in s.faces]) for n, s in solids.items()}
     points = []
@@ -225,6 +226,8 @@ class Scene3D:
         The parts' faces when already computed (:func:`assemblyplan.viz.solids.solid`).
     view : (float, float)
         Elevation and azimuth of the camera in degrees.
+    tol : Tolerance
+        For the solids computed here (``tol.render``: coplanar faces drawn as one).
     """
 
     def __init__(
@@ -234,6 +237,7 @@ class Scene3D:
         fontsize: float = 7.0,
         solids: Mapping[str, Solid] | None = None,
         view: tuple[float, float] = VIEW,
+        tol: Tolerance = DEFAULT_TOLERANCE,
     ) -> None:
         from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
@@ -243,7 +247,7 @@ class Scene3D:
             raise InputError("a 3D assembly is drawn on a 3D Axes (add_subplot(projection='3d'))")
         self.ax = ax
         self.assembly = assembly
-        self.solids = dict(solids) if solids else {p.name: solid(p) for p in assembly.parts}
+        self.solids = dict(solids) if solids else {p.name: solid(p, tol) for p in assembly.parts}
         self.labels: dict[str, Any] = {}
         self._arrows: Any = None
         owner, faces, codes, faces_rgb, edges_rgb, alphas = [], [], [], [], [], []
@@ -315,7 +319,7 @@ class Scene3D:
     def arrow_starts(
         self, offsets: Mapping[str, FloatArray], arrows: Sequence[tuple[Sequence[str], FloatArray]]
     ) -> list[tuple[FloatArray, FloatArray]]:
-        """``(start, vector)`` of the arrows drawn (see :func:`~.draw.arrow_starts`)."""
+        """``(start, vector)`` of the arrows drawn (see :func:`~.frame.arrow_starts`)."""
         return arrow_starts(self.solids, offsets, arrows)
 
     def update(

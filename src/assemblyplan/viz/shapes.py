@@ -3,8 +3,8 @@
 A part is drawn from the polygons it was given as (its convex pieces merged when it has none),
 so internal edges of the convex decomposition never show. The label point is the centroid
 when it lies well inside the part (at least half as deep as the deepest point), otherwise the
-pole of inaccessibility (``shapely.ops.polylabel``): the centroid of a U-shaped frame lies in
-its gap, where another part sits.
+pole of inaccessibility (``shapely.ops.polylabel``, found to ``tol.label`` times the part's
+size): the centroid of a U-shaped frame lies in its gap, where another part sits.
 Pure numpy and shapely; no matplotlib.
 
 Examples
@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.problem import Part
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["Outline", "outline"]
 
@@ -66,13 +67,15 @@ class Outline:
     bounds: FloatArray
 
 
-def outline(part: Part) -> Outline:
+def outline(part: Part, tol: Tolerance = DEFAULT_TOLERANCE) -> Outline:
     """The planar outline of ``part``.
 
     Parameters
     ----------
     part : Part
         A planar part (``part.dimension == 2``).
+    tol : Tolerance
+        ``tol.label``: precision of the pole of inaccessibility, relative to the part's size.
 
     Returns
     -------
@@ -98,7 +101,7 @@ def outline(part: Part) -> Outline:
     lo, hi = np.asarray(shape.bounds[:2]), np.asarray(shape.bounds[2:])
     size = float(np.linalg.norm(hi - lo)) or 1.0
     c = shape.centroid
-    pole = polylabel(biggest, tolerance=1e-3 * size)
+    pole = polylabel(biggest, tolerance=tol.label * size)
     depth = biggest.boundary.distance(pole)
     central = biggest.contains(c) and biggest.boundary.distance(c) >= 0.5 * depth
     label = c if central else pole

@@ -3,12 +3,13 @@
 A 3D part is a union of convex pieces, each the convex hull of its vertices
 (``scipy.spatial.ConvexHull``). The faces drawn are the boundary of the union, found plane by
 plane: the hull triangles of all pieces are grouped by their oriented plane (outward normal and
-offset, equal within :data:`COPLANAR_RTOL`); on each plane the triangles facing outwards are
-united and the triangles of the opposite orientation (the touching faces of two pieces) are
-taken away (``shapely`` in the plane's coordinates). So a box is six quadrilaterals without
-diagonals, the internal faces between the pieces of a part never show, and coplanar faces of
-neighbouring pieces become one polygon (possibly with holes: the rim of a box with a cavity).
-Pieces whose interiors overlap are drawn as given (faces inside another piece stay).
+offset, equal within ``tol.render``, see :func:`solid`); on each plane the triangles facing
+outwards are united and the triangles of the opposite orientation (the touching faces of two
+pieces) are taken away (``shapely`` in the plane's coordinates). So a box is six
+quadrilaterals without diagonals, the internal faces between the pieces of a part never show,
+and coplanar faces of neighbouring pieces become one polygon (possibly with holes: the rim
+of a box with a cavity). Pieces whose interiors overlap are drawn as given (faces inside
+another piece stay).
 
 The label point is the part's volume centroid when it lies inside one of its pieces, otherwise
 the centroid of its largest piece (the centroid of a shell lies in its cavity, where another
@@ -44,16 +45,12 @@ from numpy.typing import NDArray
 
 from assemblyplan.errors import InputError
 from assemblyplan.problem import Part
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["COPLANAR_RTOL", "Solid", "solid"]
+__all__ = ["Solid", "solid"]
 
 FloatArray = NDArray[np.float64]
 Face = tuple[FloatArray, ...]
-
-COPLANAR_RTOL = 1e-7
-"""Two hull triangles lie in one plane when their unit outward normals differ by less than this
-and their plane offsets by less than this times the part's size (its bounding-box diagonal);
-the same length, times the size, is the grid that the merged polygons are snapped to."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,14 +126,15 @@ def _plane_basis(normal: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 
 def _planes(
-    normals: FloatArray, offsets: FloatArray, length: float
+    normals: FloatArray, offsets: FloatArray, rtol: float, length: float
 ) -> tuple[list[tuple[FloatArray, float]], NDArray[np.intp]]:
-    """Distinct oriented planes and the plane of every triangle."""
+    """Distinct oriented planes (normals within ``rtol``, offsets within ``length``) and the
+    plane of every triangle."""
     planes: list[tuple[FloatArray, float]] = []
     which = np.empty(len(normals), dtype=np.intp)
     for i, (n, d) in enumerate(zip(normals, offsets, strict=True)):
         for k, (m, e) in enumerate(planes):
-            if np.linalg.norm(n - m) < COPLANAR_RTOL and abs(d - e) < length:
+            if np.linalg.norm(n - m) < rtol and abs(d - e) < length:
                 which[i] = k
                 break
         else:
@@ -173,7 +171,7 @@ def _merged(
     return out
 
 
-def solid(part: Part) -> Solid:
+def solid(part: Part, tol: Tolerance = DEFAULT_TOLERANCE) -> Solid:
     """The boundary faces and label point of the 3D part ``part``.
 
     Parameters
@@ -181,6 +179,11 @@ def solid(part: Part) -> Solid:
     part : Part
         A 3D part (``part.dimension == 3``); each piece an ``(m, 3)`` array whose convex hull
         is the piece.
+    tol : Tolerance
+        ``tol.render``: two hull triangles lie in one plane when their unit outward normals
+        differ by less than it and their plane offsets by less than it times the part's size
+        (its bounding-box diagonal); that length is also the grid the merged polygons are
+        snapped to.
 
     Returns
     -------
@@ -194,11 +197,13 @@ def solid(part: Part) -> Solid:
     hulls = [_hull(part.name, i, p) for i, p in enumerate(part.pieces)]
     lo = np.min([h.triangles.reshape(-1, 3).min(axis=0) for h in hulls], axis=0)
     hi = np.max([h.triangles.reshape(-1, 3).max(axis=0) for h in hulls], axis=0)
-    length = COPLANAR_RTOL * (float(np.linalg.norm(hi - lo)) or 1.0)
+    rtol = tol.render
+    length = rtol * (float(np.linalg.norm(hi - lo)) or 1.0)
     triangles = np.concatenate([h.triangles for h in hulls])
     planes, which = _planes(
         np.concatenate([h.normals for h in hulls]),
         np.concatenate([h.offsets for h in hulls]),
+        rtol,
         length,
     )
     faces: list[Face] = []
@@ -207,7 +212,7 @@ def solid(part: Part) -> Solid:
         opposite = [
             j
             for j, (m, e) in enumerate(planes)
-            if np.linalg.norm(n + m) < COPLANAR_RTOL and abs(d + e) < length
+            if np.linalg.norm(n + m) < rtol and abs(d + e) < length
         ]
         front = list(triangles[which == k])
         back = [t for j in opposite for t in triangles[which == j]]

@@ -1,0 +1,251 @@
+"""``assemblyplan bench ...``: the paper's tables measured on this machine.
+
+Each benchmark is a subcommand of ``bench`` that calls :mod:`assemblyplan.bench`:
+``unbounded`` (Table 2, §5.1), ``mhanded`` (§5.2), ``translational`` (§4.3, §5.3), ``burr``
+(BurrTools puzzles) and ``paper`` (Tables 3-5, §5.3). Each prints its table and, with
+``--json FILE``, writes the measured numbers.
+
+Examples
+--------
+>>> scale("0.5")
+0.5
+>>> scale("7")
+Traceback (most recent call last):
+...
+argparse.ArgumentTypeError: must be in (0, 1]; got 7
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from assemblyplan.cli.common import EXIT_OK, EXIT_USAGE, progress_message, write_json
+
+
+def scale(text: str) -> float:
+    """``--scale``: a number in (0, 1]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0 < value <= 1:
+        raise argparse.ArgumentTypeError(f"must be in (0, 1]; got {text}")
+    return value
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """The ``bench`` subcommand and its benchmarks."""
+    bench: argparse.ArgumentParser = subparsers.add_parser(
+        "bench", help="reproduce the paper's tables on this machine"
+    )
+    bsub = bench.add_subparsers(dest="bench", metavar="BENCHMARK", required=True)
+    ub = bsub.add_parser(
+        "unbounded",
+        help="Table 2: simple vs new unboundedness test on random cells (paper §5.1)",
+        description="Table 2 of the paper (random homogeneous cells a-h), measured here, "
+        "with one bare feasibility LP per cell (the lower bound of Lemma 4) and the paper's "
+        "figures beside ours.",
+    )
+    ub.add_argument(
+        "--quick",
+        action="store_true",
+        help="cap the simple test at a few feasibility tests and extrapolate (T = 2 d t / f), "
+        "as the paper does; finishes in under a minute",
+    )
+    ub.add_argument(
+        "--planning",
+        action="store_true",
+        help="also measure planning-size cells (d = 10, 20, 40, sparse pair rows)",
+    )
+    ub.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    ub.add_argument("--seed", type=int, default=0, help="random seed of the cells (default 0)")
+    ub.add_argument(
+        "--scale",
+        type=scale,
+        default=1.0,
+        metavar="S",
+        help="run the cases at S times the paper's dimensions (default 1; e.g. 0.1 for a "
+        "smoke run)",
+    )
+    ub.set_defaults(func=run_unbounded)
+    mb = bsub.add_parser(
+        "mhanded",
+        help="m-handed examples with and without the heuristic (paper §5.2)",
+        description="Per m-handed example: parts, separated and nonseparated pairs, cells "
+        "tested with the heuristic and without it (plain normal form, budgeted and "
+        "extrapolated), unboundedness tests, time; the paper's figures beside ours.",
+    )
+    mb.add_argument(
+        "paths", nargs="*", default=["examples"], help="example files or folders (examples/)"
+    )
+    mb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    mb.add_argument(
+        "--baseline-budget",
+        type=int,
+        default=2**14 + 1,
+        metavar="N",
+        help="cells the baseline without the heuristic may test (default 2^14 + 1)",
+    )
+    mb.set_defaults(func=run_mhanded)
+    tb = bsub.add_parser(
+        "translational",
+        help="translational examples: engines and D-node reduction (paper §4.3, §5.3)",
+        description="Per translational example: verdict, moves to the first separation, "
+        "nodes, unboundedness tests, LPs and seconds, with the default engine, the D-node "
+        "search, and the D-node search without reduction.",
+    )
+    tb.add_argument(
+        "paths", nargs="*", default=["examples", "examples/voxel"], help="files or folders"
+    )
+    tb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    tb.add_argument(
+        "--time-limit", type=float, default=30.0, metavar="S", help="seconds per run (30)"
+    )
+    tb.add_argument(
+        "--runs",
+        default="auto,dnodes,no-reduction",
+        help="comma-separated runs among auto, dnodes, depth-first, no-reduction",
+    )
+    tb.set_defaults(func=run_translational)
+    bb = bsub.add_parser(
+        "burr",
+        help="BurrTools puzzles: every stored assembly planned, moves against the stored ones",
+        description="Per .xmpuzzle file: pieces, assemblies checked, verdicts, agreement of our "
+        "first separation with the stored one (no more moves), seconds per assembly.",
+    )
+    bb.add_argument("paths", nargs="+", help=".xmpuzzle files or folders")
+    bb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    bb.add_argument(
+        "--time-limit", type=float, default=60.0, metavar="S", help="seconds per assembly (60)"
+    )
+    bb.set_defaults(func=run_burr)
+    pp = bsub.add_parser(
+        "paper",
+        help="Tables 3-5 of the paper (§5.3): cube, bookcase, desks, simple vs new test",
+        description="The D-node search with LP cells on the paper's models (examples/paper): "
+        "unboundedness tests and seconds in the simple test, the new test and the rest of the "
+        "search, for the first unbounded cell (Table 3), complete disassembly (Table 4) and "
+        "complete disassembly without reduction (Table 5), decoupled and not, beside the "
+        "paper's.",
+    )
+    pp.add_argument("folder", nargs="?", default="examples/paper", help="the models' folder")
+    pp.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    pp.add_argument(
+        "--time-limit", type=float, default=120.0, metavar="S", help="seconds per run (120)"
+    )
+    pp.add_argument("--tables", default="3,4,5", help="comma-separated among 3, 4, 5")
+    pp.add_argument(
+        "--orders",
+        default="breadth",
+        help="D-node search orders, comma-separated among breadth, depth, best (breadth; Table "
+        "5 takes the first)",
+    )
+    pp.set_defaults(func=run_paper)
+    return bench
+
+
+def _table(rows: Any, text: str, key: str, json_path: str | None, missing: str) -> int:
+    """Print a benchmark's table and write its rows as ``{key: rows}``; usage error if none."""
+    if not rows:
+        print(f"assemblyplan: {missing}", file=sys.stderr)
+        return EXIT_USAGE
+    print(text)
+    return write_json(json_path, {key: rows})
+
+
+def run_unbounded(args: argparse.Namespace) -> int:
+    """``bench unbounded``: Table 2."""
+    from assemblyplan.bench import unbounded as ub
+
+    sink = None
+    if args.json:  # fail before a minute of measuring, not after
+        try:
+            sink = open(args.json, "w", encoding="utf-8")  # noqa: SIM115
+        except OSError as exc:
+            print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
+            return EXIT_USAGE
+    t0 = time.perf_counter()
+    out: dict[str, Any] = {"seed": args.seed, "quick": bool(args.quick), "scale": args.scale}
+    try:
+        rows = ub.run_table2(
+            quick=args.quick, seed=args.seed, progress=progress_message, d_scale=args.scale
+        )
+        out["table2"] = rows
+        print(ub.format_table2(rows))
+        if args.planning:
+            prow = ub.run_planning(seed=args.seed, quick=args.quick)
+            out["planning"] = prow
+            print()
+            print(ub.format_planning(prow))
+        out["seconds"] = time.perf_counter() - t0
+        if sink is not None:
+            json.dump(out, sink, indent=2)
+            sink.write("\n")
+            print(f"wrote {args.json}")
+    finally:
+        if sink is not None:
+            sink.close()
+    return EXIT_OK
+
+
+def run_mhanded(args: argparse.Namespace) -> int:
+    """``bench mhanded``: the m-handed examples with and without the heuristic."""
+    from assemblyplan.bench.mhanded import format_mhanded
+    from assemblyplan.bench.mhanded import run_mhanded as measure
+
+    rows = measure(args.paths, baseline_budget=args.baseline_budget, progress=progress_message)
+    missing = "no m-handed examples with expected answers found"
+    return _table(rows, format_mhanded(rows), "mhanded", args.json, missing)
+
+
+def run_translational(args: argparse.Namespace) -> int:
+    """``bench translational``: the translational examples by engine."""
+    from assemblyplan.bench.translational import format_translational
+    from assemblyplan.bench.translational import run_translational as measure
+
+    paths = [p for p in args.paths if Path(p).exists()] or args.paths
+    rows = measure(
+        paths,
+        time_limit=args.time_limit,
+        runs=tuple(r.strip() for r in args.runs.split(",")),
+        progress=progress_message,
+    )
+    missing = "no translational examples with expected answers"
+    return _table(rows, format_translational(rows), "translational", args.json, missing)
+
+
+def run_burr(args: argparse.Namespace) -> int:
+    """``bench burr``: BurrTools puzzles against their stored disassemblies."""
+    from assemblyplan.bench.burr import format_burr
+    from assemblyplan.bench.burr import run_burr as measure
+
+    rows = measure(args.paths, time_limit=args.time_limit, progress=progress_message)
+    return _table(rows, format_burr(rows), "burr", args.json, "no .xmpuzzle files found")
+
+
+def run_paper(args: argparse.Namespace) -> int:
+    """``bench paper``: Tables 3-5."""
+    from assemblyplan.bench.paper import format_paper
+    from assemblyplan.bench.paper import run_paper as measure
+
+    tables = tuple(t.strip() for t in args.tables.split(","))
+    orders = tuple(t.strip() for t in args.orders.split(","))
+    bad = [t for t in tables if t not in ("3", "4", "5")]
+    bad += [o for o in orders if o not in ("breadth", "depth", "best")]
+    if bad:
+        print(f"assemblyplan: bench paper: unknown table or order {bad[0]!r}", file=sys.stderr)
+        return EXIT_USAGE
+    rows = measure(
+        args.folder,
+        time_limit=args.time_limit,
+        tables=tables,
+        orders=orders,
+        progress=progress_message,
+    )
+    missing = f"no paper models in {args.folder}"
+    return _table(rows, format_paper(rows), "paper", args.json, missing)

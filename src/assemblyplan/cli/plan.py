@@ -1,0 +1,383 @@
+"""``assemblyplan plan``: plan a disassembly, have it verified, print a summary or the plan.
+
+``--method`` picks a planner of the registry (:func:`assemblyplan.planners.names`); each
+planner flag sets one option of that planner (:data:`~assemblyplan.cli.common.PLANNER_FLAGS`),
+and a flag the planner does not have is a usage error. The exit code is the verdict's
+(:attr:`assemblyplan.plan.Verdict.exit_code`): 0 disassemblable, 1 interlocked, 5 partial,
+3 unknown. A BurrTools puzzle (``.xmpuzzle``) plans every stored assembly of a problem.
+
+Examples
+--------
+>>> combined_exit(["disassemblable", "partial", "interlocked"])
+1
+>>> combined_exit(["interlocked", "unknown"]), combined_exit(["partial"]), combined_exit([])
+(3, 5, 0)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from assemblyplan import planners
+from assemblyplan.cli.common import (
+    EXIT_USAGE,
+    RemovedFlag,
+    UsageError,
+    add_planner_flags,
+    add_puzzle_args,
+    budget_cells,
+    check_planner_flags,
+    check_puzzle_flags,
+    given_options,
+    is_puzzle,
+    plural,
+    progress_bar,
+    refuse_overwrite,
+    save_json,
+    time_limit,
+)
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """The ``plan`` subcommand."""
+    pl: argparse.ArgumentParser = subparsers.add_parser(
+        "plan",
+        help="plan a disassembly of an assembly file and verify it",
+        description="Plan how to take an assembly apart (.json, .svg or a BurrTools "
+        ".xmpuzzle), check the plan with the independent verifier, and print a summary or "
+        "the plan. Exit code: 0 disassemblable, 1 interlocked, 5 partial, 3 unknown, 2 usage.",
+    )
+    pl.add_argument("file", help="assembly file (.json, .svg, or a BurrTools .xmpuzzle)")
+    pl.add_argument(
+        "--method",
+        default="translational",
+        choices=list(planners.names()),
+        help="planner: translational = coordinated straight-line moves, complete disassembly, "
+        "group moves when orthogonal and the D-node search otherwise (paper §4.3, §5.3; "
+        "default); dnodes = the D-node search everywhere; moves = group moves along the axes "
+        "(orthogonal assemblies); mhanded = one simultaneous one-shot motion per step (§4.2)",
+    )
+    pl.add_argument(
+        "--quiet", action="store_true", help="no progress bar on stderr for long searches"
+    )
+    pl.add_argument("--json", action="store_true", help="print the plan as JSON")
+    pl.add_argument("-o", "--output", metavar="PLAN", help="write the plan to this JSON file")
+    pl.add_argument(
+        "--time-limit",
+        metavar="S",
+        help="seconds before 'unknown' (a positive number; inf for no limit)",
+    )
+    pl.add_argument(
+        "--budget-cells",
+        type=int,
+        metavar="N",
+        help="most cells or configurations tested before 'unknown'",
+    )
+    flags = pl.add_argument_group(
+        "planner flags (each applies to the methods that have the option)",
+        "translational, dnodes: --order, --no-reduction, --unbounded-test, --no-decoupling, "
+        "--no-peeling; moves: --no-decoupling, --no-peeling; mhanded: --no-heuristic, "
+        "--search, --min-hands, --unbounded-test",
+    )
+    add_planner_flags(flags)
+    for flag, instead in (
+        ("--engine", "the method chooses the search (--method moves, --method dnodes)"),
+        ("--best-first", "use --order best"),
+        ("--cells", "the cell deciders are compared by 'assemblyplan bench' only"),
+    ):
+        nargs = 0 if flag == "--best-first" else "?"
+        pl.add_argument(flag, action=RemovedFlag, nargs=nargs, instead=instead)
+    burr = pl.add_argument_group("BurrTools puzzles (.xmpuzzle)")
+    add_puzzle_args(burr)
+    burr.add_argument(
+        "--all", action="store_true", help="every stored solution of the problem (the default)"
+    )
+    burr.add_argument(
+        "--fewest",
+        action="store_true",
+        help="also report the fewest moves to the first separation (plain breadth-first move "
+        "search, no backtracking over separations)",
+    )
+    burr.add_argument(
+        "--export",
+        metavar="OUT.xmpuzzle",
+        help="write a copy of the puzzle with our plans stored as BurrTools separations",
+    )
+    pl.set_defaults(func=run)
+    return pl
+
+
+def combined_exit(verdicts: Sequence[Any]) -> int:
+    """The exit code of several plans: 3 if any unknown, else 1 if any interlocked, else 5 if
+    any partial, else 0."""
+    from assemblyplan.plan import Verdict
+
+    found = {Verdict(str(v)) for v in verdicts}
+    for verdict in (Verdict.UNKNOWN, Verdict.INTERLOCKED, Verdict.PARTIAL):
+        if verdict in found:
+            return verdict.exit_code
+    return Verdict.DISASSEMBLABLE.exit_code
+
+
+def _check(args: argparse.Namespace) -> dict[str, Any]:
+    """Every misuse of ``plan`` as a :class:`UsageError`; the planner options given."""
+    check_puzzle_flags(args)
+    options = given_options(args)
+    check_planner_flags(args.method, options)
+    args.time_limit = time_limit(args.time_limit)
+    budget_cells(args.budget_cells)
+    refuse_overwrite(args.output, args.file)
+    refuse_overwrite(args.export, args.file)
+    return options
+
+
+def run(args: argparse.Namespace) -> int:
+    """Plan ``args.file``; the exit code of the verdict."""
+    options = _check(args)
+    from assemblyplan.budget import Budget
+
+    # one budget for the whole command, loading included
+    bar = progress_bar(args.quiet)
+    budget = Budget(args.time_limit, args.budget_cells, progress=bar)
+    if is_puzzle(args.file):
+        return _run_puzzle(args, options, budget)
+    from assemblyplan.api import load, plan
+
+    try:
+        asm = load(args.file)
+        result = plan(asm, args.method, budget=budget, **options)
+    finally:
+        if bar is not None:
+            bar.close()
+    data = result.to_dict()
+    if args.output and not save_json(args.output, data):
+        return EXIT_USAGE
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(summary(asm, result))
+        if args.output:
+            print(f"wrote {args.output}")
+    return int(result.verdict.exit_code)
+
+
+def _run_puzzle(args: argparse.Namespace, options: dict[str, Any], budget: Any) -> int:
+    from assemblyplan.io.xmpuzzle import read_xmpuzzle, write_xmpuzzle
+    from assemblyplan.puzzles import plan_solution, select_solutions
+
+    if args.method == "mhanded":
+        raise UsageError("puzzles are planned with --method translational, dnodes or moves")
+    try:
+        puzzle = read_xmpuzzle(args.file)
+        problem = args.problem or 0
+        chosen = select_solutions(puzzle, problem, None if args.all else args.solution)
+        results = []
+        for k in chosen:
+            r = plan_solution(
+                puzzle, problem, k, fewest=args.fewest, method=args.method, budget=budget, **options
+            )
+            results.append(r)
+            if not args.json:
+                print(summary(r.assembly, r.plan))
+                print(_burr_line(r))
+    finally:
+        if budget.progress is not None:
+            budget.progress.close()
+        if not args.json:
+            print(summary(r.assembly, r.plan))
+            print(_burr_line(r))
+    data: Any = [r.plan.to_dict() for r in results]
+    if len(results) == 1:
+        data = data[0]
+    if args.output and not save_json(args.output, data):
+        return EXIT_USAGE
+    exported = False
+    if args.export:
+        for r in results:
+            if r.separation is None:
+                continue
+            source = args.export if exported else args.file
+            write_xmpuzzle(source, args.export, r.problem, r.solution, r.separation)
+            exported = True
+        if not exported:
+            print("assemblyplan: nothing to export (no plan in voxel moves)", file=sys.stderr)
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        if args.output:
+            print(f"wrote {args.output}")
+        if exported:
+            print(f"wrote {args.export}")
+    return combined_exit([r.plan.verdict for r in results])
+
+
+def _burr_line(r: Any) -> str:
+    if r.moves is None:
+        ours = "no separation" if r.plan.verdict != "disassemblable" else "not in voxel moves"
+    else:
+        # "moves" even for 1: tests/test_puzzles.py matches this wording
+        ours = f"level {r.level} (first separation {r.moves} moves)"
+    line = f"  BurrTools: {ours}"
+    if r.stored_level is not None:
+        line += f"; stored level {r.stored_level} ({r.stored_moves} moves)"
+        if r.within_stored is not None:
+            line += ": no more moves" if r.within_stored else ": MORE moves than stored"
+    if r.fewest_moves is not None:
+        line += f"; fewest to the first separation: {r.fewest_moves}"
+    return line
+
+
+# -- the text summary --------------------------------------------------------------------------
+
+
+_HEADS = {
+    "disassemblable": "disassemblable",
+    "interlocked": "interlocked (proved)",
+    "partial": "partial (some groups come apart; the rest is proved interlocked)",
+    "unknown": "unknown (undecided)",
+}
+_ONESHOT_HEADS = {
+    "interlocked": "interlocked (proved for one-shot motions)",
+    "partial": "partial (some groups come apart; no one-shot motion separates the rest)",
+}
+
+
+def _names(groups: Any) -> str:
+    return "; ".join(", ".join(g) for g in groups)
+
+
+def _fmt_vec(v: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+
+
+def summary(asm: Any, plan: Any) -> str:
+    """The text summary of a plan: the verdict first, then the plan, the claims, the counts."""
+    verdict = str(plan.verdict)
+    oneshot = plan.extra.get("method") == "mhanded"
+    head = _HEADS.get(verdict, verdict)
+    if oneshot:
+        head = _ONESHOT_HEADS.get(verdict, head)
+    lines = [f"{asm.name}: {plural(len(asm.parts), 'part')}, base {asm.base!r}: {head}"]
+    lines += _oneshot_lines(asm, plan) if oneshot else _tree_lines(plan)
+    lines += _verdict_lines(plan, oneshot)
+    if plan.tree is not None and plan.tree.escape is not None:
+        lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
+    if verdict != "unknown":  # the unknown line has the counts
+        lines += _count_lines(plan, oneshot)
+    return "\n".join(lines)
+
+
+def _undecided(plan: Any) -> set[tuple[str, ...]]:
+    return {tuple(u) for u in plan.extra.get("undecided", []) or []}
+
+
+def _tree_lines(plan: Any) -> list[str]:
+    lines: list[str] = []
+    undecided = _undecided(plan)
+
+    def walk(node: Any, depth: int) -> None:
+        pad = "  " * (depth + 1)
+        if node.escape is None:
+            what = "undecided" if tuple(node.parts) in undecided else "stuck"
+            lines.append(f"{pad}{', '.join(node.parts)}: {what}")
+            return
+        moves = len(node.path) - 1
+        parts = " | ".join(", ".join(g) for g in node.groups())
+        lines.append(f"{pad}{plural(moves, 'move')}, then apart: {parts}")
+        for child in node.children:
+            walk(child, depth + 1)
+
+    if plan.tree is not None:
+        walk(plan.tree, 0)
+    return lines
+
+
+def _oneshot_lines(asm: Any, plan: Any) -> list[str]:
+    extra = plan.extra
+    if plan.tree is None or plan.tree.escape is None:
+        return []
+    hands = extra.get("hands")
+    word = "hand" if hands == 1 else "hands"
+    lines = [f"  one-shot motion with {hands} {word}:"]
+    vel = extra.get("velocities") or {}
+    for group in extra.get("groups") or []:
+        v = vel.get(group[0], [0.0] * asm.dimension)
+        label = "stays (base)" if asm.base in group else f"moves {_fmt_vec(v)}"
+        lines.append(f"    {', '.join(group)}: {label}")
+    if "min_hands" in extra:
+        how = "proved" if extra.get("min_hands_proved") else "upper bound"
+        lines.append(f"  fewest hands: {extra['min_hands']} ({how})")
+    children = len(plan.tree.children)
+    if children:
+        lines.append(f"  then {plural(children, 'group')} taken apart by one-shot motions in turn")
+    return lines
+
+
+def _certificate_note(plan: Any) -> str:
+    if plan.certificate is not None:
+        return "certificate attached ('assemblyplan verify' re-checks it)"
+    return "no certificate ('assemblyplan verify' cannot re-check the claim)"
+
+
+def _verdict_lines(plan: Any, oneshot: bool) -> list[str]:
+    verdict = str(plan.verdict)
+    undecided = _undecided(plan)
+    proved = [s for s in plan.stuck if tuple(s) not in undecided]
+    by = " by a one-shot motion" if oneshot else ""
+    lines: list[str] = []
+    if verdict == "interlocked":
+        lines.append(
+            f"  proved interlocked: no {'one-shot ' if oneshot else ''}motion separates any "
+            f"part (exhaustive search); {_certificate_note(plan)}"
+        )
+    elif proved:
+        lines.append(
+            f"  proved interlocked (cannot be separated{by}): {_names(proved)}; "
+            + _certificate_note(plan)
+        )
+    if undecided:
+        lines.append(f"  undecided (search gave out): {_names(sorted(undecided))}")
+    if verdict == "unknown":
+        s = plan.stats
+        unit = "configuration" if plan.extra.get("engine") == "moves" else "cell"
+        lines.append(
+            f"  unknown: reason {plan.reason}; explored {plural(s.cells, unit)}, "
+            f"{plural(s.unboundedness_tests, 'unboundedness test')}, {plural(s.lp_calls, 'LP')}; "
+            f"{float(s.seconds.get('total', 0.0)):.3f} s"
+        )
+    return lines
+
+
+def _count_lines(plan: Any, oneshot: bool) -> list[str]:
+    s, extra = plan.stats, plan.extra
+    total = float(s.seconds.get("total", 0.0))
+    if oneshot:
+        return [
+            f"  searched: {plural(s.cells, 'cell')} tested, {s.heuristic_settled} settled by the "
+            f"heuristic, {plural(s.unboundedness_tests, 'unboundedness test')}, "
+            f"{plural(s.lp_calls, 'LP')}; {total:.3f} s in all"
+        ]
+    engine = extra.get("engine")
+    unit = "configuration" if engine == "moves" else "cell"
+    graph = f", {plural(s.graph_calls, 'graph call')}" if s.graph_calls else ""
+    searches = f"{plural(s.searches, 'search', 'searches')}, " if s.searches else ""
+    lines = [
+        f"  searched{f' ({engine} engine)' if engine else ''}: {searches}{plural(s.cells, unit)}, "
+        f"{plural(s.unboundedness_tests, 'unboundedness test')}, {plural(s.lp_calls, 'LP')}"
+        f"{graph}; {total:.3f} s in all"
+    ]
+    first = extra.get("first_separation")
+    if isinstance(first, dict):
+        split = extra.get("decoupled") or extra.get("peeled")
+        what = "first separation of the first split problem" if split else "first separation"
+        lines.append(
+            f"  {what}: {plural(int(first.get('cells') or 0), unit)}, "
+            f"{plural(int(first.get('unboundedness_tests') or 0), 'unboundedness test')}, "
+            f"{plural(int(first.get('lp_calls') or 0), 'LP')}; "
+            f"{float(first.get('seconds') or 0.0):.3f} s"
+        )
+    return lines

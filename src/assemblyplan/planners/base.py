@@ -1,0 +1,170 @@
+"""What every planner is given and what it answers: :class:`Problem` and :class:`Outcome`.
+
+A planner of the registry (:mod:`assemblyplan.planners`) is one function
+``solve(problem, options, budget) -> Outcome`` (compare OMPL's ``Planner::solve``): the
+``Problem`` holds the assembly, the one :class:`~assemblyplan.tolerance.Tolerance` and the
+constraints compiled from them (once, when first asked for), and the independent plan check
+that split strategies use to accept a combined plan; the ``options`` are the planner's own
+frozen dataclass; the :class:`~assemblyplan.budget.Budget` bounds everything it runs.
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.planners.base import Problem
+>>> sq = lambda x: [[x, 0], [x + 1, 0], [x + 1, 1], [x, 1]]
+>>> problem = Problem(make_assembly("two", 2, [planar_part("A", sq(0)), planar_part("B", sq(1))]))
+>>> problem.translational() is problem.translational()  # compiled once
+True
+>>> problem.sub(["B"]).assembly.names
+('B',)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import TYPE_CHECKING, Any, Protocol
+
+from assemblyplan.budget import Budget
+from assemblyplan.plan import Plan, PlanNode, Stats, Verdict
+from assemblyplan.problem import Assembly
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+
+if TYPE_CHECKING:
+    from assemblyplan.constraints.mhanded import MHandedSystem
+    from assemblyplan.constraints.translational import TranslationalSystem
+
+__all__ = ["Check", "Outcome", "Problem", "Solve"]
+
+Check = Callable[[Assembly, Plan], bool]
+"""The independent plan check (the verifier, injected by the front door)."""
+
+
+def _no_check(assembly: Assembly, plan: Plan) -> bool:
+    return False
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """An assembly to take apart, with the tolerance and the plan check to use.
+
+    Attributes
+    ----------
+    assembly : Assembly
+    tol : Tolerance
+    check : callable
+        ``check(assembly, plan) -> bool``: does the plan hold? The front door passes the
+        independent verifier; the planners never import it (DESIGN.md §3). Without one,
+        every combined plan is refused and the split strategies plan together.
+    offsets : mapping or None
+        Where the parts are now (user units), for a sub-problem in a displaced placement.
+    """
+
+    assembly: Assembly
+    tol: Tolerance = DEFAULT_TOLERANCE
+    check: Check = field(default=_no_check, repr=False)
+    offsets: Mapping[str, tuple[float, ...]] | None = None
+
+    @cached_property
+    def _translational(self) -> TranslationalSystem:
+        from assemblyplan.constraints.translational import compile_translational
+
+        return compile_translational(self.assembly, self.offsets, self.tol)
+
+    def translational(self) -> TranslationalSystem:
+        """The translational constraints (paper §4.3), compiled on first use."""
+        return self._translational
+
+    @cached_property
+    def _mhanded(self) -> MHandedSystem:
+        from assemblyplan.constraints.mhanded import compile_mhanded
+
+        return compile_mhanded(self.assembly, self.tol)
+
+    def mhanded(self) -> MHandedSystem:
+        """The m-handed direction constraints (paper §4.2), compiled on first use."""
+        return self._mhanded
+
+    def sub(
+        self,
+        names: Sequence[str],
+        *,
+        base: str | None = None,
+        offsets: Mapping[str, tuple[float, ...]] | None = None,
+    ) -> Problem:
+        """The sub-problem of some parts (same tolerance and check)."""
+        sub = self.assembly.subassembly(list(names))
+        if base is not None:
+            from dataclasses import replace
+
+            sub = replace(sub, base=base)
+        return Problem(sub, self.tol, self.check, offsets)
+
+    def with_assembly(self, assembly: Assembly) -> Problem:
+        """The same tolerance and check for another assembly."""
+        return Problem(assembly, self.tol, self.check)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A planner's answer, before the front door verifies it.
+
+    Attributes
+    ----------
+    verdict : Verdict
+    tree : PlanNode or None
+        The plan tree (``None`` when nothing is to be shown).
+    stuck : tuple of tuple of str
+        Groups not taken apart: proved interlocked, except those in ``undecided``.
+    undecided : tuple of tuple of str
+        Stuck groups whose search gave out (no proof either way).
+    stats : Stats
+        Counters of everything the planner ran.
+    reason : str or None
+        Why the verdict is ``unknown``.
+    certificate : mapping or None
+        Evidence for ``interlocked`` / ``partial`` that the verifier re-checks.
+    details : mapping
+        Planner-specific facts written beside the standard keys of the plan file (engine,
+        hands, velocities, splits, the first separation's counters ...).
+    verified : bool
+        The planner already ran the problem's check on this very tree (a split strategy
+        must, to accept a combined plan).
+    """
+
+    verdict: Verdict
+    tree: PlanNode | None
+    stuck: tuple[tuple[str, ...], ...] = ()
+    undecided: tuple[tuple[str, ...], ...] = ()
+    stats: Stats = field(default_factory=Stats)
+    reason: str | None = None
+    certificate: Mapping[str, Any] | None = None
+    details: Mapping[str, Any] = field(default_factory=dict)
+    verified: bool = False
+
+    def __post_init__(self) -> None:
+        if (self.verdict is Verdict.UNKNOWN) != (self.reason is not None):
+            raise ValueError(f"an unknown outcome needs a reason, and only it has one: {self}")
+
+    def plan(self) -> Plan:
+        """The :class:`~assemblyplan.plan.Plan` of this outcome (not yet verified)."""
+        extra = dict(self.details)
+        if self.undecided:
+            extra["undecided"] = [list(u) for u in self.undecided]
+        return Plan(
+            self.verdict,
+            self.tree,
+            self.verified,
+            self.stuck,
+            self.stats,
+            extra,
+            self.reason,
+            self.certificate,
+        )
+
+
+class Solve(Protocol):
+    """``solve(problem, options, budget) -> Outcome``: one planner."""
+
+    def __call__(self, problem: Problem, options: Any, budget: Budget) -> Outcome: ...

@@ -1,0 +1,55 @@
+"""Independent verification of disassembly plans in 2D and 3D (DESIGN.md §6).
+
+The verifier re-checks a plan (DESIGN.md §4) from the input geometry alone: it never uses the
+constraint or planner code (DESIGN.md §3: it imports only geometry, problem, plan, tolerance
+and errors). It checks that
+
+- the plan belongs to the assembly: ``plan.assembly``'s :func:`fingerprint`, the root's parts,
+  the names in ``plan.stuck`` (:mod:`~assemblyplan.verify.walk`);
+- the tree is well formed and every straight-line step of every node, escapes included, is
+  free of collisions: the swept region of each moving piece overlaps no other part by more
+  than the contact tolerance (:mod:`~assemblyplan.verify.walk`, with the kernels
+  :mod:`~assemblyplan.verify.planar`, triangles and shapely, and
+  :mod:`~assemblyplan.verify.spatial`, convex polytopes and separating axes);
+- the verdict agrees with the tree, and every negative claim (parts claimed interlocked) is
+  re-checked by the plan's certificate when it has one (:mod:`~assemblyplan.verify.claims`).
+
+Its thresholds come from the one :class:`~assemblyplan.tolerance.Tolerance`
+(:class:`VerifyTolerance`).
+
+Examples
+--------
+>>> from assemblyplan.problem import make_assembly, planar_part
+>>> from assemblyplan.plan import Plan, PlanNode
+>>> from assemblyplan.verify import fingerprint, verify
+>>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
+...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
+>>> start = {"A": (0.0, 0.0), "B": (0.0, 0.0)}
+>>> tree = PlanNode(("A", "B"), (start,), {"A": (0.0, 0.0), "B": (1.0, 0.0)})
+>>> record = {"name": "two", "parts": ["A", "B"], "fingerprint": fingerprint(asm)}
+>>> verify(asm, Plan("disassemblable", tree, assembly=record)).summary()
+'the plan holds (2 steps checked)'
+>>> other = make_assembly("other", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
+...                                    planar_part("B", [[1, 0], [3, 0], [3, 1], [1, 1]])])
+>>> report = verify(other, Plan("disassemblable", tree, assembly=record))
+>>> report.ok, report.failures[0].startswith("the plan was made for another assembly")
+(False, True)
+"""
+
+from __future__ import annotations
+
+from assemblyplan.verify.fingerprint import fingerprint
+from assemblyplan.verify.planar import part_triangles
+from assemblyplan.verify.spatial import swept_depth
+from assemblyplan.verify.thresholds import VerifyTolerance
+from assemblyplan.verify.walk import VerifyReport, clear_time, verify
+
+__all__ = [
+    "VerifyReport",
+    "VerifyTolerance",
+    "clear_time",
+    "fingerprint",
+    "part_triangles",
+    "swept_depth",
+    "verify",
+]

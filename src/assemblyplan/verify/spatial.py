@@ -1,0 +1,486 @@
+"""Spatial swept-volume check of the verifier (DESIGN.md §6): convex polytopes, no LP.
+
+For a straight-line step the motion of part ``i`` relative to part ``j`` is a translation from
+``r0`` to ``r1``, so the region a convex piece of ``i`` sweeps relative to ``j`` is the convex
+hull of the piece at both ends. This module measures how deep that region reaches into the
+pieces of the other part.
+
+``Part.pieces`` (the user's own convex pieces, each the hull of its vertices; flat ones have no
+interior and are dropped) are checked pair by pair with an exact, LP-free separating-axis test
+(:func:`swept_depth`): the swept hull is the Minkowski sum of the piece and the motion segment,
+so its face normals are those of the piece and ``d x e`` (``d`` the motion, ``e`` an edge of
+the piece), and its edges are the piece's and ``d``. Projected on those, on the other piece's
+face normals and on the cross products of the two edge sets, the least overlap of the two
+intervals is the penetration depth (positive exactly when the interiors meet). A pair of parts
+collides when some pair of pieces penetrates by more than the verifier's contact depth
+(:class:`~assemblyplan.verify.thresholds.VerifyTolerance`, ``tol.contact`` times the size of
+the assembly); touching and sliding contact have depth 0. Part and piece bounding boxes skip
+far pairs; the projections of all candidate pairs of a step are computed in a few vectorised
+numpy calls, with the edge-edge axes only for pairs the face normals do not separate. The
+round-off cutoffs of the kernel (coplanar hull triangles, parallel edges, merged directions)
+are ``tol.roundoff``.
+
+Examples
+--------
+>>> import numpy as np
+>>> from assemblyplan.problem import spatial_part
+>>> from assemblyplan.verify.thresholds import VerifyTolerance
+>>> parts = [spatial_part("A", boxes=[[0, 0, 0, 1, 1, 1]]),
+...          spatial_part("B", boxes=[[1, 0, 0, 2, 1, 1]])]
+>>> vt = VerifyTolerance.of()
+>>> solids, problems = SpatialGeometry.build(parts, vt)
+>>> one, zero = np.array([1]), np.zeros((1, 3))
+>>> problems, solids.collisions(one, one - 1, zero, np.array([[-0.25, 0.0, 0.0]]), vt)
+([], [(0, 0.25)])
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from assemblyplan.problem import Part
+from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.verify.thresholds import VerifyTolerance
+
+__all__ = ["SpatialGeometry", "swept_depth"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+_BUDGET = 1 << 18  # floats per temporary projection array (bounds the memory of one chunk)
+_PIECE_PAIRS = 1 << 18  # piece pairs enumerated at once for the box screen
+
+_Hull = tuple[IntArray, FloatArray, FloatArray]
+
+
+def _hull(points: FloatArray, vt: VerifyTolerance) -> _Hull | None:
+    """Extreme points, face normals and edge vectors of the convex hull of ``(m, 3)`` points.
+
+    Returns the indices of the extreme points, the unit outward normals of the hull's triangles
+    and the vectors of its edges; triangles of one planar face (normals parallel to
+    ``vt.coplanar``) are merged (the diagonals between them are not edges). ``None`` when the
+    points span no volume (fewer than 4, or all in one plane: the piece has no interior).
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    if len(points) < 4:
+        return None
+    try:
+        hull = ConvexHull(points)
+    except QhullError:
+        return None
+    if not hull.volume > 0.0:  # pragma: no cover - qhull raises on flat input first
+        return None
+    normal = hull.equations[:, :3]
+    tri = hull.simplices
+    # the k-th neighbour of a triangle is across the edge opposite its k-th vertex
+    t = np.repeat(np.arange(len(tri)), 3)
+    k = np.tile(np.arange(3), len(tri))
+    other = hull.neighbors[t, k]
+    crease = (np.linalg.norm(np.cross(normal[t], normal[other]), axis=1) > vt.coplanar) | (
+        np.sum(normal[t] * normal[other], axis=1) < 0.0
+    )
+    sel = (t < other) & crease
+    edge = points[tri[t[sel], (k[sel] + 2) % 3]] - points[tri[t[sel], (k[sel] + 1) % 3]]
+    return hull.vertices.astype(np.intp), normal, edge
+
+
+def _scatter(
+    rows: FloatArray, owner: IntArray, n: int, fill: FloatArray | None = None
+) -> tuple[FloatArray, IntArray]:
+    """Rows grouped by ``owner`` (ascending) into ``(n, W, 3)``, padded with ``fill[i]`` or 0."""
+    count = np.bincount(owner, minlength=n).astype(np.intp)
+    width = max(int(count.max(initial=0)), 1)
+    out = np.zeros((n, width, 3)) if fill is None else np.repeat(fill[:, None, :], width, axis=1)
+    rank = np.arange(len(owner)) - (np.cumsum(count) - count)[owner]
+    out[owner, rank] = rows
+    return out, count
+
+
+def _stack(rows: Sequence[FloatArray]) -> FloatArray:
+    """``(m_i, 3)`` arrays one below the other, ``(sum m_i, 3)``."""
+    return np.concatenate([np.zeros((0, 3)), *rows]).reshape(-1, 3)
+
+
+def _directions(
+    v: FloatArray, owner: IntArray, n: int, decimals: int
+) -> tuple[FloatArray, IntArray]:
+    """Unit rows of ``v``, one per direction up to sign and owner, as ``(n, W, 3)`` + counts.
+
+    ``owner`` must be ascending. Zero rows are dropped; directions that agree to
+    ``decimals`` decimals are one (keeping a near-duplicate only adds an axis).
+    """
+    norm = np.linalg.norm(v, axis=1)
+    keep = norm > 0
+    v, owner = v[keep] / norm[keep, None], owner[keep]
+    big = np.argmax(np.abs(v), axis=1)
+    v = v * np.sign(v[np.arange(len(v)), big])[:, None]
+    key = np.column_stack([owner, np.round(v, decimals)])
+    _, first = np.unique(key, axis=0, return_index=True)  # sorted by owner, then direction
+    return _scatter(v[first], owner[first], n)
+
+
+def _cross(p: FloatArray, q: FloatArray) -> FloatArray:
+    """Cross products of every row of ``p`` ``(H, P, 3)`` with every row of ``q`` ``(H, Q, 3)``,
+    as axes in columns: ``(H, 3, P * Q)``."""
+    h = len(p)
+    px, py, pz = (p[:, :, None, k] for k in range(3))
+    qx, qy, qz = (q[:, None, :, k] for k in range(3))
+    return np.stack(
+        [(py * qz - pz * qy).reshape(h, -1), (pz * qx - px * qz).reshape(h, -1),
+         (px * qy - py * qx).reshape(h, -1)],
+        axis=1,
+    )  # fmt: skip
+
+
+def _unit_axes(v: FloatArray, axis_min: float) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Candidate axes ``(H, 3, N)`` (in columns) normalised, and which of them are axes at all.
+
+    Every candidate is a unit vector or a cross product of two unit vectors (zero columns are
+    padding, columns shorter than ``axis_min`` parallel pairs; they give no axis).
+    """
+    n2 = v[:, 0] ** 2 + v[:, 1] ** 2 + v[:, 2] ** 2
+    valid = n2 > axis_min**2
+    return v / np.sqrt(np.where(valid, n2, 1.0))[:, None, :], valid
+
+
+def _overlaps(
+    va: FloatArray,
+    vb: FloatArray,
+    r0: FloatArray,
+    r1: FloatArray,
+    axes: FloatArray,
+    valid: NDArray[np.bool_],
+) -> FloatArray:
+    """Least overlap of the projections of ``hull(va + r0, va + r1)`` and ``vb`` on ``axes``.
+
+    ``va`` ``(H, Va, 3)``, ``vb`` ``(H, Vb, 3)``, ``r0``, ``r1`` ``(H, 3)``, ``axes``
+    ``(H, 3, N)`` unit vectors in columns of which ``valid`` ``(H, N)`` count; returns ``(H,)``
+    (``inf`` without a valid axis). The swept hull's projection on ``u`` is the piece's,
+    widened by the two offsets' projections, so the ``2 Va`` swept points are never built.
+    """
+    pa = np.matmul(va, axes)  # (H, Va, N)
+    pb = np.matmul(vb, axes)
+    s0 = np.matmul(r0[:, None, :], axes)[:, 0]  # (H, N)
+    s1 = np.matmul(r1[:, None, :], axes)[:, 0]
+    top = pa.max(axis=1) + np.maximum(s0, s1)
+    bottom = pa.min(axis=1) + np.minimum(s0, s1)
+    over = np.minimum(top - pb.min(axis=1), pb.max(axis=1) - bottom)
+    return np.where(valid, over, np.inf).min(axis=1, initial=np.inf)
+
+
+def _sat_depths(
+    va: FloatArray,
+    na: FloatArray,
+    ea: FloatArray,
+    vb: FloatArray,
+    nb: FloatArray,
+    eb: FloatArray,
+    r0: FloatArray,
+    r1: FloatArray,
+    tol: float,
+    axis_min: float,
+) -> FloatArray:
+    """Separating-axis test of ``H`` swept pieces against ``H`` pieces, ``(H,)`` depths.
+
+    Piece ``a`` (vertices ``va`` ``(H, Va, 3)``, unit face normals ``na`` ``(H, Fa, 3)``, unit
+    edge directions ``ea`` ``(H, Ea, 3)``; zero rows are padding) moves from ``r0`` to ``r1``
+    (``(H, 3)``); ``b`` likewise stands still. The swept hull ``S = hull(a + r0, a + r1)`` is
+    the Minkowski sum of ``a`` and the segment ``[r0, r1]``: its faces are normal to the faces
+    of ``a`` or to ``d x e`` (``d = r1 - r0``, ``e`` an edge of ``a``), its edges are those of
+    ``a`` and ``d``. So the axes ``na``, ``nb``, ``d x ea``, ``ea x eb`` and ``d x eb`` contain
+    every facet normal of ``S - b``: the least overlap over them is the exact penetration depth
+    when positive, and non-positive exactly when the interiors are disjoint. The face normals
+    are tried first; only pairs they leave overlapping by more than ``tol`` get the edge-edge
+    axes (their result is then exact; the others' is an upper bound, already ``<= tol``).
+    Cross products shorter than ``axis_min`` are no axes.
+    """
+    d = r1 - r0
+    dn = np.linalg.norm(d, axis=1)
+    du = (d / np.where(dn > 0, dn, 1.0)[:, None])[:, None, :]  # zero when standing still
+    faces = np.concatenate([np.swapaxes(na, 1, 2), np.swapaxes(nb, 1, 2), _cross(du, ea)], 2)
+    axes, valid = _unit_axes(faces, axis_min)
+    depth = _overlaps(va, vb, r0, r1, axes, valid)
+    m = np.flatnonzero(depth > tol)
+    if len(m):
+        edges = np.concatenate([_cross(ea[m], eb[m]), _cross(du[m], eb[m])], axis=2)
+        axes, valid = _unit_axes(edges, axis_min)
+        depth[m] = np.minimum(depth[m], _overlaps(va[m], vb[m], r0[m], r1[m], axes, valid))
+    return depth
+
+
+def swept_depth(a: Any, b: Any, r0: Any, r1: Any, tol: Tolerance = DEFAULT_TOLERANCE) -> float:
+    """Penetration depth of a convex piece swept along a segment into another convex piece.
+
+    The region ``a`` sweeps while translated from ``r0`` to ``r1`` is ``hull(a + r0, a + r1)``;
+    its penetration depth into ``b`` is the least distance either must be translated so that
+    their interiors are disjoint. Decided LP-free by the separating-axis test the verifier
+    uses (face normals of both bodies and cross products of their edge directions).
+
+    Parameters
+    ----------
+    a, b : array_like of shape (m, 3)
+        Vertices of two convex pieces (each the convex hull of its points; interior points are
+        allowed). Both must span a volume.
+    r0, r1 : array_like of shape (3,)
+        Offsets of ``a`` at both ends of its straight-line motion (``b`` stays put).
+    tol : Tolerance
+        Its ``roundoff`` decides which hull triangles are coplanar and which edge directions
+        are parallel (see :class:`~assemblyplan.verify.thresholds.VerifyTolerance`).
+
+    Returns
+    -------
+    float
+        The penetration depth when positive; ``<= 0`` when the interiors are disjoint (touching
+        and sliding contact give 0; a negative value ``-g`` means a gap of at least ``g`` along
+        one of the candidate axes).
+
+    Raises
+    ------
+    ValueError
+        When a piece is not an ``(m, 3)`` array of finite numbers spanning a volume, or an
+        offset is not three finite numbers.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+    >>> swept_depth(cube, cube + [1, 0, 0], [0, 0, 0], [0, 0, 5])  # sliding along a face
+    0.0
+    >>> swept_depth(cube, cube + [1, 0, 0], [0, 0, 0], [0.5, 0, 0])  # pushed half-way in
+    0.5
+    >>> swept_depth(cube, cube + [3, 0, 0], [0, 0, 0], [0, 0, 0])  # standing 2 apart
+    -2.0
+    >>> swept_depth(cube[:4], cube, [0, 0, 0], [0, 0, 0])
+    Traceback (most recent call last):
+    ...
+    ValueError: piece a spans no volume
+    """
+    vt = VerifyTolerance.of(tol)
+    pts, hulls = [], []
+    for what, v in (("a", a), ("b", b)):
+        p = np.asarray(v, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 3 or not np.all(np.isfinite(p)):
+            raise ValueError(f"piece {what} must be an (m, 3) array of finite numbers")
+        h = _hull(p, vt)
+        if h is None:
+            raise ValueError(f"piece {what} spans no volume")
+        pts.append(p)
+        hulls.append(h)
+    offsets = [np.asarray(r, dtype=np.float64) for r in (r0, r1)]
+    if any(r.shape != (3,) or not np.all(np.isfinite(r)) for r in offsets):
+        raise ValueError("r0 and r1 must be vectors of three finite numbers")
+    one = np.array([0], dtype=np.intp)
+    depth = _Pieces.build(pts, hulls, vt).depths(
+        one, one + 1, offsets[0][None], offsets[1][None], -math.inf
+    )
+    return float(depth[0])
+
+
+@dataclass(frozen=True, eq=False)
+class _Pieces:
+    """Convex pieces prepared for the separating-axis test: padded ``(n, W, 3)`` arrays."""
+
+    verts: FloatArray  # (n, V, 3) extreme points, padded by repeating the first
+    normals: FloatArray  # (n, F, 3) unit face normals (one per direction), zero-padded
+    edges: FloatArray  # (n, E, 3) unit edge directions (one per direction), zero-padded
+    nv: IntArray  # (n,) counts before padding
+    nf: IntArray
+    ne: IntArray
+    lo: FloatArray  # (n, 3) bounding box of each piece
+    hi: FloatArray
+    axis_min: float  # cross products shorter than this are no axes
+
+    @staticmethod
+    def build(points: Sequence[FloatArray], hulls: Sequence[_Hull], vt: VerifyTolerance) -> _Pieces:
+        """Pieces from their points and :func:`_hull` results (one per piece)."""
+        n = len(hulls)
+        verts = [pts[h[0]] for pts, h in zip(points, hulls, strict=True)]
+        first = np.array([v[0] for v in verts]).reshape(n, 3)
+        ids = np.arange(n, dtype=np.intp)
+        vpad, nv = _scatter(_stack(verts), np.repeat(ids, [len(v) for v in verts]), n, first)
+        normals, nf = _directions(
+            _stack([h[1] for h in hulls]),
+            np.repeat(ids, [len(h[1]) for h in hulls]),
+            n,
+            vt.decimals,
+        )
+        edges, ne = _directions(
+            _stack([h[2] for h in hulls]),
+            np.repeat(ids, [len(h[2]) for h in hulls]),
+            n,
+            vt.decimals,
+        )
+        lo = np.array([v.min(axis=0) for v in verts]).reshape(n, 3)
+        hi = np.array([v.max(axis=0) for v in verts]).reshape(n, 3)
+        return _Pieces(vpad, normals, edges, nv, nf, ne, lo, hi, vt.axis_min)
+
+    def depths(
+        self, a: IntArray, b: IntArray, r0: FloatArray, r1: FloatArray, tol: float
+    ) -> FloatArray:
+        """``(H,)`` penetration depths of pieces ``a`` swept from ``r0`` to ``r1`` (``(H, 3)``)
+        into pieces ``b`` (exact when above ``tol``, otherwise at most ``tol``).
+
+        Pairs are sorted by size and screened in chunks padded to the largest piece of each
+        chunk, so one big piece does not inflate the arrays of all the small ones.
+        """
+        out = np.empty(len(a))
+        cost = (self.nv[a] + self.nv[b]) * (
+            self.nf[a] + self.nf[b] + self.ne[a] * (self.ne[b] + 1) + self.ne[b]
+        )
+        order = np.argsort(cost, kind="stable")
+        cost = np.maximum(cost[order], 1)
+        i = 0
+        while i < len(order):
+            j = min(len(order), i + max(1, _BUDGET // int(cost[i])))
+            while j - i > 1 and (j - i) * int(cost[j - 1]) > _BUDGET:
+                j = i + max(1, _BUDGET // int(cost[j - 1]))
+            c = order[i:j]
+            ac, bc = a[c], b[c]
+            va = self.verts[ac, : int(self.nv[ac].max())]
+            vb = self.verts[bc, : int(self.nv[bc].max())]
+            na = self.normals[ac, : int(self.nf[ac].max())]
+            nb = self.normals[bc, : int(self.nf[bc].max())]
+            ea = self.edges[ac, : int(self.ne[ac].max())]
+            eb = self.edges[bc, : int(self.ne[bc].max())]
+            out[c] = _sat_depths(va, na, ea, vb, nb, eb, r0[c], r1[c], tol, self.axis_min)
+            i = j
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialGeometry:
+    """The spatial kernel: convex pieces of all 3D parts in their input placement, with boxes.
+
+    Built by :meth:`build` (which also reports malformed input); :meth:`collisions` answers for
+    one straight-line step of many pairs of parts, and ``lo``/``hi`` (each part's bounding box)
+    serve the escape's clear time.
+    """
+
+    measure: ClassVar[str] = "penetrate by depth"  # how a collision's size is reported
+
+    pieces: _Pieces
+    start: IntArray  # (k + 1,) pieces of part p are start[p]:start[p + 1]
+    lo: FloatArray  # (k, 3) bounding box of each part
+    hi: FloatArray
+
+    @staticmethod
+    def build(parts: Sequence[Part], vt: VerifyTolerance) -> tuple[SpatialGeometry, list[str]]:
+        """The pieces of ``parts`` (flat ones dropped), and what is wrong with the input."""
+        problems: list[str] = []
+        points: list[FloatArray] = []
+        hulls: list[_Hull] = []
+        counts = []
+        cache: dict[tuple[int, bytes], _Hull | None] = {}  # translates of a piece share a hull
+        for part in parts:
+            before, faults = len(hulls), len(problems)
+            for k, piece in enumerate(part.pieces):
+                where = f"part {part.name}, piece {k}"
+                try:
+                    pts = np.asarray(piece, dtype=np.float64)
+                except (TypeError, ValueError):
+                    problems.append(f"{where}: is not an array of numbers")
+                    continue
+                if pts.ndim != 2 or pts.shape[1] != 3:
+                    problems.append(f"{where}: has shape {pts.shape}, expected (m, 3)")
+                elif not np.all(np.isfinite(pts)):
+                    problems.append(f"{where}: has a NaN or infinite vertex")
+                elif len(pts) >= 4:  # fewer points span no volume
+                    key = (len(pts), (pts - pts[0]).tobytes())
+                    if key not in cache:
+                        cache[key] = _hull(pts, vt)
+                    h = cache[key]
+                    if h is not None:  # a flat piece has no interior: nothing can enter it
+                        points.append(pts)
+                        hulls.append(h)
+            counts.append(len(hulls) - before)
+            if counts[-1] == 0 and len(problems) == faults:
+                problems.append(
+                    f"part {part.name} has no solid piece (a convex piece spanning a volume) "
+                    f"to verify against"
+                )
+        pieces = _Pieces.build(points, hulls, vt)
+        start = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)
+        lo, hi = np.zeros((len(parts), 3)), np.zeros((len(parts), 3))
+        for p in range(len(parts)):  # a part without pieces is reported; its box is unused
+            if start[p + 1] > start[p]:
+                lo[p] = pieces.lo[start[p] : start[p + 1]].min(axis=0)
+                hi[p] = pieces.hi[start[p] : start[p + 1]].max(axis=0)
+        return SpatialGeometry(pieces, start, lo, hi), problems
+
+    def penetration(
+        self, pi: IntArray, pj: IntArray, r0: FloatArray, r1: FloatArray, tol: float
+    ) -> FloatArray:
+        """Deepest penetration of each pair when part ``pi[p]`` moves from ``r0[p]`` to ``r1[p]``
+        relative to part ``pj[p]`` (``(P,)`` parts, ``(P, 3)`` relative offsets): the maximum
+        over pieces ``s`` of ``pi[p]`` and ``u`` of ``pj[p]`` of the depth of
+        ``hull(s + r0, s + r1)`` in ``u``. Exact when above ``tol``; ``-inf`` for a pair whose
+        boxes (swept, shrunk by ``tol``) do not meet: on a box axis the overlap is at most the
+        boxes' overlap, so such pairs cannot penetrate by more than ``tol``."""
+        out = np.full(len(pi), -np.inf)
+        if len(pi) == 0:
+            return out
+        rlo, rhi = np.minimum(r0, r1), np.maximum(r0, r1)
+        near = np.flatnonzero(
+            np.all(self.lo[pi] + rlo < self.hi[pj] - tol, axis=1)
+            & np.all(self.hi[pi] + rhi > self.lo[pj] + tol, axis=1)
+        )
+        if len(near) == 0:
+            return out
+        ci = self.start[pi[near] + 1] - self.start[pi[near]]
+        sizes = ci * (self.start[pj[near] + 1] - self.start[pj[near]])
+        ends = np.cumsum(sizes)
+        lo = 0
+        while lo < len(near):  # blocks of pairs with at most about _PIECE_PAIRS piece pairs
+            hi = max(
+                lo + 1, int(np.searchsorted(ends, ends[lo] - sizes[lo] + _PIECE_PAIRS, "right"))
+            )
+            self._block(near[lo:hi], pi, pj, r0, r1, rlo, rhi, tol, out)
+            lo = hi
+        return out
+
+    def _block(
+        self,
+        near: IntArray,
+        pi: IntArray,
+        pj: IntArray,
+        r0: FloatArray,
+        r1: FloatArray,
+        rlo: FloatArray,
+        rhi: FloatArray,
+        tol: float,
+        out: FloatArray,
+    ) -> None:
+        """:meth:`penetration` for the pairs ``near`` (whose part boxes meet), into ``out``."""
+        first_i, first_j = self.start[pi[near]], self.start[pj[near]]
+        ci = self.start[pi[near] + 1] - first_i
+        cj = self.start[pj[near] + 1] - first_j
+        sizes = ci * cj  # every piece of one part against every piece of the other
+        pair = np.repeat(near, sizes)
+        offset = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+        cjr = np.repeat(cj, sizes)
+        a = np.repeat(first_i, sizes) + offset // cjr
+        b = np.repeat(first_j, sizes) + offset % cjr
+        keep = np.flatnonzero(
+            np.all(self.pieces.lo[a] + rlo[pair] < self.pieces.hi[b] - tol, axis=1)
+            & np.all(self.pieces.hi[a] + rhi[pair] > self.pieces.lo[b] + tol, axis=1)
+        )
+        if len(keep):
+            a, b, pair = a[keep], b[keep], pair[keep]
+            d = self.pieces.depths(a, b, r0[pair], r1[pair], tol)
+            np.maximum.at(out, pair, d)
+
+    def collisions(
+        self, pi: IntArray, pj: IntArray, r0: FloatArray, r1: FloatArray, vt: VerifyTolerance
+    ) -> list[tuple[int, float]]:
+        """The pairs ``p`` (with their penetration depth) that collide when part ``pi[p]``
+        moves from ``r0[p]`` to ``r1[p]`` relative to part ``pj[p]``: some pair of pieces
+        penetrates by more than ``vt.depth``."""
+        depth = self.penetration(pi, pj, r0, r1, vt.depth)
+        return [(int(p), float(depth[p])) for p in np.flatnonzero(depth > vt.depth).tolist()]
