@@ -136,10 +136,10 @@ def test_floorgraph_agrees_with_the_move_search_in_3d(asm):
 def test_floorgraph_dnodes_solve_small_voxel_puzzles(name):
     path = EXAMPLES / "voxel" / f"{name}.json"
     expected = json.loads(path.with_suffix(".expected.json").read_text())
-    p = plan(load(str(path)), engine="dnodes", time_limit=60, decoupling=False)
+    p = plan(load(str(path)), "dnodes", time_limit=60, decoupling=False)
     assert p.verdict == expected["verdict"] and p.verified
-    assert p.stats["engine"] == "floorgraph"
-    assert p.stats["cells_visited"] <= 40  # the per-obstacle D-node search needs 75-600
+    assert p.extra["engine"] == "floorgraph"
+    assert p.extra["first_separation"]["cells"] <= 40  # the per-obstacle search needs 75-600
 
 
 def test_lp_and_graph_cells_give_the_same_floorgraph_search():

@@ -47,7 +47,7 @@ def test_box_and_facet_tests_agree_and_never_pass_a_sampled_collision(name):
 def test_depth_first_plans_are_shortcut_and_verified():
     asm = load(str(EXAMPLES / "burr" / "cage-4p-8m.xmpuzzle"))
     system = compile_translational(asm)
-    p = plan(asm, engine="dnodes", order="depth")
+    p = plan(asm, "dnodes", order="depth")
     assert p.verdict == "disassemblable" and p.verified
     waypoints = len(p.tree.path)
     from assemblyplan.planners.floorgraph import search_pairs

@@ -194,7 +194,8 @@ def test_an_unknown_certificate_kind_fails():
     a = row()
     r = verify(a, interlocked_plan(a, certificate={"kind": "magic", "groups": []}))
     assert not r.ok
-    assert "certificate kind 'magic' is not known (known: closed_moves)" in r.failures
+    known = "closed_moves, bounded_cells"
+    assert f"certificate kind 'magic' is not known (known: {known})" in r.failures
     assert r.certified is False
     assert r.claims == (
         "interlocked claim for (A, B, C) not re-checked: certificate kind 'magic' is not known",

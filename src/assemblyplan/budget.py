@@ -25,6 +25,10 @@ cell_budget 3
 >>> late = Budget(time_limit=1.0, clock=lambda: next(ticks))
 >>> late.expired(), late.expired()
 (None, <Reason.TIME_LIMIT: 'time_limit'>)
+>>> big = Budget(cells=10)
+>>> big.spend(4)
+>>> big.child(cells=3).cells, big.child(cells=50).cells  # a child may only be tighter
+(7, 10)
 >>> Budget(time_limit=float("nan"))
 Traceback (most recent call last):
 ...
@@ -33,10 +37,9 @@ ValueError: time limit must be a positive number of seconds; got nan
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
-from enum import Enum
+from enum import StrEnum
 from typing import Any
 
 __all__ = ["Budget", "Exhausted", "Reason"]
@@ -47,7 +50,7 @@ MAX_CELLS = 10**12
 """Largest cell budget accepted."""
 
 
-class Reason(str, Enum):
+class Reason(StrEnum):
     """Why an answer is ``unknown``."""
 
     TIME_LIMIT = "time_limit"
@@ -137,10 +140,12 @@ class Budget:
         out._counter = self._counter
         seconds = _seconds(time_limit)
         own = None if seconds is None else out.start + seconds
-        out.deadline = own if self.deadline is None else min(self.deadline, own or math.inf)
+        deadlines = [t for t in (self.deadline, own) if t is not None]
+        out.deadline = min(deadlines) if deadlines else None
         more = _count(cells)
         mine = None if more is None else self._counter.spent + more
-        out.cells = mine if self.cells is None else min(self.cells, mine or MAX_CELLS)
+        counts = [n for n in (self.cells, mine) if n is not None]
+        out.cells = min(counts) if counts else None
         return out
 
     @property

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields
-from enum import Enum
+from enum import StrEnum
 from typing import Any
 
 from assemblyplan.errors import InputError
@@ -37,7 +37,7 @@ __all__ = ["VERDICTS", "Plan", "PlanNode", "Stats", "Verdict"]
 Vector = tuple[float, ...]
 
 
-class Verdict(str, Enum):
+class Verdict(StrEnum):
     """What a planner proved (DESIGN.md §4); each has its own exit code."""
 
     DISASSEMBLABLE = "disassemblable"
@@ -54,9 +54,6 @@ class Verdict(str, Enum):
     def exit_code(self) -> int:
         """The command line's exit code: 0, 1, 5 or 3."""
         return _EXIT[self]
-
-    def __str__(self) -> str:
-        return self.value
 
 
 _EXIT = {

@@ -146,6 +146,18 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "5 takes the first)",
     )
     pp.set_defaults(func=run_paper)
+    bg = bsub.add_parser(
+        "budget",
+        help="does --time-limit T bound the whole command? the hardest examples, T = 1 and 5",
+        description="Each case is one 'assemblyplan plan' command on one of the hardest "
+        "inputs, run in a fresh process with --time-limit T: wall-clock seconds (start-up, "
+        "loading and verification included), verdict, reason, exit code, and whether it "
+        "returned within T + 0.5 s.",
+    )
+    bg.add_argument("folder", nargs="?", default="examples", help="the examples folder")
+    bg.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    bg.add_argument("--limits", default="1,5", help="comma-separated time limits in seconds (1,5)")
+    bg.set_defaults(func=run_budget)
     return bench
 
 
@@ -249,3 +261,20 @@ def run_paper(args: argparse.Namespace) -> int:
     )
     missing = f"no paper models in {args.folder}"
     return _table(rows, format_paper(rows), "paper", args.json, missing)
+
+
+def run_budget(args: argparse.Namespace) -> int:
+    """``bench budget``: the time limit against the wall clock."""
+    from assemblyplan.bench.budget import format_budget
+    from assemblyplan.bench.budget import run_budget as measure
+
+    try:
+        limits = [float(t) for t in args.limits.split(",")]
+    except ValueError:
+        limits = []
+    if not limits or not all(0 < t < float("inf") for t in limits):
+        print(f"assemblyplan: bench budget: bad --limits {args.limits!r}", file=sys.stderr)
+        return EXIT_USAGE
+    rows = measure(args.folder, limits=limits, progress=progress_message)
+    missing = f"no budget cases found in {args.folder}"
+    return _table(rows, format_budget(rows), "budget", args.json, missing)

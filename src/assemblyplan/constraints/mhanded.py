@@ -166,7 +166,7 @@ def compile_mhanded(assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE) -> M
         for j in range(i + 1, k):
             separated = bool(hull_shapes[i].distance(hull_shapes[j]) > tol.roundoff)
             try:
-                pd = pair_directions(pieces[i], pieces[j], separated=separated)
+                pd = pair_directions(pieces[i], pieces[j], separated=separated, tol=tol)
             except OverlapError:
                 where = assembly.source or assembly.name
                 raise InputError(

@@ -290,7 +290,7 @@ def compile_translational(
             all_boxes = False
             for a, A in enumerate(pieces[i]):
                 for b, B in enumerate(pieces[j]):
-                    N, cf = obstacle_halfspaces(A, B)
+                    N, cf = obstacle_halfspaces(A, B, tol=tol)
                     rhs = np.array(cf, dtype=np.float64) + N @ shift
                     rhs.setflags(write=False)
                     rows = _pair_rows(N, i, j, columns, d, D)

@@ -24,8 +24,28 @@ over the pairs of (disjunctions of) convex cones, compiled by
    they answer "interlocked"; a budget that runs out answers "unknown".
 
 The answer is a velocity per part; parts of equal velocity form groups, and the number of hands
-is the number of groups that move relative to the base (groups minus one). ``min_hands`` searches
-for the fewest hands of any one-shot separating motion (:func:`min_hands_search`).
+is the number of groups that move relative to the base (groups minus one). ``min_hands``
+searches for the fewest hands of any one-shot separating motion (:func:`min_hands_search`).
+
+**Certificate.** An ``interlocked`` answer comes with the search tree as its proof (kind
+``"bounded_cells"``, :attr:`MHandedResult.certificate`), which
+:func:`assemblyplan.verify.mhanded_certificate.check_bounded_cells` re-checks from the geometry
+alone::
+
+    {"kind": "bounded_cells", "parts": [names], "base": name, "tree": NODE}
+    NODE = {"leaf": {"multipliers": [z per inequality row], "eq_multipliers": [w per equality]}}
+         | {"branch": [name_i, name_j], "children": [NODE per alternative of the pair]}
+
+The root's cell is the conjunction of the pairs with one alternative (``convex`` and
+``blocked``, in pair order); a node's cell adds the alternatives chosen on the way to it (child
+``k`` of a branch on a disjunctive pair takes that pair's alternative ``k``). A leaf's rows are
+its cell's inequality rows and equality rows in that order, each scaled to unit length; its
+multipliers ``z > 0`` (largest 1) and ``w`` cancel, ``A^T z + E^T w = 0``, and ``[A; E]`` has full
+column rank, so its cell holds no direction but 0 (Stiemke). Every one-shot motion lies in the
+root's cell and, at each branch, in one child's cell, so it ends in a leaf: it is 0. The
+multipliers are the unboundedness test's own certificate (one extra LP when it would not
+check); a tree of more than :data:`MAX_CERTIFICATE_NODES` nodes, or deeper than
+:data:`MAX_CERTIFICATE_DEPTH`, is not written (``stats["certificate"]`` says why).
 
 Examples
 --------
@@ -42,6 +62,7 @@ Examples
 from __future__ import annotations
 
 import itertools
+import math
 import sys
 import time
 from collections.abc import Sequence
@@ -53,18 +74,38 @@ from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget, Exhausted, Reason
 from assemblyplan.constraints.mhanded import MHandedSystem, PairConstraint
+from assemblyplan.lp.certificates import check_bounded_unit
 from assemblyplan.lp.highs import HighsBackend, default_backend
 from assemblyplan.lp.implied import implied_inequality
-from assemblyplan.lp.outcome import UStatus
+from assemblyplan.lp.outcome import BoundedCertificate, UStatus
+from assemblyplan.lp.status import LPStatus
 from assemblyplan.lp.unboundedness import unboundedness_test
 from assemblyplan.plan import PlanNode
 from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.tolerance import Tolerance
 
-__all__ = ["SEARCHES", "MHandedResult", "min_hands_search", "plan_mhanded", "to_node"]
+__all__ = [
+    "CERTIFICATE_KIND",
+    "MAX_CERTIFICATE_DEPTH",
+    "MAX_CERTIFICATE_NODES",
+    "SEARCHES",
+    "MHandedResult",
+    "min_hands_search",
+    "plan_mhanded",
+    "stiemke_multipliers",
+    "to_node",
+]
 
 FloatArray = NDArray[np.float64]
+_Node = dict[str, Any] | None
+"""A node of a certificate's search tree while it is recorded (``None``: not recorded)."""
 SEARCHES = ("backtrack", "dnf")
+CERTIFICATE_KIND = "bounded_cells"
+MAX_CERTIFICATE_NODES = 20_000
+"""Largest search tree written into an ``interlocked`` certificate (nodes)."""
+MAX_CERTIFICATE_DEPTH = 100
+"""Deepest search tree written into a certificate (branchings on one path): the tree is nested
+JSON, and readers recurse."""
 
 
 @dataclass
@@ -89,9 +130,14 @@ class MHandedResult:
     stats : dict
         ``cells_tested``, ``heuristic_settled``, ``disjunctive_pairs``, ``separated_pairs``,
         ``nonseparated_pairs``, ``unboundedness_tests``, ``lp_calls``, ``seconds`` per phase,
-        ``decided_by`` and, for "unknown", what was explored.
+        ``decided_by`` and, for "unknown", what was explored; for "interlocked" without a
+        certificate, ``certificate`` says why there is none.
     reason : str or None
         Why the verdict is "unknown" (a :class:`assemblyplan.budget.Reason` value).
+    certificate : dict or None
+        For "interlocked": the search tree with a Stiemke certificate per leaf (kind
+        ``"bounded_cells"``, see the module docstring); ``None`` otherwise, when not asked for,
+        or when too large.
     """
 
     verdict: str
@@ -102,6 +148,7 @@ class MHandedResult:
     min_hands_proved: bool = False
     stats: dict[str, Any] = field(default_factory=dict)
     reason: str | None = None
+    certificate: dict[str, Any] | None = None
 
 
 def _stack(
@@ -134,10 +181,13 @@ class _Tester:
         self.system, self.method, self.tol, self.backend = system, method, tol, backend
         self.tests = 0
         self.numerical = 0
+        self.bounded: BoundedCertificate | None = None
+        """The Stiemke certificate of the last cell found bounded (``None`` for ``d = 0``)."""
 
     def test(self, A: FloatArray, E: FloatArray) -> tuple[str, FloatArray | None]:
         """``("unbounded", u)``, ``("bounded", None)`` or ``("unknown", None)``."""
         self.tests += 1
+        self.bounded = None
         if self.system.d == 0:
             return "bounded", None
         if len(A) == 0 and len(E) == 0:
@@ -154,9 +204,157 @@ class _Tester:
         if r.status is UStatus.UNBOUNDED:
             return "unbounded", r.direction
         if r.status is UStatus.BOUNDED:
+            if isinstance(r.certificate, BoundedCertificate):
+                self.bounded = r.certificate
             return "bounded", None
         self.numerical += 1
         return "unknown", None
+
+
+def _unit_rows(M: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``M`` with unit rows, and the row norms (no row of a cell is zero)."""
+    norms = np.sqrt(np.einsum("ij,ij->i", M, M)) if len(M) else np.ones(0)
+    return M / norms[:, None] if len(M) else M, norms
+
+
+def _scaled(z: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The multipliers scaled to ``max(z) = 1`` (or ``max |w| = 1`` without inequalities)."""
+    top = float(z.max()) if len(z) else float(np.abs(w).max(initial=0.0))
+    if not math.isfinite(top) or top <= 0:
+        return z, w
+    return z / top, w / top
+
+
+def stiemke_multipliers(
+    A: FloatArray,
+    E: FloatArray,
+    tol: Tolerance,
+    backend: HighsBackend,
+    known: BoundedCertificate | None = None,
+) -> tuple[FloatArray, FloatArray] | None:
+    """Multipliers that prove ``{u : A u >= 0, E u = 0} = {0}``, for the rows scaled to unit.
+
+    ``z > 0`` (largest 1) and ``w`` with ``A^T z + E^T w = 0``, checked together with the full
+    column rank of ``[A; E]`` (:func:`assemblyplan.lp.certificates.check_bounded_unit`). The
+    unboundedness test's own certificate ``known`` (in the caller's rows) is used when it
+    checks; otherwise one LP, ``max t`` subject to ``A^T z + E^T w = 0, t <= z <= 1``, looks
+    for them. ``None`` when neither checks (the cell is not proved bounded).
+
+    Examples
+    --------
+    >>> from assemblyplan.lp.highs import default_backend
+    >>> from assemblyplan.tolerance import Tolerance
+    >>> A = np.array([[1.0, 0.0], [0.0, 2.0], [-1.0, -1.0]])
+    >>> z, w = stiemke_multipliers(A, np.zeros((0, 2)), Tolerance(), default_backend())
+    >>> z.round(6).tolist(), w.tolist()
+    ([0.707107, 0.707107, 1.0], [])
+    >>> stiemke_multipliers(A[:2], np.zeros((0, 2)), Tolerance(), default_backend()) is None
+    True
+    """
+    d = A.shape[1] if len(A) else E.shape[1]
+    Au, na = _unit_rows(A)
+    Eu, ne = _unit_rows(E)
+    if known is not None and len(known.z) == len(A) and len(known.w) == len(E):
+        z, w = _scaled(np.asarray(known.z) * na, np.asarray(known.w) * ne)
+        if check_bounded_unit(Au, Eu, z, w, tol):
+            return z, w
+    n, m = len(Au), len(Eu)
+    if n == 0:  # only equalities: w = 0 cancels, the rank decides
+        z, w = np.zeros(0), np.zeros(m)
+        return (z, w) if check_bounded_unit(Au, Eu, z, w, tol) else None
+    # variables (z, w, t): d rows A^T z + E^T w = 0, n rows z - t >= 0; z <= 1
+    rows = np.zeros((d + n, n + m + 1))
+    rows[:d, :n] = Au.T
+    rows[:d, n : n + m] = Eu.T
+    rows[d:, :n] = np.eye(n)
+    rows[d:, -1] = -1.0
+    lower = np.zeros(d + n)
+    upper = np.concatenate([np.zeros(d), np.full(n, np.inf)])
+    cols_hi = np.concatenate([np.ones(n), np.full(m + 1, np.inf)])
+    c = np.zeros(n + m + 1)
+    c[-1] = 1.0
+    sol = backend.solve(c, rows, lower, upper, None, cols_hi, maximize=True)
+    if sol.status is not LPStatus.FEASIBLE or sol.x is None:
+        return None
+    z, w = _scaled(sol.x[:n], sol.x[n : n + m])
+    return (z, w) if check_bounded_unit(Au, Eu, z, w, tol) else None
+
+
+Alternative = tuple[FloatArray, FloatArray]
+
+
+class _Tree:
+    """The search tree of a proof, recorded while the search runs (see the module docstring).
+
+    Nodes are dicts filled in place: a branching gets ``"branch"`` and ``"children"``, a
+    bounded cell ``"leaf"``, at first only the alternatives chosen on its path and the
+    unboundedness test's multipliers (cheap: most searches find a motion and drop the tree);
+    :meth:`certificate` turns them into checked unit-row multipliers. ``failed`` says why no
+    certificate can be written (too many nodes, too deep, a leaf without checked multipliers);
+    then nothing more is recorded.
+    """
+
+    def __init__(self, system: MHandedSystem, tester: _Tester) -> None:
+        self.system, self.tester = system, tester
+        self.root: dict[str, Any] = {}
+        self.nodes = 1
+        self.failed: str | None = None
+
+    def leaf(self, node: _Node, chosen: tuple[Alternative, ...]) -> None:
+        """Record that the cell of the root and ``chosen``, just tested, is bounded."""
+        if node is not None and self.failed is None:
+            node["leaf"] = (chosen, self.tester.bounded)
+
+    def branch(self, node: _Node, pair: PairConstraint, depth: int) -> list[_Node]:
+        """Record a branching on ``pair`` at ``node`` (at ``depth`` branchings from the root):
+        one new node per alternative (``None`` once recording has stopped)."""
+        k = len(pair.alternatives)
+        if node is None or self.failed is not None:
+            return [None] * k
+        if depth >= MAX_CERTIFICATE_DEPTH:
+            self.failed = f"too deep (more than {MAX_CERTIFICATE_DEPTH} branchings on a path)"
+            return [None] * k
+        self.nodes += k
+        if self.nodes > MAX_CERTIFICATE_NODES:
+            self.failed = f"too large (more than {MAX_CERTIFICATE_NODES} nodes)"
+            return [None] * k
+        children: list[dict[str, Any]] = [{} for _ in range(k)]
+        names = self.system.names
+        node["branch"] = [names[pair.i], names[pair.j]]
+        node["children"] = children
+        return list(children)
+
+    def certificate(self, base: Sequence[Alternative]) -> dict[str, Any] | None:
+        """The ``bounded_cells`` certificate of a search that proved every leaf bounded
+        (``base``: the root cell's blocks), or ``None`` (then ``failed`` says why)."""
+        if self.failed is not None:
+            return None
+        s, t = self.system, self.tester
+        todo = [self.root]
+        while todo:
+            node = todo.pop()
+            if "children" in node:
+                todo.extend(node["children"])
+                continue
+            if "leaf" not in node:
+                self.failed = "a cell of the search was not decided"
+                return None
+            chosen, known = node["leaf"]
+            if s.d == 0:
+                node["leaf"] = {"multipliers": [], "eq_multipliers": []}
+                continue
+            A, E = _stack([*base, *chosen], s.d)
+            got = stiemke_multipliers(A, E, t.tol, t.backend, known)
+            if got is None:
+                self.failed = "a bounded cell without checked multipliers"
+                return None
+            node["leaf"] = {"multipliers": got[0].tolist(), "eq_multipliers": got[1].tolist()}
+        return {
+            "kind": CERTIFICATE_KIND,
+            "parts": list(s.names),
+            "base": s.names[s.base],
+            "tree": self.root,
+        }
 
 
 def _heuristic(
@@ -194,17 +392,22 @@ def _search_backtrack(
     pairs: list[PairConstraint],
     tester: _Tester,
     budget: Budget,
+    tree: _Tree | None = None,
 ) -> tuple[str, FloatArray | None]:
     d = system.d
     tol = system.tol.length
     explored_all = True
     stack: list[tuple[tuple[FloatArray, FloatArray], ...]] = [()]
+    nodes: list[_Node] = [None if tree is None else tree.root]
     while stack:
         chosen = stack.pop()
+        node = nodes.pop()
         A, E = _stack([*base, *chosen], d)
         budget.spend()
         verdict, u = tester.test(A, E)
         if verdict == "bounded":
+            if tree is not None:
+                tree.leaf(node, chosen)
             continue
         if verdict == "unknown":
             explored_all = False  # cannot prune on an undecided cell, nor conclude from it
@@ -215,8 +418,12 @@ def _search_backtrack(
             return "found", u
         # branch on the open pair with the fewest alternatives
         pick = min(open_pairs, key=lambda p: len(p.alternatives))
-        for alt in reversed(pick.alternatives):
+        children: list[_Node] = [None] * len(pick.alternatives)
+        if tree is not None:
+            children = tree.branch(node, pick, len(chosen))
+        for alt, child in zip(reversed(pick.alternatives), reversed(children), strict=True):
             stack.append((*chosen, alt))
+            nodes.append(child)
     return ("exhausted" if explored_all else "unknown"), None
 
 
@@ -226,16 +433,37 @@ def _search_dnf(
     pairs: list[PairConstraint],
     tester: _Tester,
     budget: Budget,
+    tree: _Tree | None = None,
 ) -> tuple[str, FloatArray | None]:
     explored_all = True
-    for combo in itertools.product(*(p.alternatives for p in pairs)):
-        A, E = _stack([*base, *combo], system.d)
+    # the normal form as a tree: a branching on every pair in turn, one leaf per cell
+    size, level = 1, 1
+    for p in pairs:
+        level *= len(p.alternatives)
+        size += level
+        if size > MAX_CERTIFICATE_NODES:
+            break
+    if tree is not None and size > MAX_CERTIFICATE_NODES:
+        tree.failed = f"too large (more than {MAX_CERTIFICATE_NODES} nodes)"
+    choices = [range(len(p.alternatives)) for p in pairs]
+    for combo in itertools.product(*choices):
+        cell = [p.alternatives[k] for p, k in zip(pairs, combo, strict=True)]
+        A, E = _stack([*base, *cell], system.d)
         budget.spend()
         verdict, u = tester.test(A, E)
         if verdict == "unbounded":
             return "found", u
         if verdict == "unknown":
             explored_all = False
+        elif tree is not None and tree.failed is None:
+            node: _Node = tree.root
+            for depth, (p, k) in enumerate(zip(pairs, combo, strict=True)):
+                if node is None:
+                    break
+                if "children" not in node:
+                    tree.branch(node, p, depth)
+                node = node["children"][k] if "children" in node else None
+            tree.leaf(node, tuple(cell))
     return ("exhausted" if explored_all else "unknown"), None
 
 
@@ -279,6 +507,7 @@ def plan_mhanded(
     extra_equalities: FloatArray | None = None,
     convex_first: bool = True,
     backend: HighsBackend | None = None,
+    certify: bool = True,
 ) -> MHandedResult:
     """Find a one-shot separating motion, or prove that none exists.
 
@@ -303,6 +532,9 @@ def plan_mhanded(
         module docstring). Off, the planner runs as the paper describes it: the heuristic, then
         the normal form (with ``heuristic=False, search="dnf"``: the paper's baseline).
     backend : HighsBackend or None
+    certify : bool
+        Record the search tree, and for "interlocked" write it as the result's
+        ``certificate`` (never with ``extra_equalities``: those cells are not the assembly's).
 
     Returns
     -------
@@ -314,7 +546,15 @@ def plan_mhanded(
     budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
     res = _decide(
-        system, heuristic, search, budget, unbounded_test, extra_equalities, convex_first, be
+        system,
+        heuristic,
+        search,
+        budget,
+        unbounded_test,
+        extra_equalities,
+        convex_first,
+        be,
+        certify and extra_equalities is None,
     )
     if min_hands and res.verdict == "disassemblable":
         t = time.perf_counter()
@@ -343,10 +583,19 @@ def _decide(
     extra_equalities: FloatArray | None,
     convex_first: bool,
     be: HighsBackend,
+    certify: bool,
 ) -> MHandedResult:
     try:
         return _decide_within(
-            system, heuristic, search, budget, unbounded_test, extra_equalities, convex_first, be
+            system,
+            heuristic,
+            search,
+            budget,
+            unbounded_test,
+            extra_equalities,
+            convex_first,
+            be,
+            certify,
         )
     except Exhausted as exc:
         stats = {"decided_by": f"stopped ({exc.reason.value})", "seconds": {}}
@@ -362,6 +611,7 @@ def _decide_within(
     extra_equalities: FloatArray | None,
     convex_first: bool,
     be: HighsBackend,
+    certify: bool,
 ) -> MHandedResult:
     t0 = time.perf_counter()
     tol = system.tol
@@ -394,6 +644,12 @@ def _decide_within(
         stats["lp_calls"] = be.calls - calls0
         stats.update(kw)
         res = MHandedResult(verdict, stats=stats, reason=reason)
+        if verdict == "interlocked" and tree is not None:
+            t = time.perf_counter()
+            res.certificate = tree.certificate(base_blocks)
+            seconds["certificate"] = time.perf_counter() - t
+            if res.certificate is None:
+                stats["certificate"] = tree.failed
         if verdict == "disassemblable":
             vel, members = _finish(system, x, v)
             res.velocities = vel
@@ -402,19 +658,22 @@ def _decide_within(
         seconds["total"] = time.perf_counter() - t0
         return res
 
+    convex = [p for p in system.pairs if p.kind in ("convex", "blocked")]
+    disjunctive = [p for p in system.pairs if p.kind == "disjunctive"]
+    base_blocks = [p.alternatives[0] for p in convex]
+    if extra_equalities is not None and len(extra_equalities):
+        base_blocks.append((np.zeros((0, d)), extra_equalities))
     tester = _Tester(system, unbounded_test, tol, be)
+    tree = _Tree(system, tester) if certify else None
     if len(system.names) < 2:
+        if tree is not None:  # no velocity at all (d = 0): nothing to prove
+            tree.leaf(tree.root, ())
         return done("interlocked", decided_by="single part")
     if extra_equalities is None and all(p.separated for p in constrained):
         # Dawson: radial motion about the hull centroids separates pairwise separated parts.
         v = system.reference - system.reference[system.base]
         if len(constrained) == 0 or float(np.abs(v).max()) > 0:
             return done("disassemblable", v=v, decided_by="dawson")
-    convex = [p for p in system.pairs if p.kind in ("convex", "blocked")]
-    disjunctive = [p for p in system.pairs if p.kind == "disjunctive"]
-    base_blocks = [p.alternatives[0] for p in convex]
-    if extra_equalities is not None and len(extra_equalities):
-        base_blocks.append((np.zeros((0, d)), extra_equalities))
     A, E = _stack(base_blocks, d)
     if convex_first:
         t = time.perf_counter()
@@ -422,6 +681,8 @@ def _decide_within(
         verdict, u = tester.test(A, E)
         seconds["convex_cell"] = time.perf_counter() - t
         if verdict == "bounded":
+            if tree is not None:
+                tree.leaf(tree.root, ())
             return done("interlocked", decided_by="convex cell bounded")
         if verdict == "unknown":
             return done(
@@ -440,7 +701,7 @@ def _decide_within(
         seconds["heuristic"] = time.perf_counter() - t
     t = time.perf_counter()
     run = _search_backtrack if search == "backtrack" else _search_dnf
-    outcome, u = run(system, base_blocks, disjunctive, tester, budget)
+    outcome, u = run(system, base_blocks, disjunctive, tester, budget, tree)
     seconds["search"] = time.perf_counter() - t
     stats["remaining_disjunctive_pairs"] = len(disjunctive)
     if outcome == "found":

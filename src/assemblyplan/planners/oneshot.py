@@ -10,6 +10,12 @@ group came apart, ``interlocked`` when the whole assembly has no one-shot motion
 ``partial`` otherwise (in the one-shot sense; the plan's ``method`` says so). Every subtree
 draws on the one budget.
 
+The claims of ``interlocked`` and ``partial`` are certified: every group proved stuck brings
+the search tree of its proof (:mod:`assemblyplan.planners.mhanded`, kind ``"bounded_cells"``),
+and the outcome's certificate is ``{"kind": "bounded_cells", "groups": [one per proved stuck
+group]}``, re-checked by :mod:`assemblyplan.verify.mhanded_certificate`. When a proof has no
+certificate (its tree is too large), the outcome has none.
+
 Examples
 --------
 >>> from assemblyplan.budget import Budget
@@ -23,11 +29,20 @@ Examples
 ('disassemblable', 1, [['A', 'B'], ['C']])
 >>> [child.parts for child in out.tree.children]  # A and B are then taken apart in turn
 [('A', 'B')]
+
+A ring around a peg: no one-shot motion, and the convex cell's Stiemke multipliers prove it.
+
+>>> ring = planar_part("ring", [[0, 0], [3, 0], [3, 3], [0, 3]], [[[1, 1], [2, 1], [2, 2], [1, 2]]])
+>>> peg = planar_part("peg", [[1, 1], [2, 1], [2, 2], [1, 2]])
+>>> out = solve_mhanded(Problem(make_assembly("ring", 2, [ring, peg])), MHandedOptions(), Budget())
+>>> out.verdict.value, out.certificate["kind"], [g["parts"] for g in out.certificate["groups"]]
+('interlocked', 'bounded_cells', [['ring', 'peg']])
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -83,6 +98,8 @@ class _Run:
     undecided: list[tuple[str, ...]] = field(default_factory=list)
     reason: str | None = None
     top: Any = None
+    certificates: dict[tuple[str, ...], Mapping[str, Any]] = field(default_factory=dict)
+    """The certificate of every group proved stuck that has one."""
 
 
 def _tree(problem: Problem, options: MHandedOptions, budget: Budget, run: _Run) -> PlanNode:
@@ -114,6 +131,8 @@ def _tree(problem: Problem, options: MHandedOptions, budget: Budget, run: _Run) 
     node = to_node(system, result)
     if result.verdict != "disassemblable":
         run.stuck.append(node.parts)
+        if result.verdict == "interlocked" and result.certificate is not None:
+            run.certificates[node.parts] = result.certificate
         if result.verdict == "unknown":
             run.undecided.append(node.parts)
             run.reason = run.reason or result.reason
@@ -163,4 +182,11 @@ def solve_mhanded(problem: Problem, options: MHandedOptions, budget: Budget) -> 
     else:
         verdict, reason = Verdict.DISASSEMBLABLE, None
     shown = tree if root.verdict != "unknown" else None
-    return Outcome(verdict, shown, stuck, undecided, run.stats, reason, None, details)
+    certificate = None
+    if verdict in (Verdict.INTERLOCKED, Verdict.PARTIAL):
+        entries = [run.certificates.get(s) for s in proved]
+        if entries and all(e is not None for e in entries):
+            from assemblyplan.planners.mhanded import CERTIFICATE_KIND
+
+            certificate = {"kind": CERTIFICATE_KIND, "groups": entries}
+    return Outcome(verdict, shown, stuck, undecided, run.stats, reason, certificate, details)

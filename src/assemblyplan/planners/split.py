@@ -266,14 +266,18 @@ def _decoupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outco
 def _certificate(subs: list[Outcome]) -> dict[str, Any] | None:
     """The certificate groups of sub-outcomes joined, or ``None`` when some proof lacks one."""
     entries: list[Any] = []
+    kinds = set()
     for sub in subs:
         proved = [s for s in sub.stuck if s not in set(sub.undecided)]
         if not proved:
             continue
         if sub.certificate is None:
             return None
+        kinds.add(sub.certificate.get("kind"))
         entries.extend(sub.certificate.get("groups", []))
-    return {"kind": "closed_moves", "groups": entries} if entries else None
+    if not entries or len(kinds) != 1:
+        return None  # nothing to show, or evidence of two kinds (not produced today)
+    return {"kind": kinds.pop(), "groups": entries}
 
 
 def coupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outcome:

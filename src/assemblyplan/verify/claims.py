@@ -15,7 +15,9 @@ re-checks it when the plan carries a certificate, without the planners:
 ``plan.certificate`` is ``{"kind": ..., "groups": [...]}``; every group names its ``parts`` and
 carries the evidence of its kind (a group's own ``kind``, if given, must be the certificate's).
 Kind ``"closed_moves"`` (the closed set of configurations of the group-move search) is checked
-by :func:`assemblyplan.verify.moves_certificate.check_closed_moves`. A claim is re-checked when
+by :func:`assemblyplan.verify.moves_certificate.check_closed_moves`, kind ``"bounded_cells"``
+(the search tree of the m-handed one-shot planner, whose leaves are cells without a direction)
+by :func:`assemblyplan.verify.mhanded_certificate.check_bounded_cells`. A claim is re-checked when
 a group with exactly its parts holds; a group that does not hold, or a certificate of an
 unknown kind, is a failure.
 
@@ -29,7 +31,7 @@ Examples
 >>> checked.failures, checked.claims, checked.certified
 ((), ('interlocked claim for (A, B) not re-checked: the planner gives no certificate',), False)
 >>> check_claims(asm, Plan("interlocked", None, certificate={"kind": "x", "groups": []})).failures
-("certificate kind 'x' is not known (known: closed_moves)",)
+("certificate kind 'x' is not known (known: closed_moves, bounded_cells)",)
 """
 
 from __future__ import annotations
@@ -54,7 +56,14 @@ def _closed_moves(assembly: Assembly, group: Mapping[str, Any], tol: Tolerance) 
     return list(check_closed_moves(assembly, group, tol))
 
 
-CHECKERS: dict[str, Checker] = {"closed_moves": _closed_moves}
+def _bounded_cells(assembly: Assembly, group: Mapping[str, Any], tol: Tolerance) -> list[str]:
+    """Kind ``"bounded_cells"``: the m-handed search tree, every leaf a cell without direction."""
+    from assemblyplan.verify.mhanded_certificate import check_bounded_cells
+
+    return list(check_bounded_cells(assembly, group, tol))
+
+
+CHECKERS: dict[str, Checker] = {"closed_moves": _closed_moves, "bounded_cells": _bounded_cells}
 """Certificate kinds and their checkers: ``checker(assembly, group, tol)`` returns one failure
 message per fault of the group's evidence (empty when the group is proved interlocked)."""
 

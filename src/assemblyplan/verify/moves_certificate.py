@@ -43,9 +43,10 @@ Examples
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 from numpy.typing import NDArray
@@ -60,116 +61,142 @@ MAX_GROUPS = 4096
 MAX_FAILURES = 10
 """The check stops after this many failures."""
 MAX_STEPS = 2**40
-"""Largest coordinate, in lattice steps, accepted (int64 sums stay exact)."""
+"""Largest coordinate, in lattice steps, accepted (sums of a few stay exact in int64)."""
 AXES = "xyz"
 
 Array = NDArray[Any]
+Number = Any  # int (whole steps) or float (user units)
+Config = tuple[Number, ...]  # the offsets of all parts, flat: part i axis a at i * D + a
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Pair:
-    """Two parts ``p < q`` (indices into the certificate's parts) and the boxes of offsets
-    ``y = o_p - o_q`` at which their boxes' interiors meet: ``lo < y < hi`` (one row per pair
-    of boxes, ``lo = lo_q - hi_p``, ``hi = hi_q - lo_p``). Its faces along axis ``a`` are the
-    offsets at which a face of ``p`` aligns with an opposite face of ``q``."""
+    """Two parts ``p < q`` (indices into the certificate's parts) and the boxes of relative
+    offsets ``y = o_p - o_q`` at which their boxes' interiors meet, ``lo < y < hi`` (a row per
+    pair of boxes: ``lo = lo_q - hi_p``, ``hi = hi_q - lo_p``). ``faces[a]``: the sorted values
+    of ``y_a`` at which a face of ``p`` is aligned with an opposite face of ``q`` (where they
+    could touch)."""
 
     p: int
     q: int
     lo: Array
     hi: Array
-    faces: list[Array]
+    faces: tuple[Array, ...]
+
+
+@dataclass(frozen=True)
+class _Contact:
+    """A pair at one relative offset. Directions ``e = 2 a`` (``p`` moving along ``+e_a``
+    relative to ``q``) and ``e = 2 a + 1`` (along ``-e_a``).
+
+    ``collide``: the interiors meet. ``dist[e]``: how far ``p`` slides along ``e`` before its
+    interior meets ``q``'s (``inf``: never). ``pushes``: the directions ``e`` with face contact
+    ahead (distance 0: ``p`` moving along ``e`` pushes ``q``).
+    ``stops[e]``: ascending slide lengths (more than 0) at which a face of ``p`` aligns with an
+    opposite face of ``q``."""
+
+    collide: bool
+    dist: tuple[float, ...]
+    pushes: tuple[int, ...]
+    stops: tuple[list[Number], ...]
 
 
 class _Model:
-    """The move model on one certificate's parts, in working units (steps or user units)."""
+    """The move model on one certificate's parts, in working units (whole steps, or the user's
+    units with the length tolerance ``eps``)."""
 
-    def __init__(self, pairs: list[_Pair], k: int, D: int, base: int, eps: Any) -> None:
+    def __init__(self, pairs: list[_Pair], k: int, D: int, base: int, eps: Number) -> None:
         self.pairs, self.k, self.D, self.base, self.eps = pairs, k, D, base, eps
-        self.cache: dict[tuple[int, bytes], tuple[bool, list[float], list[bool]]] = {}
-        self.group_cache: dict[tuple[int, ...], list[int] | None] = {}
-        self.split_cache: dict[int, tuple[list[int], list[tuple[int, int]]]] = {}
+        self._contacts: dict[tuple[int, Config], _Contact] = {}
+        self._groups: dict[tuple[int, ...], list[int] | None] = {}
+        self._splits: dict[int, tuple[list[int], list[tuple[int, int]]]] = {}
 
-    def contact(self, idx: int, y: Array) -> tuple[bool, list[float], list[bool]]:
-        """For pair ``idx`` at relative offset ``y``: whether the interiors meet; the free
-        distance of ``p`` relative to ``q`` along ``+e_0, -e_0, +e_1, ...``; whether each is
-        blocked (face contact ahead, distance 0)."""
-        ck = (idx, y.tobytes())
-        out = self.cache.get(ck)
+    def contact(self, idx: int, y: Config) -> _Contact:
+        """Pair ``idx`` at relative offset ``y`` (remembered: configurations share them)."""
+        out = self._contacts.get((idx, y))
         if out is not None:
             return out
-        pair, eps = self.pairs[idx], self.eps
-        inside = (y > pair.lo + eps) & (y < pair.hi - eps)  # per box and axis
+        pair, eps, D = self.pairs[idx], self.eps, self.D
+        yy = np.array(y)
+        inside = (yy > pair.lo + eps) & (yy < pair.hi - eps)  # per box pair and axis
         count = inside.sum(axis=1)
-        collide = bool((count == self.D).any())
         dist: list[float] = []
-        blocked: list[bool] = []
-        for a in range(self.D):
-            # the cross-sections overlap (open): every other axis strictly inside
-            across = (count - inside[:, a]) == self.D - 1
-            ahead_p = pair.lo[:, a] - y[a]  # p moving + reaches q's box through its low face
-            ahead_m = y[a] - pair.hi[:, a]  # p moving - reaches it through its high face
-            for ahead in (ahead_p, ahead_m):
+        stops: list[list[Number]] = []
+        for a in range(D):
+            across = (count - inside[:, a]) == D - 1  # open cross-sections overlap
+            f = pair.faces[a]
+            # + : entering q's box through its low face; - : through its high face
+            for ahead, t in (
+                (pair.lo[:, a] - yy[a], f[np.searchsorted(f, yy[a] + eps, side="right") :] - yy[a]),
+                (yy[a] - pair.hi[:, a], (yy[a] - f[: np.searchsorted(f, yy[a] - eps)])[::-1]),
+            ):
                 sel = across & (ahead >= -eps)
-                d = float(np.maximum(ahead[sel], 0).min()) if sel.any() else math.inf
-                dist.append(d)
-                blocked.append(d <= eps)
-        out = (collide, dist, blocked)
-        self.cache[ck] = out
+                dist.append(float(np.maximum(ahead[sel], 0).min()) if sel.any() else math.inf)
+                stops.append(t.tolist())
+        out = _Contact(
+            bool((count == D).any()),
+            tuple(dist),
+            tuple(e for e, d in enumerate(dist) if d <= eps),
+            tuple(stops),
+        )
+        self._contacts[idx, y] = out
         return out
 
     def split(self, g: int) -> tuple[list[int], list[tuple[int, int]]]:
-        """The parts of group ``g`` and its crossing pairs: ``(pair, +1)`` when ``p`` moves
-        (``y`` along the motion), ``(pair, -1)`` when ``q`` does."""
-        out = self.split_cache.get(g)
+        """The parts of group ``g`` and its crossing pairs ``(pair, r)``: ``r = 0`` when ``p``
+        moves (``y`` along the motion), ``r = 1`` when ``q`` does (``y`` against it)."""
+        out = self._splits.get(g)
         if out is None:
             moving = [i for i in range(self.k) if g >> i & 1]
             cross = [
-                (idx, 1 if g >> pair.p & 1 else -1)
+                (idx, 0 if g >> pair.p & 1 else 1)
                 for idx, pair in enumerate(self.pairs)
                 if (g >> pair.p & 1) != (g >> pair.q & 1)
             ]
-            out = self.split_cache[g] = (moving, cross)
+            out = self._splits[g] = (moving, cross)
         return out
 
-    def groups(self, adj: list[int]) -> list[int] | None:
-        """Bitmasks of the sets closed under ``adj`` without the base (``None``: too many)."""
-        ak = tuple(adj)
-        if ak in self.group_cache:
-            return self.group_cache[ak]
+    def groups(self, adj: tuple[int, ...]) -> list[int] | None:
+        """Bitmasks of the sets closed under ``adj`` (``i`` in it: the parts ``adj[i]`` too)
+        without the base: the closures of single parts and their unions. ``None`` beyond
+        :data:`MAX_GROUPS`."""
+        if adj in self._groups:
+            return self._groups[adj]
         closures = []
         for i in range(self.k):
             if i == self.base:
                 continue
             mask, todo = 1 << i, [i]
             while todo:
-                j = todo.pop()
-                new = adj[j] & ~mask
+                new = adj[todo.pop()] & ~mask
                 mask |= new
                 todo.extend(b for b in range(self.k) if new >> b & 1)
             if not mask >> self.base & 1:
                 closures.append(mask)
-        found: set[int] = set(closures)
+        found = set(closures)
         todo_masks = list(found)
-        out: list[int] | None = None
         while todo_masks and len(found) <= MAX_GROUPS:
             g = todo_masks.pop()
             for c in closures:
-                u = g | c
-                if u not in found:
-                    found.add(u)
-                    todo_masks.append(u)
-        if len(found) <= MAX_GROUPS:
-            out = sorted(found)
-        self.group_cache[ak] = out
+                if g | c not in found:
+                    found.add(g | c)
+                    todo_masks.append(g | c)
+        out = sorted(found) if len(found) <= MAX_GROUPS else None
+        self._groups[adj] = out
         return out
-
-
-def _fail(message: str) -> list[str]:
-    return [message]
 
 
 def _label(names: Sequence[str]) -> str:
     return "(" + ", ".join(names) + ")"
+
+
+def _is_names(value: Any) -> TypeGuard[Sequence[str]]:
+    return (
+        isinstance(value, Sequence)
+        and not isinstance(value, str)
+        and len(value) > 0
+        and all(isinstance(n, str) for n in value)
+    )
 
 
 def check_closed_moves(
@@ -186,6 +213,7 @@ def check_closed_moves(
         "configurations": [[offset per part] per configuration], "start": [offset per part]
         (optional, default all zeros)}``. Offsets follow ``parts``; they are in the user's
         units, or whole numbers of steps when ``step`` is a number (offset ``step * n``).
+        The caller makes sure ``start`` is where the plan leaves these parts.
     tol : Tolerance
         ``integral`` reads box coordinates as whole steps; ``length`` (relative to the parts'
         size) equates lengths without a lattice.
@@ -193,53 +221,46 @@ def check_closed_moves(
     Returns
     -------
     list of str
-        One message per fault found (at most :data:`MAX_FAILURES`); empty when the set is
-        collision-free, contains the start, lets no group escape and is closed under every
-        move of the model: then the parts cannot be taken apart.
+        One message per faulty configuration (at most :data:`MAX_FAILURES`), or one for a
+        malformed entry; empty when the set is collision-free, holds the start, keeps the base
+        in place, lets no group escape and is closed under every move of the model: then the
+        parts cannot be taken apart.
     """
     if not isinstance(group, Mapping) or group.get("kind") != "closed_moves":
-        return _fail("certificate: kind must be 'closed_moves'")
-    names = group.get("parts")
-    if (
-        not isinstance(names, Sequence)
-        or isinstance(names, str)
-        or not names
-        or not all(isinstance(n, str) for n in names)
-    ):
-        return _fail("certificate: parts must be a non-empty list of part names")
-    names = list(names)
+        return ["certificate: kind must be 'closed_moves'"]
+    listed = group.get("parts")
+    if not _is_names(listed):
+        return ["certificate: parts must be a non-empty list of part names"]
+    names: list[str] = list(listed)
     missing = [n for n in names if n not in assembly.names]
     if missing:
-        return _fail(f"certificate: parts {missing} are not in the assembly")
+        return [f"certificate: parts {missing} are not in the assembly"]
     if len(set(names)) != len(names):
-        return _fail("certificate: parts are listed twice")
-    base_name = group.get("base")
-    if base_name not in names:
-        return _fail(f"certificate: base {base_name!r} is not one of its parts")
-    base = names.index(base_name)
+        return ["certificate: a part is listed twice"]
+    if group.get("base") not in names:
+        return [f"certificate: base {group.get('base')!r} is not one of its parts"]
+    base = names.index(group["base"])
     k, D = len(names), assembly.dimension
     step = group.get("step")
     lattice = step is not None
     if lattice and (
-        isinstance(step, bool)
-        or not isinstance(step, int | float)
-        or not math.isfinite(step)
-        or step <= 0
+        isinstance(step, bool) or not isinstance(step, int | float) or not 0 < step < math.inf
     ):
-        return _fail(f"certificate: step must be a positive number or null; got {step!r}")
+        return [f"certificate: step must be a positive number or null; got {step!r}"]
 
-    # the parts' boxes: lo, hi (user units) and owner
+    # the parts' boxes in the user's units, and their owners
     lo_list, hi_list, owner = [], [], []
     for idx, name in enumerate(names):
         for box in assembly.part(name).boxes:
             if box is None:
-                return _fail(f"part {name} is not a union of axis-aligned boxes")
-            lo_list.append(np.asarray(box[0], dtype=np.float64))
-            hi_list.append(np.asarray(box[1], dtype=np.float64))
+                return [f"part {name} is not a union of axis-aligned boxes"]
+            lo_list.append(box[0])
+            hi_list.append(box[1])
             owner.append(idx)
-    lo_f, hi_f = np.array(lo_list), np.array(hi_list)
+    lo_u = np.array(lo_list, dtype=np.float64).reshape(-1, D)
+    hi_u = np.array(hi_list, dtype=np.float64).reshape(-1, D)
     own = np.array(owner)
-    size = float(np.linalg.norm(hi_f.max(axis=0) - lo_f.min(axis=0))) or 1.0
+    size = float(np.linalg.norm(hi_u.max(axis=0) - lo_u.min(axis=0))) or 1.0
 
     def offsets(value: Any, what: str, many: bool) -> Array | str:
         shape_error = f"certificate: {what} must give {D} numbers for each of the {k} parts"
@@ -247,7 +268,7 @@ def check_closed_moves(
             arr = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError):
             return shape_error
-        if arr.shape[int(many) :] != (k, D) or arr.ndim != 2 + int(many):
+        if arr.ndim != 2 + many or arr.shape[many:] != (k, D):
             return shape_error
         if not np.isfinite(arr).all():
             return f"certificate: {what} has a number that is not finite"
@@ -259,31 +280,28 @@ def check_closed_moves(
 
     configs = group.get("configurations")
     if not isinstance(configs, Sequence) or isinstance(configs, str) or not configs:
-        return _fail("certificate: configurations must be a non-empty list")
+        return ["certificate: configurations must be a non-empty list"]
     C = offsets(configs, "configurations", True)
     if isinstance(C, str):
-        return _fail(C)
-    start = offsets(group.get("start", [[0] * D] * k), "start", False)
-    if isinstance(start, str):
-        return _fail(start)
+        return [C]
+    S = offsets(group.get("start", [[0] * D] * k), "start", False)
+    if isinstance(S, str):
+        return [S]
 
-    # working units: whole steps from the lowest face, or user units
-    eps: Any
+    # working units: whole steps from the lowest face (exact), or the user's units
+    eps: Number
     if lattice:
-        origin = lo_f.min(axis=0)
-        steps = [(lo_f - origin) / step, (hi_f - origin) / step]
-        for v in steps:
-            bad = np.abs(v - np.round(v)) > tol.integral
-            if bad.any() or (np.abs(v) >= MAX_STEPS).any():
-                row = int(np.nonzero(bad.any(axis=1) | (np.abs(v) >= MAX_STEPS).any(axis=1))[0][0])
-                return _fail(
-                    f"part {names[own[row]]}: a box face is not a whole number of steps "
-                    f"(step {step:g})"
-                )
-        lo, hi = (np.round(v).astype(np.int64) for v in steps)
+        origin = lo_u.min(axis=0)
+        v_lo, v_hi = (lo_u - origin) / step, (hi_u - origin) / step
+        for v in (v_lo, v_hi):
+            bad = (np.abs(v - np.round(v)) > tol.integral) | (np.abs(v) >= MAX_STEPS)
+            if bad.any():
+                part = names[own[int(np.nonzero(bad.any(axis=1))[0][0])]]
+                return [f"part {part}: a box face is not a whole number of steps ({step:g})"]
+        lo, hi = np.round(v_lo).astype(np.int64), np.round(v_hi).astype(np.int64)
         eps = 0
     else:
-        lo, hi = lo_f, hi_f
+        lo, hi = lo_u, hi_u
         eps = tol.length * size
     pairs = []
     for p in range(k):
@@ -291,94 +309,106 @@ def check_closed_moves(
             bp, bq = own == p, own == q
             plo = (lo[bq][None, :, :] - hi[bp][:, None, :]).reshape(-1, D)
             phi = (hi[bq][None, :, :] - lo[bp][:, None, :]).reshape(-1, D)
-            faces = [np.unique(np.concatenate([plo[:, a], phi[:, a]])) for a in range(D)]
+            faces = tuple(np.unique(np.concatenate([plo[:, a], phi[:, a]])) for a in range(D))
             pairs.append(_Pair(p, q, plo, phi, faces))
     model = _Model(pairs, k, D, base, eps)
+    configurations: list[Config] = [tuple(c) for c in C.reshape(len(C), -1).tolist()]
+    start: Config = tuple(S.ravel().tolist())
 
-    # membership: whole steps exactly, floats on a grid of eps (neighbours tried near halves)
-    def key(c: Array) -> bytes:
-        if lattice:
-            return np.ascontiguousarray(c, dtype=np.int64).tobytes()
-        return np.round(c / eps).astype(np.int64).tobytes()
+    # membership: whole steps exactly; floats on a grid of eps (the planner's identity of
+    # configurations), the other rounding also tried for coordinates near a half
+    def grid(c: Config) -> tuple[int, ...]:
+        return tuple(round(v / eps) for v in c)
 
-    members = {key(c) for c in C}
+    members = set(configurations) if lattice else {grid(c) for c in configurations}
 
-    def known(c: Array) -> bool:
-        if key(c) in members:
+    def known(c: Config) -> bool:
+        key = c if lattice else grid(c)
+        if key in members:
             return True
         if lattice:
             return False
-        v = (c / eps).ravel()
-        near = np.nonzero(np.abs(v - np.floor(v) - 0.5) < 0.25)[0][:8]
-        r = np.round(v).astype(np.int64)
-        for m in range(1, 1 << len(near)):  # the other rounding of coordinates near a half
-            alt = r.copy()
-            for b, pos in enumerate(near):
+        near = [i for i, v in enumerate(c) if abs(v / eps - math.floor(v / eps) - 0.5) < 0.25]
+        for m in range(1, 1 << min(len(near), 8)):
+            alt = list(key)
+            for b, i in enumerate(near[:8]):
                 if m >> b & 1:
-                    alt[pos] = np.floor(v[pos]) if r[pos] > v[pos] else np.ceil(v[pos])
-            if alt.tobytes() in members:
+                    alt[i] += 1 if c[i] / eps > key[i] else -1
+            if tuple(alt) in members:
                 return True
         return False
 
     if not known(start):
-        return _fail("the start configuration is not in the set")
+        return ["the start configuration is not in the set"]
 
-    def fmt(t: Any) -> str:
-        return f"{float(t) * step:.12g}" if lattice else f"{float(t):.12g}"
+    def length(t: Number) -> str:
+        return f"{t * step:.12g}" if lattice else f"{t:.12g}"
 
-    def first_fault(n: int, conf: Array) -> str | None:
+    ndir = 2 * D
+    base_at = start[base * D : base * D + D]
+
+    # per pair, the contact at each configuration (configurations share relative offsets)
+    per_pair: list[list[_Contact]] = []
+    for idx, pair in enumerate(pairs):
+        rel, inverse = np.unique(C[:, pair.p] - C[:, pair.q], axis=0, return_inverse=True)
+        found = [model.contact(idx, tuple(y)) for y in rel.tolist()]
+        per_pair.append([found[i] for i in inverse.ravel().tolist()])
+    contacts_at = list(zip(*per_pair, strict=True)) if pairs else [()] * len(configurations)
+
+    def first_fault(n: int, conf: Config) -> str | None:
         """The first fault of configuration ``n``, or ``None``."""
-        if not (np.abs(conf[base] - start[base]) <= eps).all():
+        moved = zip(conf[base * D : base * D + D], base_at, strict=True)
+        if any(abs(u - v) > eps for u, v in moved):
             return f"configuration {n} moves the base {names[base]}"
-        info = []
+        contacts = contacts_at[n]
         adj = [[0] * k for _ in range(ndir)]
-        for idx, pair in enumerate(pairs):
-            collide, dist, blocked = model.contact(idx, conf[pair.p] - conf[pair.q])
-            if collide:
+        for pair, c in zip(pairs, contacts, strict=True):
+            if c.collide:
                 return f"configuration {n}: parts {names[pair.p]} and {names[pair.q]} overlap"
-            info.append(dist)
-            for e in range(ndir):
-                if blocked[e]:
-                    adj[e][pair.p] |= 1 << pair.q  # p moving along e pushes q
-                    adj[e ^ 1][pair.q] |= 1 << pair.p  # q moving against e pushes p
+            for e in c.pushes:
+                adj[e][pair.p] |= 1 << pair.q  # p moving along e pushes q
+                adj[e ^ 1][pair.q] |= 1 << pair.p  # q moving against e pushes p
         for e in range(ndir):
             a, s = e // 2, 1 if e % 2 == 0 else -1
-            along = ("+" if s > 0 else "-") + AXES[a]
-            masks = model.groups(adj[e])
+            masks = model.groups(tuple(adj[e]))
             if masks is None:
                 return f"configuration {n}: too many groups to check (more than {MAX_GROUPS})"
             for g in masks:
                 moving, cross = model.split(g)
-                label = _label([names[i] for i in moving])
-                t_max = min(info[idx][e if r > 0 else e ^ 1] for idx, r in cross)
-                if t_max == math.inf:
-                    return f"configuration {n}: parts {label} escape along {along}"
-                stops: list[Array] = []
+                t_max = math.inf
                 for idx, r in cross:
-                    pair = pairs[idx]
-                    ya = conf[pair.p][a] - conf[pair.q][a]
-                    f = pair.faces[a]
-                    if r * s > 0:  # y_a grows: the faces above it
-                        t = f[np.searchsorted(f, ya + eps, side="right") :] - ya
-                    else:  # y_a shrinks: the faces below it
-                        t = ya - f[: np.searchsorted(f, ya - eps, side="left")]
-                    stops.append(t[t <= t_max + eps])
-                ts = np.sort(np.concatenate(stops))
-                if len(ts) > 1:  # one stop per alignment (within eps)
-                    ts = ts[np.concatenate([[True], np.diff(ts) > eps])]
-                for t in ts:
-                    nxt = conf.copy()
-                    nxt[moving, a] += s * t
-                    if not known(nxt):
+                    d = contacts[idx].dist[e ^ r]
+                    if d < t_max:
+                        t_max = d
+                if t_max == math.inf:
+                    return (
+                        f"configuration {n}: parts {_label([names[i] for i in moving])} "
+                        f"escape along {'+-'[e % 2]}{AXES[a]}"
+                    )
+                limit = t_max + eps
+                found: set[Number] = set()
+                for idx, r in cross:
+                    lst = contacts[idx].stops[e ^ r]
+                    if lst and lst[0] <= limit:
+                        found.update(lst[: bisect_right(lst, limit)])
+                stops = sorted(found)
+                if not lattice:  # one stop per alignment (within eps)
+                    stops = [t for i, t in enumerate(stops) if i == 0 or t - stops[i - 1] > eps]
+                cols = [i * D + a for i in moving]
+                for t in stops:
+                    nxt = list(conf)
+                    for col in cols:
+                        nxt[col] += s * t
+                    if not known(tuple(nxt)):
                         return (
-                            f"configuration {n} is not closed: moving {label} by "
-                            f"{along[0]}{fmt(t)} along {AXES[a]} leaves the set"
+                            f"configuration {n} is not closed: moving "
+                            f"{_label([names[i] for i in moving])} by {'+-'[e % 2]}{length(t)} "
+                            f"along {AXES[a]} leaves the set"
                         )
         return None
 
     failures: list[str] = []
-    ndir = 2 * D
-    for n, conf in enumerate(C):
+    for n, conf in enumerate(configurations):
         fault = first_fault(n, conf)
         if fault is not None:
             failures.append(fault)

@@ -12,8 +12,8 @@ Examples
 >>> from assemblyplan.problem import planar_part
 >>> from assemblyplan.viz.shapes import outline
 >>> o = {"A": outline(planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]))}
->>> scene_limits(o, [({"A": np.array([1.0, 0.0])}, [])], margin=0.0).tolist()
-[[0.0, 0.0], [2.0, 1.0]]
+>>> scene_limits(o, [({"A": np.array([1.0, 0.0])}, [])], margin=0.5).tolist()  # A moved right
+[[0.5, -0.5], [2.5, 1.5]]
 >>> [(s.tolist(), v.tolist()) for s, v in arrow_starts(o, {}, [(["A"], np.array([0.0, 1.0]))])]
 [([0.5, 0.5], [0.0, 1.0])]
 """
