@@ -267,13 +267,9 @@ def test_only_the_given_flags_reach_the_planner(tmp_path, monkeypatch):
     monkeypatch.setattr(assemblyplan.api, "plan", spy)
     stack = _write(tmp_path, "stack.json", STACK)
     assert main(["plan", stack, "--method", "dnodes", "--order", "depth", "--quiet"]) == 0
-    assert seen == {
-        "method": "dnodes",
-        "order": "depth",
-        "time_limit": None,
-        "budget_cells": None,
-        "progress": None,
-    }
+    budget = seen.pop("budget")
+    assert seen == {"method": "dnodes", "order": "depth"}
+    assert budget.deadline is None and budget.cells is None  # one budget, made before loading
 
 
 @pytest.mark.parametrize(
@@ -411,7 +407,7 @@ def test_partial_verdict_exits_5_and_names_the_stuck_group(tmp_path, capsys):
 
 def test_interlocked_summary_and_verify_name_the_certificate(tmp_path, capsys):
     ring = _write(tmp_path, "ring.json", RING)
-    for method, checked in (("translational", True), ("dnodes", False), ("mhanded", False)):
+    for method, checked in (("translational", True), ("dnodes", False), ("mhanded", True)):
         plan_file = tmp_path / f"{method}.json"
         assert main(["plan", ring, "--method", method, "-o", str(plan_file)]) == 1
         text = capsys.readouterr().out

@@ -134,7 +134,9 @@ def test_deterministic_and_honest_under_no_budget(method: str, name: str) -> Non
     p = _plan(method, name)
     assert plan(asm, method, time_limit=TIME_LIMIT).verdict is p.verdict
     cut = plan(asm, method, budget_cells=0)
-    if cut.verdict is Verdict.UNKNOWN:
+    if p.verdict is Verdict.UNKNOWN:  # undecided anyway (e.g. an LP HiGHS leaves open)
+        assert cut.verdict is Verdict.UNKNOWN
+    elif cut.verdict is Verdict.UNKNOWN:
         assert cut.reason == "cell_budget"
     else:  # decided without testing a cell (a single part, Dawson's radial motion)
         assert cut.verdict is p.verdict and cut.stats.cells == 0

@@ -165,3 +165,26 @@ def test_an_unsearched_allowed_group_never_makes_an_interlocked_claim():
     p = plan(asm)
     assert p.verdict == "partial" and p.verified
     assert p.tree is not None and p.tree.escape is not None
+
+
+@pytest.mark.parametrize(
+    "name", ["shell-window", "peg-in-hole", "paper/fig11-desk1", "voxel/burr-6p-7m"]
+)
+def test_touching_pairs_of_boxes_match_obstacle_by_obstacle(name):
+    """The box path of touching_pairs (all obstacles at once) against the facet test of each
+    obstacle."""
+    from pathlib import Path
+
+    from assemblyplan.io import load
+    from assemblyplan.planners.decouple import touching_pairs
+
+    path = Path(__file__).resolve().parents[1] / "examples" / f"{name}.json"
+    system = compile_translational(load(str(path)))
+    assert system.boxes is not None
+    feas = system.tol.feasibility
+    slow = {
+        (ob.i, ob.j)
+        for ob in system.obstacles
+        if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= feas
+    }
+    assert touching_pairs(system) == sorted(slow) and slow

@@ -137,12 +137,14 @@ def _check(args: argparse.Namespace) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Plan ``args.file``; the exit code of the verdict."""
-    options = _check(args)
     from assemblyplan.budget import Budget
 
-    # one budget for the whole command, loading included
+    # one budget for the whole command: started before the planners and the file are loaded
+    seconds = time_limit(args.time_limit)
+    budget = Budget(seconds, budget_cells(args.budget_cells))
+    options = _check(args)
     bar = progress_bar(args.quiet)
-    budget = Budget(args.time_limit, args.budget_cells, progress=bar)
+    budget.progress = bar
     if is_puzzle(args.file):
         return _run_puzzle(args, options, budget)
     from assemblyplan.api import load, plan
@@ -187,9 +189,6 @@ def _run_puzzle(args: argparse.Namespace, options: dict[str, Any], budget: Any) 
     finally:
         if budget.progress is not None:
             budget.progress.close()
-        if not args.json:
-            print(summary(r.assembly, r.plan))
-            print(_burr_line(r))
     data: Any = [r.plan.to_dict() for r in results]
     if len(results) == 1:
         data = data[0]

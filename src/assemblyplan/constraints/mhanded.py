@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones import OverlapError, pair_directions
 from assemblyplan.geometry.minkowski import convex_hull_2d
@@ -121,7 +122,9 @@ class MHandedSystem:
         return v
 
 
-def compile_mhanded(assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE) -> MHandedSystem:
+def compile_mhanded(
+    assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE, budget: Budget | None = None
+) -> MHandedSystem:
     """Compile the pairwise direction constraints of a planar assembly.
 
     Parameters
@@ -130,6 +133,9 @@ def compile_mhanded(assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE) -> M
         A planar assembly (validated: no overlaps).
     tol : Tolerance
         Kept on the system.
+    budget : Budget or None
+        Checked once per pair of parts: compiling a large assembly is part of the command's
+        time (raises :class:`~assemblyplan.budget.Exhausted` when it is gone).
 
     Returns
     -------
@@ -164,6 +170,8 @@ def compile_mhanded(assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE) -> M
     pairs = []
     for i in range(k):
         for j in range(i + 1, k):
+            if budget is not None:
+                budget.check()
             separated = bool(hull_shapes[i].distance(hull_shapes[j]) > tol.roundoff)
             try:
                 pd = pair_directions(pieces[i], pieces[j], separated=separated, tol=tol)

@@ -32,6 +32,7 @@ from typing import overload
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget
 from assemblyplan.geometry.obstacles import box_obstacle, obstacle_halfspaces
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
@@ -217,6 +218,7 @@ def compile_translational(
     assembly: Assembly,
     offsets: Mapping[str, Sequence[float]] | None = None,
     tol: Tolerance = DEFAULT_TOLERANCE,
+    budget: Budget | None = None,
 ) -> TranslationalSystem:
     """Compile the obstacles of every pair of pieces of an assembly.
 
@@ -227,6 +229,9 @@ def compile_translational(
         Where the parts are now (user units; missing parts at 0). The start configuration.
     tol : Tolerance
         Kept on the system: the searches on it decide with these thresholds.
+    budget : Budget or None
+        Checked once per pair of parts: compiling a large assembly is part of the command's
+        time (raises :class:`~assemblyplan.budget.Exhausted` when it is gone).
 
     Returns
     -------
@@ -261,6 +266,8 @@ def compile_translational(
     all_boxes = True
     for i in range(k):
         for j in range(i + 1, k):
+            if budget is not None:
+                budget.check()
             # the base's fixed offset folded into the right-hand sides
             shift = np.zeros(D)
             if i not in columns:

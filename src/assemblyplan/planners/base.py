@@ -23,7 +23,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import TYPE_CHECKING, Any, Protocol
 
 from assemblyplan.budget import Budget
@@ -66,25 +65,25 @@ class Problem:
     check: Check = field(default=_no_check, repr=False)
     offsets: Mapping[str, tuple[float, ...]] | None = None
 
-    @cached_property
-    def _translational(self) -> TranslationalSystem:
-        from assemblyplan.constraints.translational import compile_translational
+    _compiled: dict[str, Any] = field(default_factory=dict, init=False, repr=False)
 
-        return compile_translational(self.assembly, self.offsets, self.tol)
+    def translational(self, budget: Budget | None = None) -> TranslationalSystem:
+        """The translational constraints (paper §4.3), compiled on first use (``budget``
+        checked while compiling)."""
+        if "translational" not in self._compiled:
+            from assemblyplan.constraints.translational import compile_translational
 
-    def translational(self) -> TranslationalSystem:
-        """The translational constraints (paper §4.3), compiled on first use."""
-        return self._translational
+            system = compile_translational(self.assembly, self.offsets, self.tol, budget)
+            self._compiled["translational"] = system
+        return self._compiled["translational"]
 
-    @cached_property
-    def _mhanded(self) -> MHandedSystem:
-        from assemblyplan.constraints.mhanded import compile_mhanded
-
-        return compile_mhanded(self.assembly, self.tol)
-
-    def mhanded(self) -> MHandedSystem:
+    def mhanded(self, budget: Budget | None = None) -> MHandedSystem:
         """The m-handed direction constraints (paper §4.2), compiled on first use."""
-        return self._mhanded
+        if "mhanded" not in self._compiled:
+            from assemblyplan.constraints.mhanded import compile_mhanded
+
+            self._compiled["mhanded"] = compile_mhanded(self.assembly, self.tol, budget)
+        return self._compiled["mhanded"]
 
     def sub(
         self,

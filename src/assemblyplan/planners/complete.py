@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.budget import Budget
+from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.plan import PlanNode
 from assemblyplan.planners.base import Problem
@@ -169,7 +169,7 @@ def disassemble(
     names = assembly.names
     zero = (0.0,) * assembly.dimension
     start = {n: tuple(float(t) for t in (problem.offsets or {}).get(n, zero)) for n in names}
-    system = problem.translational()
+    system = problem.translational(budget)
     totals: dict[str, Any] = {
         "nodes": 0,
         "utests": 0,
@@ -232,16 +232,20 @@ def disassemble(
             if any(s.proved for s in subs) or budget.expired() is not None:
                 left.append(tuple(group))
                 continue
-            sub = disassemble(
-                problem.sub(group, offsets={n: last[n] for n in group}),
-                budget=budget,
-                engine=engine,
-                reduction=reduction,
-                unbounded_test=unbounded_test,
-                order=order,
-                cells=cells,
-                max_separations=max_separations,
-            )
+            try:
+                sub = disassemble(
+                    problem.sub(group, offsets={n: last[n] for n in group}),
+                    budget=budget,
+                    engine=engine,
+                    reduction=reduction,
+                    unbounded_test=unbounded_test,
+                    order=order,
+                    cells=cells,
+                    max_separations=max_separations,
+                )
+            except Exhausted:  # while compiling the group: it stays undecided
+                left.append(tuple(group))
+                continue
             add(sub.stats)
             subs.append(sub)
         node = PlanNode(tuple(names), path, escape, tuple(s.node for s in subs))
@@ -249,6 +253,9 @@ def disassemble(
         joined = _joined(node, subs, r)
         joined.stuck.extend(left)
         joined.undecided.extend(left)
+        expired = budget.expired()
+        if left and joined.reason is None and expired is not None:
+            joined.reason = expired.value
         tried.append((key, node, joined))
         outcome = tried[-1][2]
         if not outcome.stuck or outcome.proved or budget.expired() is not None:
@@ -262,7 +269,7 @@ def disassemble(
             out.undecided = [tuple(names)]
             out.reason = first.reason
         elif first.certificate is not None:
-            out.certificates = [{**first.certificate, "start": [list(start[n]) for n in names]}]
+            out.certificates = [dict(first.certificate)]  # it names where the group starts
         else:
             out.uncertified = [tuple(names)]
         return out

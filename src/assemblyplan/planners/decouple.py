@@ -38,6 +38,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+import numpy as np
+
 from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.plan import PlanNode, Vector
@@ -70,7 +72,7 @@ def interaction_graph(
         if pairs is None:
             pairs = reduced_start_pairs(system, budget=budget)
         if pairs is not None:
-            pairs = sorted(set(pairs) | set(touching_pairs(system)))
+            pairs = sorted(set(pairs) | set(touching_pairs(system, budget)))
     if pairs is None:
         return None
     graph: dict[str, set[str]] = {n: set() for n in system.names}
@@ -94,8 +96,12 @@ def _floorgraph_start(system: TranslationalSystem, budget: Budget) -> list[tuple
     return sorted((index[a], index[b]) for a, b in names)
 
 
-def touching_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
-    """The pairs of parts in contact at the start: the start lies on one of their obstacles.
+def touching_pairs(
+    system: TranslationalSystem, budget: Budget | None = None
+) -> list[tuple[int, int]]:
+    """The pairs of parts in contact at the start: the start lies on one of their obstacles
+    (within ``tol.feasibility``; box obstacles all at once, others one by one with the
+    ``budget`` checked).
 
     Examples
     --------
@@ -104,11 +110,27 @@ def touching_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
     >>> row = [spatial_part(n, boxes=[[2 * i, 0, 0, 2 * i + 1, 1, 1]]) for i, n in enumerate("AB")]
     >>> touching_pairs(compile_translational(make_assembly("apart", 3, row)))
     []
+    >>> row = [spatial_part(n, boxes=[[i, 0, 0, i + 1, 1, 1]]) for i, n in enumerate("AB")]
+    >>> touching_pairs(compile_translational(make_assembly("touching", 3, row)))
+    [(0, 1)]
     """
+    feas = system.tol.feasibility
+    if system.boxes is not None and len(system.obstacles):
+        D = system.dimension
+        P = np.zeros((len(system.names), D))
+        P[system.base] = system.fixed
+        for part, c in system.columns.items():
+            P[part] = system.start[c : c + D]
+        ii, jj = system.obstacles.pairs()
+        y = P[ii] - P[jj]  # p_i - p_j against the obstacle B (+) (-A) of each pair
+        lo, hi = system.boxes
+        on = ((y >= lo - feas) & (y <= hi + feas)).all(axis=1)
+        return sorted({(int(i), int(j)) for i, j in zip(ii[on], jj[on], strict=True)})
     out = set()
-    tol = system.tol
-    for ob in system.obstacles:
-        if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= tol.feasibility:
+    for n, ob in enumerate(system.obstacles):
+        if budget is not None and n % 256 == 0:
+            budget.check()
+        if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= feas:
             out.add((ob.i, ob.j))
     return sorted(out)
 

@@ -187,8 +187,9 @@ def _merged(values: FloatArray, snap: float = SNAP) -> FloatArray:
     return v[keep]
 
 
-def pair_cover(system: TranslationalSystem) -> list[PairCells] | None:
-    """Floorgraph cells of every pair of parts (``None`` unless every obstacle is a box)."""
+def pair_cover(system: TranslationalSystem, budget: Budget | None = None) -> list[PairCells] | None:
+    """Floorgraph cells of every pair of parts (``None`` unless every obstacle is a box);
+    ``budget`` is checked once per pair (raises :class:`~assemblyplan.budget.Exhausted`)."""
     if system.boxes is None:
         return None
     lo_all, hi_all = system.boxes
@@ -198,6 +199,8 @@ def pair_cover(system: TranslationalSystem) -> list[PairCells] | None:
         by_pair.setdefault((ob.i, ob.j), []).append(ob.id)
     out: list[PairCells] = []
     for (i, j), ids in sorted(by_pair.items()):
+        if budget is not None:
+            budget.check()
         obs = tuple(system.obstacles[o] for o in ids)
         shift = np.zeros(D)
         if i not in system.columns:
@@ -283,7 +286,11 @@ def search_pairs(
     obstacle answers instead.
     """
     budget = Budget() if budget is None else budget
-    cover = pair_cover(system)
+    try:
+        cover = pair_cover(system, budget)
+    except Exhausted as exc:
+        stats = {"nodes": 0, "obstacles": len(system.obstacles), "frontier": -1}
+        return SearchResult("unknown", stats=stats, reason=exc.reason.value)
     if cover is None:
         return search(
             system,

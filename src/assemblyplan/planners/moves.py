@@ -354,8 +354,9 @@ def search_moves(
         Offsets are each part's offset from its placement in the input, in the user's units;
         on a lattice (``step`` a number) they are whole numbers of steps (offset ``step * n``,
         so a checker can be exact). ``start`` is where the search began (one of the
-        configurations). Beyond :data:`CERTIFICATE_LIMIT` configurations there is no
-        certificate and ``stats["certificate"]`` is ``"too large"``.
+        configurations). Without a certificate ``stats["certificate"]`` says why:
+        ``"too large"`` (more than :data:`CERTIFICATE_LIMIT` configurations) or
+        ``"escapes rejected"``.
     """
     boxes = _as_boxes(system)
     if boxes is None:

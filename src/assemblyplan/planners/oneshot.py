@@ -18,7 +18,7 @@ certificate (its tree is too large), the outcome has none.
 
 Examples
 --------
->>> from assemblyplan.budget import Budget
+>>> from assemblyplan.budget import Budget, Exhausted
 >>> from assemblyplan.problem import make_assembly, planar_part
 >>> from assemblyplan.planners.base import Problem
 >>> from assemblyplan.planners.oneshot import MHandedOptions, solve_mhanded
@@ -46,7 +46,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from assemblyplan.budget import Budget
+from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.plan import PlanNode, Stats, Verdict
 from assemblyplan.planners.base import Outcome, Problem
 
@@ -106,7 +106,7 @@ def _tree(problem: Problem, options: MHandedOptions, budget: Budget, run: _Run) 
     from assemblyplan.planners.mhanded import plan_mhanded, to_node
 
     t = time.perf_counter()
-    system = problem.mhanded()
+    system = problem.mhanded(budget)
     compile_seconds = time.perf_counter() - t
     result = plan_mhanded(
         system,
@@ -141,7 +141,12 @@ def _tree(problem: Problem, options: MHandedOptions, budget: Budget, run: _Run) 
     sub_options = replace(options, min_hands=False)
     for group in result.groups:
         if len(group) > 1 and not any(set(group) <= set(a) for a in problem.assembly.groups):
-            children.append(_tree(problem.sub(group), sub_options, budget, run))
+            try:
+                children.append(_tree(problem.sub(group), sub_options, budget, run))
+            except Exhausted as exc:  # while compiling the group: it stays undecided
+                run.stuck.append(tuple(group))
+                run.undecided.append(tuple(group))
+                run.reason = run.reason or exc.reason.value
     return replace(node, children=tuple(children))
 
 
@@ -149,7 +154,11 @@ def solve_mhanded(problem: Problem, options: MHandedOptions, budget: Budget) -> 
     """Plan one-shot motions, recursively (see the module docstring)."""
     assembly = problem.assembly
     run = _Run()
-    tree = _tree(problem, options, budget, run)
+    try:
+        tree = _tree(problem, options, budget, run)
+    except Exhausted as exc:  # while compiling the assembly
+        stopped = {"decided_by": "stopped while compiling"}
+        return Outcome(Verdict.UNKNOWN, None, reason=exc.reason.value, details=stopped)
     root = run.top
     details: dict[str, Any] = {
         "hands": root.hands,

@@ -37,7 +37,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
-from assemblyplan.budget import Budget, Reason
+from assemblyplan.budget import Budget, Exhausted, Reason
 from assemblyplan.plan import PlanNode, Stats, Verdict
 from assemblyplan.planners.base import Outcome, Problem
 
@@ -92,24 +92,27 @@ def plan_split(
     """
     budget = Budget() if budget is None else budget
     if options.decoupling:
-        decoupled = _decoupled(problem, options, budget)
-        if decoupled is not None:
-            return decoupled
-        if options.peeling:
-            peeled = _peeled(problem, options, budget, outermost)
-            if peeled is not None:
-                return peeled
+        try:
+            decoupled = _decoupled(problem, options, budget)
+            if decoupled is not None:
+                return decoupled
+            if options.peeling:
+                peeled = _peeled(problem, options, budget, outermost)
+                if peeled is not None:
+                    return peeled
+        except Exhausted:
+            pass  # spent while looking for a split: the coupled search says so, with its reason
     return coupled(problem, options, budget)
 
 
-def _graph_kind(problem: Problem, options: SplitOptions) -> str:
+def _graph_kind(problem: Problem, options: SplitOptions, budget: Budget) -> str:
     """The graph a split reads: face contacts for the move search, the reduced start D-node
     otherwise."""
     from assemblyplan.planners.moves import is_orthogonal
 
     engine = options.engine
     if engine == "auto":
-        engine = "moves" if is_orthogonal(problem.translational()) else "dnodes"
+        engine = "moves" if is_orthogonal(problem.translational(budget)) else "dnodes"
     return "moves" if engine == "moves" else "dnodes"
 
 
@@ -126,7 +129,8 @@ def _peeled(
 
     t0 = time.perf_counter()
     assembly = problem.assembly
-    graph = interaction_graph(problem.translational(), _graph_kind(problem, options), budget)
+    system = problem.translational(budget)
+    graph = interaction_graph(system, _graph_kind(problem, options, budget), budget)
     if graph is None:
         return None
     split = separator_split(assembly.names, assembly.base, graph)
@@ -202,8 +206,8 @@ def _decoupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outco
 
     t0 = time.perf_counter()
     assembly = problem.assembly
-    kind = _graph_kind(problem, options)
-    split = decoupling_split(assembly, problem.translational(), kind, budget)
+    kind = _graph_kind(problem, options, budget)
+    split = decoupling_split(assembly, problem.translational(budget), kind, budget)
     if split is None:
         return None
     shared, groups = split
@@ -284,7 +288,11 @@ def coupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outcome:
     """All parts planned together by the complete disassembly (paper §5.3)."""
     from assemblyplan.planners.complete import disassemble
 
-    out = disassemble(problem, budget=budget, **options.search_options())
+    try:
+        out = disassemble(problem, budget=budget, **options.search_options())
+    except Exhausted as exc:  # while compiling the assembly
+        stopped = {"decided_by": "stopped while compiling", "engine": options.engine}
+        return Outcome(Verdict.UNKNOWN, None, reason=exc.reason.value, details=stopped)
     root, totals = out.root, out.stats
     engine = str(totals.get("engine"))
     kind = {"floorgraph": "D-node search over floorgraph cells", "dnodes": "D-node search"}

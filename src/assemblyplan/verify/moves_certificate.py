@@ -178,9 +178,10 @@ class _Model:
         while todo_masks and len(found) <= MAX_GROUPS:
             g = todo_masks.pop()
             for c in closures:
-                if g | c not in found:
-                    found.add(g | c)
-                    todo_masks.append(g | c)
+                u = g | c
+                if u not in found:
+                    found.add(u)
+                    todo_masks.append(u)
         out = sorted(found) if len(found) <= MAX_GROUPS else None
         self._groups[adj] = out
         return out
