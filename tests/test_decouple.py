@@ -188,3 +188,30 @@ def test_touching_pairs_of_boxes_match_obstacle_by_obstacle(name):
         if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= feas
     }
     assert touching_pairs(system) == sorted(slow) and slow
+
+
+def test_components_against_networkx():
+    """The split strategies' components and articulation parts, against networkx on random
+    graphs (networkx is the reference here; the planners do not import it)."""
+    import random
+
+    import networkx as nx
+
+    from assemblyplan.planners.components import components
+
+    rng = random.Random(7)
+    for _ in range(200):
+        names = [f"p{i}" for i in range(rng.randint(1, 12))]
+        graph: dict[str, set[str]] = {n: set() for n in names}
+        for a in names:
+            for b in names:
+                if a < b and rng.random() < 0.25:
+                    graph[a].add(b)
+                    graph[b].add(a)
+        G = nx.Graph()
+        G.add_nodes_from(names)
+        G.add_edges_from((a, b) for a in graph for b in graph[a])
+        ours = sorted(map(sorted, components(names, graph)))
+        assert ours == sorted(sorted(c) for c in nx.connected_components(G))
+        cut = {a for a in names if len(components(names, graph, {a})) > len(ours)}
+        assert cut == set(nx.articulation_points(G))

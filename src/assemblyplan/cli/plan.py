@@ -372,7 +372,7 @@ def _count_lines(plan: Any, oneshot: bool) -> list[str]:
     first = extra.get("first_separation")
     if isinstance(first, dict):
         split = extra.get("decoupled") or extra.get("peeled")
-        what = "first separation of the first split problem" if split else "first separation"
+        what = "first separations of the split problems" if split else "first separation"
         lines.append(
             f"  {what}: {plural(int(first.get('cells') or 0), unit)}, "
             f"{plural(int(first.get('unboundedness_tests') or 0), 'unboundedness test')}, "

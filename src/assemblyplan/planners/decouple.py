@@ -9,8 +9,9 @@ combined plan is only as good as the assumption that the groups do not meet on t
 reduced D-node says nothing about configurations outside its cell), so the caller verifies it
 and falls back to the coupled search when it fails.
 
-* :func:`decoupling_split` finds the split: the articulation points of the graph (networkx,
-  O(k^2) like the paper's DFS from every part), preferring the base, then the most balanced.
+* :func:`decoupling_split` finds the split: the articulation points of the graph (a walk
+  without each part in turn, O(k^2) like the paper's DFS from every part), preferring the
+  base, then the most balanced.
 * :func:`merge_plans` chains the sub-plans: every node of the first keeps the other groups'
   parts still (moving with the shared part's group); where the first plan leaves the shared
   part, the next sub-plan continues.
@@ -43,6 +44,7 @@ import numpy as np
 from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.plan import PlanNode, Vector
+from assemblyplan.planners.components import components
 from assemblyplan.planners.moves import contact_pairs
 from assemblyplan.planners.translational import reduced_start_pairs
 from assemblyplan.problem import Assembly
@@ -143,33 +145,28 @@ def decoupling_split(
 ) -> tuple[str, tuple[tuple[str, ...], ...]] | None:
     """``(shared part, groups)``: the groups (each with the shared part, in input order) that
     a part splits the :func:`interaction_graph` into, or ``None`` when no part does."""
-    import networkx as nx
-
     if len(assembly.parts) < 3:
         return None
     graph = interaction_graph(system, engine, budget)
-    if graph is None or len(assembly.parts) < 3:
+    if graph is None:
         return None
-    G = nx.Graph()
-    G.add_nodes_from(assembly.names)
-    G.add_edges_from((a, b) for a, nbrs in graph.items() for b in nbrs)
-    if not nx.is_connected(G):
+    names = assembly.names
+    if len(components(names, graph)) > 1:
         return None  # a part with no constraint is free: the search finds it at once
-    points = set(nx.articulation_points(G))
-    if not points:
-        return None
-    order = {n: i for i, n in enumerate(assembly.names)}
-    best: tuple[tuple[int, int, int], str, list[set[str]]] | None = None
-    for a in points:
-        H = G.copy()
-        H.remove_node(a)
-        comps = [set(c) for c in nx.connected_components(H)]
+    order = {n: i for i, n in enumerate(names)}
+    best: tuple[tuple[int, int, int], str, list[list[str]]] | None = None
+    for a in names:  # the articulation parts: those whose removal disconnects the graph
+        comps = components(names, graph, removed={a})
+        if len(comps) < 2:
+            continue
         score = (0 if a == assembly.base else 1, max(len(c) for c in comps), order[a])
         if best is None or score < best[0]:
             best = (score, a, comps)
+    if best is None:
+        return None
     assert best is not None
     _, shared, comps = best
-    groups = [tuple(n for n in assembly.names if n in c or n == shared) for c in comps]
+    groups = [tuple(n for n in names if n in set(c) or n == shared) for c in comps]
     groups.sort(key=lambda g: min(order[n] for n in g if n != shared))
     return shared, tuple(groups)
 

@@ -289,8 +289,8 @@ def search_pairs(
     try:
         cover = pair_cover(system, budget)
     except Exhausted as exc:
-        stats = {"nodes": 0, "obstacles": len(system.obstacles), "frontier": -1}
-        return SearchResult("unknown", stats=stats, reason=exc.reason.value)
+        cut: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles), "frontier": -1}
+        return SearchResult("unknown", stats=cut, reason=exc.reason.value)
     if cover is None:
         return search(
             system,

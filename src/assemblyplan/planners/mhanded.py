@@ -545,17 +545,21 @@ def plan_mhanded(
     be = backend if backend is not None else default_backend()
     budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
-    res = _decide(
-        system,
-        heuristic,
-        search,
-        budget,
-        unbounded_test,
-        extra_equalities,
-        convex_first,
-        be,
-        certify and extra_equalities is None,
-    )
+    try:
+        res = _decide(
+            system,
+            heuristic,
+            search,
+            budget,
+            unbounded_test,
+            extra_equalities,
+            convex_first,
+            be,
+            certify and extra_equalities is None,
+        )
+    except Exhausted as exc:
+        stats = {"decided_by": f"stopped ({exc.reason.value})", "seconds": {}}
+        res = MHandedResult("unknown", stats=stats, reason=exc.reason.value)
     if min_hands and res.verdict == "disassemblable":
         t = time.perf_counter()
         best, proved, explored = min_hands_search(
@@ -575,34 +579,6 @@ def plan_mhanded(
 
 
 def _decide(
-    system: MHandedSystem,
-    heuristic: bool,
-    search: str,
-    budget: Budget,
-    unbounded_test: str,
-    extra_equalities: FloatArray | None,
-    convex_first: bool,
-    be: HighsBackend,
-    certify: bool,
-) -> MHandedResult:
-    try:
-        return _decide_within(
-            system,
-            heuristic,
-            search,
-            budget,
-            unbounded_test,
-            extra_equalities,
-            convex_first,
-            be,
-            certify,
-        )
-    except Exhausted as exc:
-        stats = {"decided_by": f"stopped ({exc.reason.value})", "seconds": {}}
-        return MHandedResult("unknown", stats=stats, reason=exc.reason.value)
-
-
-def _decide_within(
     system: MHandedSystem,
     heuristic: bool,
     search: str,

@@ -36,6 +36,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from assemblyplan.plan import PlanNode, Vector
+from assemblyplan.planners.components import components
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import Tolerance
 
@@ -57,21 +58,15 @@ def separator_split(
     """``(frame, groups)``: the base and at most ``max_size`` more parts (in input order) whose
     removal splits the graph into at least two groups, the most groups first, then the
     smallest largest group, then the smallest frame; ``None`` when no such set exists."""
-    import networkx as nx
-
     if not MIN_PARTS <= len(names) <= MAX_PARTS:
         return None
-    G = nx.Graph()
-    G.add_nodes_from(names)
-    G.add_edges_from((a, b) for a, nbrs in graph.items() for b in nbrs)
     order = {n: i for i, n in enumerate(names)}
     others = [n for n in names if n != base]
-    best: tuple[tuple[int, int, int], tuple[str, ...], list[set[str]]] | None = None
+    best: tuple[tuple[int, int, int], tuple[str, ...], list[list[str]]] | None = None
     for size in range(1, max_size + 1):
         for extra in itertools.combinations(others, size):
             held = {base, *extra}
-            H = G.subgraph(n for n in names if n not in held)
-            comps = [set(c) for c in nx.connected_components(H)]
+            comps = components(names, graph, held)
             if len(comps) < 2:
                 continue
             score = (-len(comps), max(len(c) for c in comps), len(held))

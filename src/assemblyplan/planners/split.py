@@ -171,7 +171,7 @@ def _peeled(
         + str(subs[0].details.get("decided_by")),
         "engine": subs[0].details.get("engine"),
         "peeled": {"frame": list(frame), "groups": [list(g) for g in peeled], "rest": stay},
-        "first_separation": subs[0].details.get("first_separation"),
+        "first_separation": _first_summed([*subs, rest]),
         "groups": tree.groups(),
         "moves": len(tree.path) - 1,
     }
@@ -182,6 +182,29 @@ def _peeled(
     if not problem.check(assembly, candidate.plan()):
         return None  # not expected (see above): plan them together
     return replace(candidate, verified=True)
+
+
+_FIRST_COUNTS = (
+    "cells",
+    "unboundedness_tests",
+    "lp_calls",
+    "graph_calls",
+    "utest_seconds",
+    "seconds",
+)
+
+
+def _first_summed(outcomes: list[Outcome]) -> dict[str, Any] | None:
+    """The first searches of split problems added up (the other facts of the first one)."""
+    firsts = [o.details.get("first_separation") for o in outcomes]
+    found = [f for f in firsts if isinstance(f, dict)]
+    if not found:
+        return None
+    out = dict(found[0])
+    for key in _FIRST_COUNTS:
+        if all(isinstance(f.get(key), int | float) for f in found):
+            out[key] = sum(f[key] for f in found)
+    return out
 
 
 def _summed(outcomes: list[Outcome]) -> Stats:
@@ -236,9 +259,9 @@ def _decoupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outco
         return None  # a group left undecided: plan together
     else:
         verdict = Verdict.DISASSEMBLABLE
-    if verdict is not Verdict.DISASSEMBLABLE and skipped:
+    if verdict is Verdict.INTERLOCKED and skipped:
         return None  # a group left unsearched may still come apart: no proof, plan together
-    first = subs[0].details.get("first_separation")
+    first = _first_summed(subs)
     details: dict[str, Any] = {
         "decided_by": f"decoupled at {shared!r} into {len(groups)} problems: "
         + "; ".join(str(p.details.get("decided_by")) for p in subs[:1]),

@@ -67,10 +67,13 @@ def _hull(points: FloatArray, vt: VerifyTolerance) -> _Hull | None:
     ``vt.coplanar``) are merged (the diagonals between them are not edges). ``None`` when the
     points span no volume (fewer than 4, or all in one plane: the piece has no interior).
     """
-    from scipy.spatial import ConvexHull, QhullError
-
     if len(points) < 4:
         return None
+    box = _box_hull(points)
+    if box is not None:
+        return box
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         hull = ConvexHull(points)
     except QhullError:
@@ -89,6 +92,36 @@ def _hull(points: FloatArray, vt: VerifyTolerance) -> _Hull | None:
     sel = (t < other) & crease
     edge = points[tri[t[sel], (k[sel] + 2) % 3]] - points[tri[t[sel], (k[sel] + 1) % 3]]
     return hull.vertices.astype(np.intp), normal, edge
+
+
+_AXES = np.eye(3)
+
+
+def _box_hull(points: FloatArray) -> _Hull | None:
+    """The hull of the 8 corners of an axis-aligned box of positive volume, without qhull:
+    its 6 face normals and 12 edges (``None`` for any other point set).
+
+    Examples
+    --------
+    >>> corners = np.array([[x, y, z] for x in (0, 2) for y in (0, 1) for z in (0, 3)], float)
+    >>> idx, normals, edges = _box_hull(corners)
+    >>> len(idx), normals.shape, sorted(np.abs(edges).sum(axis=0).tolist())
+    (8, (6, 3), [4.0, 8.0, 12.0])
+    >>> _box_hull(corners[:7]) is None
+    True
+    """
+    if len(points) != 8:
+        return None
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    if not np.all(hi > lo):
+        return None
+    on = (points == lo) | (points == hi)
+    corners = {tuple(row) for row in (points == hi).tolist()}
+    if not on.all() or len(corners) != 8:
+        return None
+    normals = np.vstack([_AXES, -_AXES])
+    edges = np.repeat(_AXES * (hi - lo), 4, axis=0)
+    return np.arange(8, dtype=np.intp), normals, edges
 
 
 def _scatter(
