@@ -16,14 +16,14 @@ EXAMPLE := examples/fig8-four-hands.json
 
 run: $(STAMP)
 	mkdir -p build
-	$(VENV)/bin/assemblyplan plan $(EXAMPLE) --method mhanded --min-hands -o build/fig8-plan.json
-	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.gif
-	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.png
-	$(VENV)/bin/assemblyplan plan examples/maze-three-turns.json -o build/maze-plan.json
-	$(VENV)/bin/assemblyplan animate examples/maze-three-turns.json build/maze-plan.json -o build/maze.gif
-	$(VENV)/bin/assemblyplan plan examples/shell-window.json -o build/shell-plan.json
-	$(VENV)/bin/assemblyplan animate examples/shell-window.json build/shell-plan.json -o build/shell.png
-	$(VENV)/bin/assemblyplan plan examples/burr/cage-4p-8m.xmpuzzle --export build/cage-4p-8m-ours.xmpuzzle
+	$(VENV)/bin/assemblyplan plan $(EXAMPLE) --method mhanded --min-hands -o build/fig8-plan.json --force
+	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.gif --force
+	$(VENV)/bin/assemblyplan animate $(EXAMPLE) build/fig8-plan.json -o build/fig8.png --force
+	$(VENV)/bin/assemblyplan plan examples/maze-three-turns.json -o build/maze-plan.json --force
+	$(VENV)/bin/assemblyplan animate examples/maze-three-turns.json build/maze-plan.json -o build/maze.gif --force
+	$(VENV)/bin/assemblyplan plan examples/shell-window.json -o build/shell-plan.json --force
+	$(VENV)/bin/assemblyplan animate examples/shell-window.json build/shell-plan.json -o build/shell.png --force
+	$(VENV)/bin/assemblyplan plan examples/burr/cage-4p-8m.xmpuzzle --export build/cage-4p-8m-ours.xmpuzzle --force
 
 bench-unbounded: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(VENV)/bin/assemblyplan bench unbounded --quick

@@ -322,7 +322,12 @@ def test_verify_and_animate_puzzle_flags_need_a_puzzle(tmp_path, capsys, command
         (["--time-limit", "nan"], "--time-limit"),
         (["--time-limit", "0"], "--time-limit"),
         (["--time-limit", "-1"], "--time-limit"),
+        (["--time-limit", "-0.0"], "--time-limit"),
+        (["--time-limit", "inf"], "--time-limit"),
+        (["--time-limit=-inf"], "--time-limit"),
+        (["--time-limit", "1e400"], "--time-limit"),  # inf once parsed
         (["--time-limit", "soon"], "--time-limit"),
+        (["--time-limit", ""], "--time-limit"),
         (["--budget-cells", "-1"], "--budget-cells"),
     ],
 )
@@ -332,10 +337,33 @@ def test_bad_budgets_are_usage_errors(tmp_path, capsys, args, flag):
     _one_line_error(capsys, flag)
 
 
-def test_infinite_time_limit_is_no_limit(tmp_path):
+def test_infinite_time_limit_is_refused_no_flag_is_no_limit(tmp_path, capsys):
     stack = _write(tmp_path, "stack.json", STACK)
-    assert main(["plan", stack, "--time-limit", "inf", "--budget-cells", "0", "--json"]) in (0, 3)
-    assert main(["plan", stack, "--time-limit", "inf"]) == 0
+    assert main(["plan", stack, "--time-limit", "inf"]) == 2
+    line = _one_line_error(capsys, "--time-limit must be a positive finite number", "got inf")
+    assert "leave it out for no limit" in line
+    assert main(["plan", stack, "--budget-cells", "0", "--json"]) in (0, 3)
+    assert main(["plan", stack]) == 0
+    assert main(["plan", stack, "--time-limit", "1e-300"]) == 3  # expired at once: unknown
+    assert main(["plan", stack, "--time-limit", "60"]) == 0
+
+
+def test_the_time_limit_covers_loading(tmp_path, capsys):
+    stack = _write(tmp_path, "stack.json", STACK)
+    plan_file = tmp_path / "plan.json"
+    assert main(["plan", stack, "--time-limit", "1e-9", "-o", str(plan_file)]) == 3
+    out = capsys.readouterr().out
+    assert "unknown (undecided): reason time_limit while reading the file" in out
+    data = json.loads(plan_file.read_text())
+    assert data["verdict"] == "unknown" and data["reason"] == "time_limit"
+    assert data["undecided_while"] == "loading" and "tree" not in data
+    assert main(["verify", stack, str(plan_file)]) == 0
+
+
+@pytest.mark.parametrize("value", ["inf", "nan", "0", "-5", "x"])
+def test_bench_time_limits_are_positive_finite(capsys, value):
+    assert main(["bench", "translational", "nothing-here", "--time-limit", value]) == 2
+    _one_line_error(capsys, "--time-limit must be a positive finite number")
 
 
 def test_output_onto_the_input_is_refused(tmp_path, capsys, monkeypatch):
@@ -357,6 +385,256 @@ def test_animate_never_overwrites_its_inputs(tmp_path, capsys):
     assert main(["animate", stack, str(plan_file), "-o", str(plan_file)]) == 2
     assert "refusing to overwrite the input file" in capsys.readouterr().err
     assert plan_file.read_bytes() == before
+
+
+# -- output files: never over an input, never over a file unasked, atomic --------------------
+
+
+def _listing(folder):
+    return sorted(p.name for p in folder.iterdir())
+
+
+def test_existing_output_needs_force(tmp_path, capsys):
+    stack = _write(tmp_path, "stack.json", STACK)
+    plan_file = tmp_path / "plan.json"
+    plan_file.write_text("old")
+    assert main(["plan", stack, "-o", str(plan_file)]) == 2
+    _one_line_error(capsys, f"{plan_file} exists (use --force to overwrite)")
+    assert plan_file.read_text() == "old"
+    assert main(["plan", stack, "-o", str(plan_file), "--force"]) == 0
+    assert json.loads(plan_file.read_text())["verdict"] == "disassemblable"
+    assert _listing(tmp_path) == ["plan.json", "stack.json"]  # no temporary file left
+
+
+def test_new_output_gets_the_usual_permissions(tmp_path):
+    import os
+
+    stack = _write(tmp_path, "stack.json", STACK)
+    plan_file = tmp_path / "plan.json"
+    assert main(["plan", stack, "-o", str(plan_file)]) == 0
+    mask = os.umask(0)
+    os.umask(mask)
+    assert plan_file.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+@pytest.mark.parametrize("link", ["symlink", "hardlink"])
+def test_output_onto_a_link_of_the_input_is_refused_even_with_force(tmp_path, capsys, link):
+    import os
+
+    stack = _write(tmp_path, "stack.json", STACK)
+    alias = tmp_path / "alias.json"
+    (os.symlink if link == "symlink" else os.link)(stack, alias)
+    before = (tmp_path / "stack.json").read_bytes()
+    assert main(["plan", stack, "-o", str(alias), "--force"]) == 2
+    _one_line_error(capsys, "refusing to overwrite the input file")
+    assert main(["plan", str(alias), "-o", stack, "--force"]) == 2
+    _one_line_error(capsys, "refusing to overwrite the input file")
+    assert (tmp_path / "stack.json").read_bytes() == before
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, capsys, monkeypatch):
+    import os
+
+    stack = _write(tmp_path, "stack.json", STACK)
+    plan_file = tmp_path / "plan.json"
+    plan_file.write_text("old")
+
+    def broken(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(os, "replace", broken)
+    assert main(["plan", stack, "-o", str(plan_file), "--force"]) == 2
+    _one_line_error(capsys, f"cannot write {plan_file}: No space left on device")
+    assert plan_file.read_text() == "old"
+    assert _listing(tmp_path) == ["plan.json", "stack.json"]
+
+
+def test_output_into_a_missing_folder_is_one_line_before_planning(tmp_path, capsys):
+    stack = _write(tmp_path, "stack.json", STACK)
+    assert main(["plan", stack, "-o", str(tmp_path / "no" / "plan.json")]) == 2
+    _one_line_error(capsys, "cannot write", "no such folder")
+
+
+def test_animate_needs_force_to_replace_a_picture(tmp_path, capsys):
+    stack = _write(tmp_path, "stack.json", STACK)
+    plan_file = tmp_path / "plan.json"
+    assert main(["plan", stack, "-o", str(plan_file)]) == 0
+    png = tmp_path / "story.png"
+    png.write_bytes(b"old")
+    assert main(["animate", stack, str(plan_file), "-o", str(png)]) == 2
+    _one_line_error(capsys, "exists (use --force to overwrite)")
+    assert png.read_bytes() == b"old"
+    assert main(["animate", stack, str(plan_file), "-o", str(png), "--force"]) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert main(["animate", stack, str(plan_file), "-o", str(tmp_path / "story.txt")]) == 2
+    line = _one_line_error(capsys, "'story.txt'", "unsupported suffix '.txt'")
+    assert ".tmp" not in line
+    assert _listing(tmp_path) == ["plan.json", "stack.json", "story.png"]
+
+
+def test_bench_json_needs_force_and_fails_before_measuring(tmp_path, capsys):
+    out = tmp_path / "table.json"
+    out.write_text("old")
+    args = ["bench", "unbounded", "--quick", "--scale", "0.05", "--json", str(out)]
+    assert main(args) == 2
+    _one_line_error(capsys, "exists (use --force to overwrite)")
+    assert out.read_text() == "old"
+
+
+# Two unit cubes side by side (problem 0, solution 0), and a solution that leaves a piece
+# unplaced (solution 1); problem 1: one cube alone.
+PAIR = (
+    '<puzzle><shapes><voxel x="1" y="1" z="1">#</voxel></shapes><problems>'
+    '<problem><shapes><shape id="0" count="2"/></shapes><solutions>'
+    "<solution><assembly>0 0 0 0 1 0 0 0</assembly></solution>"
+    "<solution><assembly>0 0 0 0 x</assembly></solution></solutions></problem>"
+    '<problem><shapes><shape id="0" count="1"/></shapes><solutions>'
+    "<solution><assembly>0 0 0 0</assembly></solution></solutions></problem>"
+    "</problems></puzzle>"
+)
+
+
+def _puzzle(tmp_path, text=PAIR, name="pair.xmpuzzle"):
+    import gzip
+
+    path = tmp_path / name
+    path.write_bytes(gzip.compress(text.encode()))
+    return str(path)
+
+
+def test_convert_writes_nothing_when_a_solution_fails(tmp_path, capsys):
+    puzzle = _puzzle(tmp_path)
+    out = tmp_path / "json"
+    assert main(["convert", puzzle, "-o", str(out)]) == 2
+    line = _one_line_error(capsys, f"{puzzle}: problem 0 solution 1: piece 1 ('S1-2') is not")
+    assert "(nothing written)" in line and line.count("solution 1") == 1
+    assert not out.exists()
+
+
+def test_convert_needs_force_for_any_existing_file(tmp_path, capsys):
+    good = PAIR.replace("<solution><assembly>0 0 0 0 x</assembly></solution>", "")
+    puzzle = _puzzle(tmp_path, good)
+    out = tmp_path / "json"
+    out.mkdir()
+    (out / "pair-p1-s0.json").write_text("old")
+    assert main(["convert", puzzle, "-o", str(out)]) == 2
+    _one_line_error(capsys, "pair-p1-s0.json exists (use --force to overwrite)")
+    assert _listing(out) == ["pair-p1-s0.json"]  # the other file was not written either
+    assert (out / "pair-p1-s0.json").read_text() == "old"
+    assert main(["convert", puzzle, "-o", str(out), "--force"]) == 0
+    assert _listing(out) == ["pair-p0-s0.json", "pair-p1-s0.json"]
+    one = json.loads((out / "pair-p1-s0.json").read_text())
+    assert [p["name"] for p in one["parts"]] == ["S1"]
+    assert main(["plan", str(out / "pair-p1-s0.json")]) == 0  # a single part
+
+
+def test_convert_removes_what_it_wrote_when_a_rename_fails(tmp_path, capsys, monkeypatch):
+    import os
+
+    good = PAIR.replace("<solution><assembly>0 0 0 0 x</assembly></solution>", "")
+    puzzle = _puzzle(tmp_path, good)
+    out = tmp_path / "json"
+    real = os.replace
+    calls = []
+
+    def no_links(src, dst, *args, **kwargs):  # a file system without hard links
+        raise OSError(1, "Operation not permitted")
+
+    def second_fails(src, dst, *args, **kwargs):
+        calls.append(dst)
+        if len(calls) == 2:
+            raise OSError(5, "Input/output error")
+        return real(src, dst, *args, **kwargs)
+
+    monkeypatch.setattr(os, "link", no_links)
+    monkeypatch.setattr(os, "replace", second_fails)
+    assert main(["convert", puzzle, "-o", str(out)]) == 2
+    _one_line_error(capsys, "cannot write", "Input/output error")
+    assert not out.exists()  # the folder it made is gone too
+
+
+def test_export_is_safe(tmp_path, capsys):
+    good = PAIR.replace("<solution><assembly>0 0 0 0 x</assembly></solution>", "")
+    puzzle = _puzzle(tmp_path, good)
+    ours = tmp_path / "ours.xmpuzzle"
+    ours.write_bytes(b"old")
+    assert main(["plan", puzzle, "--problem", "0", "--export", str(ours)]) == 2
+    _one_line_error(capsys, "ours.xmpuzzle exists (use --force to overwrite)")
+    assert ours.read_bytes() == b"old"
+    assert main(["plan", puzzle, "--problem", "0", "--export", str(ours), "--force"]) == 0
+    assert f"wrote {ours}" in capsys.readouterr().out
+    assert main(["plan", str(ours), "--problem", "0", "--solution", "0"]) == 0  # readable
+    capsys.readouterr()
+    assert main(["plan", puzzle, "--export", puzzle, "--force"]) == 2
+    _one_line_error(capsys, "refusing to overwrite the input file")
+    same = str(tmp_path / "same.xmpuzzle")
+    assert main(["plan", puzzle, "-o", same, "--export", same]) == 2
+    _one_line_error(capsys, "-o and --export name the same file")
+    assert _listing(tmp_path) == ["ours.xmpuzzle", "pair.xmpuzzle"]
+
+
+def test_a_single_piece_puzzle_is_disassemblable(tmp_path, capsys):
+    puzzle = _puzzle(tmp_path)
+    plan_file = tmp_path / "plan.json"
+    assert main(["plan", puzzle, "--problem", "1", "-o", str(plan_file)]) == 0
+    assert "a single part: nothing to take apart" in capsys.readouterr().out
+    assert main(["verify", puzzle, str(plan_file), "--problem", "1"]) == 0
+
+
+# -- a single part -----------------------------------------------------------------------------
+
+ONE = {
+    "format": 1,
+    "name": "one",
+    "dimension": 2,
+    "parts": [{"name": "A", "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]]}],
+}
+ONE_3D = {
+    "format": 1,
+    "name": "cube",
+    "dimension": 3,
+    "parts": [{"name": "C", "boxes": [[0, 0, 0, 1, 1, 1]]}],
+}
+
+
+@pytest.mark.parametrize("method", ["translational", "dnodes", "moves", "mhanded"])
+@pytest.mark.parametrize("data", [ONE, ONE_3D], ids=["2d", "3d"])
+def test_a_single_part_is_disassemblable_with_nothing_to_do(tmp_path, capsys, method, data):
+    path = _write(tmp_path, "one.json", data)
+    plan_file = tmp_path / "plan.json"
+    assert main(["plan", path, "--method", method, "-o", str(plan_file)]) == 0
+    text = capsys.readouterr().out
+    name = data["parts"][0]["name"]
+    assert text.splitlines()[0] == f"{data['name']}: 1 part, base {name!r}: disassemblable"
+    assert "  a single part: nothing to take apart" in text and "verified: yes" in text
+    plan = json.loads(plan_file.read_text())
+    zero = [0.0] * data["dimension"]
+    assert plan["verdict"] == "disassemblable" and plan["verified"] is True
+    assert plan["decided_by"] == "a single part: nothing to take apart"
+    assert plan["tree"] == {"parts": [name], "path": [{name: zero}], "escape": {name: zero}}
+    assert plan["stuck"] == [] and plan["method"] == method
+    assert main(["verify", path, str(plan_file)]) == 0
+    assert "the plan holds" in capsys.readouterr().out
+
+
+def test_a_single_part_plan_fails_for_another_single_part(tmp_path, capsys):
+    one = _write(tmp_path, "one.json", ONE)
+    other = dict(ONE, parts=[{"name": "A", "polygon": [[0, 0], [2, 0], [2, 1], [0, 1]]}])
+    other_path = _write(tmp_path, "other.json", other)
+    plan_file = tmp_path / "plan.json"
+    assert main(["plan", one, "-o", str(plan_file)]) == 0
+    capsys.readouterr()
+    assert main(["verify", other_path, str(plan_file)]) == 1
+    assert "another assembly" in capsys.readouterr().out
+
+
+def test_a_single_part_from_the_python_front_door():
+    from assemblyplan.api import plan
+    from assemblyplan.io import loads_json
+
+    p = plan(loads_json(json.dumps(ONE)), "dnodes", time_limit=5)
+    assert p.verdict.value == "disassemblable" and p.verified
+    assert p.tree is not None and p.tree.groups() == [["A"]]
 
 
 # -- verdicts ----------------------------------------------------------------------------------

@@ -26,7 +26,7 @@ from assemblyplan.io import (
     save_json,
 )
 from assemblyplan.io.svg import parse_path, parse_transform
-from assemblyplan.problem import Assembly
+from assemblyplan.problem import Assembly, make_assembly, planar_part, spatial_part
 
 DATA = Path(__file__).parent / "data" / "io"
 
@@ -601,3 +601,128 @@ def test_svg_shapes_in_foreign_namespaces_are_not_parts():
       <rect id="A" width="1" height="1"/>
     </svg>"""
     assert loads_svg(svg).names == ("A",)
+
+
+# ---------------------------------------------------------------------------------------------
+# overlaps decided per pair, relative to the pair (issue 12): far parts, translation, scale
+
+
+def _square(name, x, y, s):
+    return planar_part(name, [[x, y], [x + s, y], [x + s, y + s], [x, y + s]])
+
+
+def _box(name, x, y, z, s):
+    return spatial_part(name, boxes=[[x, y, z, x + s, y + s, z + s]])
+
+
+def test_identical_squares_overlap_even_beside_a_far_away_part():
+    parts = [_square("A", 0, 0, 10), _square("B", 0, 0, 10), _square("far", 1e6, 0, 10)]
+    with pytest.raises(InputError) as info:
+        make_assembly("t", 2, parts)
+    assert str(info.value) == "t: parts overlap in the given placement: A and B (area 100)"
+    text = json.dumps(
+        doc(
+            [
+                {"name": p.name, "polygon": p.polygons[0].exterior.tolist()}
+                for p in (parts[0], parts[1], parts[2])
+            ]
+        )
+    )
+    with pytest.raises(InputError, match=r"^f\.json: .*A and B \(area 100\)$"):
+        loads_json(text, "f.json")
+
+
+def test_identical_boxes_overlap_even_beside_a_far_away_part():
+    parts = [_box("A", 0, 0, 0, 1), _box("B", 0, 0, 0, 1), _box("far", 1e6, 0, 0, 1)]
+    with pytest.raises(InputError) as info:
+        make_assembly("t", 3, parts)
+    assert str(info.value) == "t: parts overlap in the given placement: A and B (volume 1)"
+    pieces = [[[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]]
+    tets = [spatial_part(n, convex_pieces=pieces) for n in "AB"] + [_box("far", 1e6, 0, 0, 1)]
+    with pytest.raises(InputError, match=r"A and B \(volume 0.166667\)"):
+        make_assembly("t", 3, tets)
+
+
+def test_a_small_part_inside_a_large_one_overlaps():
+    parts = [_square("big", 0, 0, 1e4), _square("small", 10, 10, 1)]
+    with pytest.raises(InputError, match=r"big and small \(area 1\)"):
+        make_assembly("t", 2, parts)
+    boxes = [_box("big", 0, 0, 0, 1e3), _box("small", 10, 10, 10, 1)]
+    with pytest.raises(InputError, match=r"big and small \(volume 1\)"):
+        make_assembly("t", 3, boxes)
+
+
+def _planar_scene(s, t, overlap=0.0):
+    """Touching parts (squares in a row, two triangles sharing a diagonal, a peg in a frame's
+    hole) of size ``s`` translated by ``t``; ``overlap`` pushes the second square into the
+    first by that fraction of ``s``."""
+
+    def at(points):
+        return [[t + s * x, t + s * y] for x, y in points]
+
+    return [
+        planar_part("A", at([[0, 0], [1, 0], [1, 1], [0, 1]])),
+        planar_part(
+            "B", at([[1 - overlap, 0], [2 - overlap, 0], [2 - overlap, 1], [1 - overlap, 1]])
+        ),
+        planar_part("T1", at([[3, 0], [4.3, 0], [3, 1.7]])),
+        planar_part("T2", at([[4.3, 0], [4.3, 1.7], [3, 1.7]])),
+        planar_part(
+            "frame",
+            at([[0, 2], [3, 2], [3, 5], [0, 5]]),
+            [at([[1, 3], [1, 4], [2, 4], [2, 3]])],
+        ),
+        planar_part("peg", at([[1, 3], [2, 3], [2, 4], [1, 4]])),
+    ]
+
+
+def _spatial_scene(s, t, overlap=0.0):
+    def at(points):
+        return [[t + s * c for c in p] for p in points]
+
+    tet = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    opposite = [[1, 1, 1], [1, 0, 0], [0, 1, 0], [0, 0, 1]]  # across the face x + y + z = 1
+    shifted = [[x + 3, y, z] for x, y, z in tet]
+    return [
+        spatial_part("A", boxes=[[*at([[0, 0, 0]])[0], *at([[1, 1, 1]])[0]]]),
+        spatial_part("B", boxes=[[*at([[1 - overlap, 0, 0]])[0], *at([[2 - overlap, 1, 1]])[0]]]),
+        spatial_part("T1", convex_pieces=[at(shifted)]),
+        spatial_part("T2", convex_pieces=[at([[x + 3, y, z] for x, y, z in opposite])]),
+    ]
+
+
+SCALES = [
+    pytest.param(scale, shift)  # a 1e-3 square at 1e6 was once "zero area" (ring_area)
+    for scale in (1e-3, 1.0, 1e3)
+    for shift in (0.0, 1e6)
+]
+
+
+@pytest.mark.parametrize(("scale", "shift"), SCALES)
+def test_touching_planar_parts_load_at_any_scale_and_position(scale, shift):
+    assert len(make_assembly("p", 2, _planar_scene(scale, shift)).parts) == 6
+    with pytest.raises(InputError, match=r"A and B \(area "):
+        make_assembly("p", 2, _planar_scene(scale, shift, overlap=0.25))
+    far = _square("far", shift + 1e6 * max(scale, 1.0), 0, scale)
+    assert len(make_assembly("p", 2, [*_planar_scene(scale, shift), far]).parts) == 7
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
+@pytest.mark.parametrize("shift", [0.0, 1e6])
+def test_touching_spatial_parts_load_at_any_scale_and_position(scale, shift):
+    assert len(make_assembly("s", 3, _spatial_scene(scale, shift)).parts) == 4
+    with pytest.raises(InputError, match=r"A and B \(volume "):
+        make_assembly("s", 3, _spatial_scene(scale, shift, overlap=0.25))
+    far = _box("far", shift + 1e6 * max(scale, 1.0), 0, 0, scale)
+    assert len(make_assembly("s", 3, [*_spatial_scene(scale, shift), far]).parts) == 5
+
+
+def test_parts_of_many_boxes_are_compared_piece_by_piece():
+    """100 x 100 piece pairs (more than are compared at once): the overlap of two combs."""
+    comb = [[i, 0, 0, i + 1, 1, 1] for i in range(0, 200, 2)]
+    shifted = [[x0 + 1, y0, z0, x1 + 1, y1, z1] for x0, y0, z0, x1, y1, z1 in comb]
+    a, b = spatial_part("A", boxes=comb), spatial_part("B", boxes=shifted)
+    assert len(make_assembly("combs", 3, [a, b]).parts) == 2  # interleaved, touching
+    inside = [[x0 + 0.5, y0, z0, x1 + 0.5, y1, z1] for x0, y0, z0, x1, y1, z1 in comb]
+    with pytest.raises(InputError, match=r"A and C \(volume 50\)"):
+        make_assembly("combs", 3, [a, b, spatial_part("C", boxes=inside)])

@@ -201,11 +201,18 @@ def test_stiemke_multipliers_refuse_an_unbounded_cell():
 
 
 def test_a_single_part_has_nothing_to_prove():
+    """The front door answers a single part "disassemblable" with nothing to do; the one-shot
+    planner itself, asked directly, proves it has no motion with a trivial leaf."""
+    from assemblyplan.constraints.mhanded import compile_mhanded
+    from assemblyplan.planners.mhanded import plan_mhanded
+
     asm = make_assembly("one", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]])])
     p = plan(asm, "mhanded")
-    assert p.verdict == "interlocked"
-    assert group_of(p)["tree"] == {"leaf": {"multipliers": [], "eq_multipliers": []}}
-    assert verify(asm, p).certified is True
+    assert p.verdict == "disassemblable" and p.certificate is None and verify(asm, p).ok
+    r = plan_mhanded(compile_mhanded(asm))
+    assert r.verdict == "interlocked"
+    assert r.certificate is not None
+    assert r.certificate["tree"] == {"leaf": {"multipliers": [], "eq_multipliers": []}}
 
 
 # --------------------------------------------------------------------------- forgeries

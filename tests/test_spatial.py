@@ -474,8 +474,8 @@ def test_3d_json_loads_boxes_and_convex_pieces(tmp_path):
 
 
 def test_3d_json_round_trip(tmp_path):
-    third = 1 / 3
-    pieces = [[[third, 0, 0], [1, 0, 0], [third, math.pi, 0], [third, 0, 1e-7], [0.5, 0.1, 0]]]
+    third = 1 + 1 / 3  # a sliver beside box A (inside it, its 1e-7 height is an overlap)
+    pieces = [[[third, 0, 0], [2, 0, 0], [third, math.pi, 0], [third, 0, 1e-7], [1.5, 0.1, 0]]]
     asm = loads_json(json.dumps(doc3([BOX_A, {"name": "C", "convex_pieces": pieces}])))
     target = tmp_path / "saved.json"
     save_json(asm, target)

@@ -514,3 +514,27 @@ def test_3d_plans_are_verified_too():
     r = verify(a, Plan("disassemblable", tree))
     assert r.ok, r.failures  # 3D plans are verified now (tests/test_verify3d.py)
     assert verify(a, Plan("interlocked", None)).ok
+
+
+def test_nearly_coincident_edges_do_not_fool_the_area_check():
+    """A part sliding out along an edge it shares with another (a planner's plan, moved by
+    -2.00001): GEOS intersected a swept hull whose edge lay two ulps from a triangle's and
+    returned the whole triangle; the separating-axis depth caps every area it returns."""
+    p0 = [(-2.00001, 6.285738125), (-0.686125672, 5.911443186), (7.99999, 8.175350497),
+          (7.99999, 10.0), (-2.00001, 10.0)]  # fmt: skip
+    p1 = [(-2.00001, 0.0), (5.582074991000001, 0.0), (-0.686125672, 5.911443186),
+          (-2.00001, 6.285738125)]  # fmt: skip
+    p2 = [(-0.686125672, 5.911443186), (5.582074991000001, 0.0), (7.99999, 0.0),
+          (7.99999, 8.175350497)]  # fmt: skip
+    a = asm(planar_part("P0", p0), planar_part("P1", p1), planar_part("P2", p2))
+    v1, v2 = (
+        np.array([1.0, -0.2848766295658263]),
+        np.array([0.5468116070341106, 0.1425183409535629]),
+    )
+    r = verify(a, one_escape(a, {"P1": tuple(v1), "P2": tuple(v2)}))
+    assert r.ok, r.failures
+    # turned a hundredth of a radian into P2 (whose inner normal along the edge is n), it fails
+    n = np.array([5.911443186, 5.582074991000001 + 0.686125672])
+    into = v1 + 0.01 * n / np.linalg.norm(n)
+    r = verify(a, one_escape(a, {"P1": tuple(into), "P2": tuple(v2)}))
+    assert frozenset({"P1", "P2"}) in pairs(r), r.failures

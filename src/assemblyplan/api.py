@@ -34,19 +34,21 @@ from typing import Any
 from assemblyplan import planners
 from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError, VerificationError
-from assemblyplan.plan import Plan
+from assemblyplan.plan import Plan, PlanNode, Verdict
 from assemblyplan.planners.base import Solve
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["load", "plan", "run", "verify"]
+__all__ = ["load", "plan", "run", "single_part_plan", "verify"]
 
 
-def load(path: str) -> Assembly:
-    """Read an assembly file (``.json`` or ``.svg``); see :mod:`assemblyplan.io`."""
+def load(path: str, *, budget: Budget | None = None) -> Assembly:
+    """Read an assembly file (``.json``, ``.svg`` or ``.xmpuzzle``); see
+    :func:`assemblyplan.io.load`. With a ``budget``, reading draws on it
+    (:class:`~assemblyplan.budget.Exhausted` propagates)."""
     from assemblyplan.io import load as _load
 
-    return _load(path)
+    return _load(path, budget=budget)
 
 
 def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> Any:
@@ -133,7 +135,9 @@ def run(
 
     :func:`plan` runs the registry's planners through it; the benchmarks run the switches that
     exist only to compare (the facets engine, graph-and-LP cells, the paper's cell order)
-    through it, so their plans are verified the same way.
+    through it, so their plans are verified the same way. An assembly of one part never
+    reaches ``solve``: it is ``disassemblable`` with nothing to do (:func:`single_part_plan`,
+    ``extra["decided_by"]``), verified like any other plan.
 
     Examples
     --------
@@ -153,8 +157,10 @@ def run(
     def check(asm: Assembly, candidate: Plan) -> bool:
         return bool(verify(asm, candidate, tol).ok)
 
-    outcome = solve(Problem(assembly, tol, check), options, budget)
-    result = outcome.plan()
+    if len(assembly.parts) == 1:  # nothing to take apart: no planner runs
+        result = single_part_plan(assembly)
+    else:
+        result = solve(Problem(assembly, tol, check), options, budget).plan()
     seconds = dict(result.stats.seconds)
     if result.tree is not None and not result.verified:
         t = time.perf_counter()
@@ -174,6 +180,35 @@ def run(
         extra=extra,
         assembly=_identity(assembly),
     )
+
+
+SINGLE_PART = "a single part: nothing to take apart"
+"""``extra["decided_by"]`` of the plan of an assembly of one part."""
+
+
+def single_part_plan(assembly: Assembly) -> Plan:
+    """The plan of an assembly of one part: ``disassemblable`` with nothing to do.
+
+    One node holding the part, one waypoint at the origin, the part's escape velocity zero
+    (it is one group by itself); not yet verified (:func:`run` has the verifier check it like
+    any other plan).
+
+    Examples
+    --------
+    >>> from assemblyplan.problem import make_assembly, planar_part
+    >>> one = make_assembly("one", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]])])
+    >>> p = single_part_plan(one)
+    >>> p.verdict.value, p.tree.parts, p.tree.path, p.tree.escape, p.extra["decided_by"]
+    ('disassemblable', ('A',), ({'A': (0.0, 0.0)},), {'A': (0.0, 0.0)}, 'a single part: \
+nothing to take apart')
+    >>> q = plan(one, "dnodes")
+    >>> q.verdict.value, q.verified, q.extra["method"]
+    ('disassemblable', True, 'dnodes')
+    """
+    (name,) = assembly.names
+    origin = (0.0,) * assembly.dimension
+    tree = PlanNode((name,), ({name: origin},), {name: origin})
+    return Plan(Verdict.DISASSEMBLABLE, tree, extra={"decided_by": SINGLE_PART})
 
 
 def _identity(assembly: Assembly) -> dict[str, Any]:

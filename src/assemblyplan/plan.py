@@ -28,9 +28,12 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields
 from enum import StrEnum
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from assemblyplan.errors import InputError
+
+if TYPE_CHECKING:
+    from assemblyplan.limits import Limits
 
 __all__ = ["VERDICTS", "Plan", "PlanNode", "Stats", "Verdict"]
 
@@ -177,52 +180,167 @@ class PlanNode:
         return list(out.values())
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict of this node and its children."""
-        d: dict[str, Any] = {
-            "parts": list(self.parts),
-            "path": [{k: list(v) for k, v in w.items()} for w in self.path],
-        }
-        if self.escape is not None:
-            d["escape"] = {k: list(v) for k, v in self.escape.items()}
-        if self.children:
-            d["children"] = [c.to_dict() for c in self.children]
-        return d
+        """JSON-ready dict of this node and its children (built without recursion, so a tree
+        of any depth converts)."""
+        done: dict[int, dict[str, Any]] = {}
+        for node in reversed(_preorder(self)):  # children before their parents
+            d: dict[str, Any] = {
+                "parts": list(node.parts),
+                "path": [{k: list(v) for k, v in w.items()} for w in node.path],
+            }
+            if node.escape is not None:
+                d["escape"] = {k: list(v) for k, v in node.escape.items()}
+            if node.children:
+                d["children"] = [done[id(c)] for c in node.children]
+            done[id(node)] = d
+        return done[id(self)]
 
     @staticmethod
-    def from_dict(d: Any, where: str = "tree") -> PlanNode:
-        """Parse a node, raising :class:`InputError` naming the faulty field."""
-        if not isinstance(d, Mapping):
-            raise InputError(f"{where} must be an object")
-        parts = d.get("parts")
-        if not isinstance(parts, list) or not all(isinstance(p, str) for p in parts):
-            raise InputError(f"{where}.parts must be a list of part names")
-        path = d.get("path")
-        if not isinstance(path, list) or not path:
-            raise InputError(f"{where}.path must be a non-empty list of waypoints")
-        waypoints = tuple(_offsets(w, parts, f"{where}.path[{i}]") for i, w in enumerate(path))
-        escape = d.get("escape")
-        esc = None if escape is None else _offsets(escape, parts, f"{where}.escape")
-        kids = d.get("children", [])
-        if not isinstance(kids, list):
-            raise InputError(f"{where}.children must be a list")
-        children = tuple(
-            PlanNode.from_dict(c, f"{where}.children[{i}]") for i, c in enumerate(kids)
-        )
-        return PlanNode(tuple(parts), waypoints, esc, children)
+    def from_dict(d: Any, where: str = "tree", *, limits: Limits | None = None) -> PlanNode:
+        """Parse a node and its children, raising :class:`InputError` naming the faulty field.
+
+        Read without recursion; a tree deeper than ``limits.max_plan_depth`` levels (the root
+        is level 1) is refused, and so are vectors that are not finite or exceed
+        ``limits.max_coordinate`` in absolute value (:mod:`assemblyplan.io.limits`).
+
+        Examples
+        --------
+        >>> leaf = {"parts": ["A"], "path": [{"A": [0, 0]}]}
+        >>> deep = leaf
+        >>> for _ in range(2500):
+        ...     deep = {"parts": ["A"], "path": [{"A": [0, 0]}], "children": [deep]}
+        >>> PlanNode.from_dict(deep)
+        Traceback (most recent call last):
+        ...
+        assemblyplan.errors.InputError: tree: the plan tree has more than 2000 levels; the \
+limit is 2000 (max_plan_depth)
+        >>> PlanNode.from_dict({"parts": ["A"], "path": [{"A": [0, -1e308]}]})
+        Traceback (most recent call last):
+        ...
+        assemblyplan.errors.InputError: tree.path[0]['A'] has the coordinate -1e+308, too \
+large: the limit is 1e+12 in absolute value (max_coordinate)
+        """
+        lim = _limits(limits)
+        # prefix order: (node dict, its place, its level, the index of its parent)
+        todo: list[tuple[Any, _Where | str, int, int]] = [(d, where, 1, -1)]
+        read: list[tuple[tuple[str, ...], tuple[dict[str, Vector], ...], Any, list[int]]] = []
+        while todo:
+            obj, here, level, parent = todo.pop()
+            if level > lim.max_plan_depth:
+                raise InputError(
+                    f"{where}: the plan tree has more than {lim.max_plan_depth} levels; the "
+                    f"limit is {lim.max_plan_depth} (max_plan_depth)"
+                )
+            parts, waypoints, esc, kids = _node_fields(obj, here, lim)
+            if parent >= 0:
+                read[parent][3].append(len(read))
+            me = len(read)
+            read.append((parts, waypoints, esc, []))
+            todo.extend(
+                (c, _Where(here, f".children[{i}]"), level + 1, me)
+                for i, c in reversed(list(enumerate(kids)))
+            )
+        built: list[PlanNode | None] = [None] * len(read)
+        for k in range(len(read) - 1, -1, -1):  # children after their parents in ``read``
+            parts, waypoints, esc, kids = read[k]
+            children = tuple(built[c] for c in kids)
+            built[k] = PlanNode(parts, waypoints, esc, children)  # type: ignore[arg-type]
+        out = built[0]
+        assert out is not None
+        return out
 
 
-def _offsets(w: Any, parts: Sequence[str], where: str) -> dict[str, Vector]:
+def _limits(limits: Limits | None) -> Limits:
+    if limits is not None:
+        return limits
+    from assemblyplan.limits import DEFAULT_LIMITS
+
+    return DEFAULT_LIMITS
+
+
+def _preorder(root: PlanNode) -> list[PlanNode]:
+    """The nodes of a tree in prefix order, without recursion."""
+    out = []
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        out.append(node)
+        stack.extend(reversed(node.children))
+    return out
+
+
+class _Where:
+    """A field's place in a plan (``tree.children[0].children[2]``), spelled out only when a
+    message needs it: a deep tree would otherwise build a long string for every node."""
+
+    __slots__ = ("parent", "step")
+
+    def __init__(self, parent: _Where | str, step: str) -> None:
+        self.parent = parent
+        self.step = step
+
+    def __str__(self) -> str:
+        steps = []
+        here: _Where | str = self
+        while isinstance(here, _Where):
+            steps.append(here.step)
+            here = here.parent
+        steps.append(here)
+        return "".join(reversed(steps))
+
+    def __format__(self, spec: str) -> str:
+        return format(str(self), spec)
+
+
+def _node_fields(
+    d: Any, where: _Where | str, limits: Limits
+) -> tuple[tuple[str, ...], tuple[dict[str, Vector], ...], dict[str, Vector] | None, list[Any]]:
+    """A node's parts, waypoints, escape and (unparsed) children."""
+    if not isinstance(d, Mapping):
+        raise InputError(f"{where} must be an object")
+    parts = d.get("parts")
+    if not isinstance(parts, list) or not all(isinstance(p, str) for p in parts):
+        raise InputError(f"{where}.parts must be a list of part names")
+    path = d.get("path")
+    if not isinstance(path, list) or not path:
+        raise InputError(f"{where}.path must be a non-empty list of waypoints")
+    waypoints = tuple(_offsets(w, parts, where, f".path[{i}]", limits) for i, w in enumerate(path))
+    escape = d.get("escape")
+    esc = None if escape is None else _offsets(escape, parts, where, ".escape", limits)
+    kids = d.get("children", [])
+    if not isinstance(kids, list):
+        raise InputError(f"{where}.children must be a list")
+    return tuple(parts), waypoints, esc, kids
+
+
+def _offsets(
+    w: Any, parts: Sequence[str], node: _Where | str, field: str, limits: Limits
+) -> dict[str, Vector]:
     if not isinstance(w, Mapping):
-        raise InputError(f"{where} must map part names to vectors")
+        raise InputError(f"{node}{field} must map part names to vectors")
     missing = [p for p in parts if p not in w]
     if missing:
-        raise InputError(f"{where} has no vector for {missing}")
+        raise InputError(f"{node}{field} has no vector for {missing}")
     out = {}
     for name in parts:
         v = w[name]
         if not isinstance(v, list) or not all(isinstance(x, int | float) for x in v):
-            raise InputError(f"{where}[{name!r}] must be a list of numbers")
-        out[name] = tuple(float(x) for x in v)
+            raise InputError(f"{node}{field}[{name!r}] must be a list of numbers")
+        try:
+            vector = tuple(float(x) for x in v)
+        except OverflowError:
+            raise InputError(
+                f"{node}{field}[{name!r}] has a number too large to be finite"
+            ) from None
+        for x in vector:
+            if not math.isfinite(x):
+                raise InputError(f"{node}{field}[{name!r}] has the value {x!r}; it must be finite")
+            if abs(x) > limits.max_coordinate:
+                raise InputError(
+                    f"{node}{field}[{name!r}] has the coordinate {x:.6g}, too large: the limit "
+                    f"is {limits.max_coordinate:g} in absolute value (max_coordinate)"
+                )
+        out[name] = vector
     return out
 
 
@@ -295,14 +413,19 @@ class Plan:
         return d
 
     @staticmethod
-    def from_dict(d: Any, where: str = "plan") -> Plan:
-        """Parse a plan file's JSON object (unknown extra keys are kept in ``extra``)."""
+    def from_dict(d: Any, where: str = "plan", *, limits: Limits | None = None) -> Plan:
+        """Parse a plan file's JSON object (unknown extra keys are kept in ``extra``); the
+        tree as :meth:`PlanNode.from_dict` (``limits``: depth and coordinates)."""
         if not isinstance(d, Mapping):
             raise InputError(f"{where} must be a JSON object")
         verdict = d.get("verdict")
         if verdict not in VERDICTS:
             raise InputError(f"{where}.verdict must be one of {list(VERDICTS)}; got {verdict!r}")
-        tree = None if d.get("tree") is None else PlanNode.from_dict(d["tree"], f"{where}.tree")
+        tree = (
+            None
+            if d.get("tree") is None
+            else PlanNode.from_dict(d["tree"], f"{where}.tree", limits=limits)
+        )
         stuck = d.get("stuck", [])
         if not isinstance(stuck, list) or not all(
             isinstance(s, list) and all(isinstance(n, str) for n in s) for s in stuck

@@ -8,7 +8,9 @@ hulls are the pieces) or axis-aligned boxes. An :class:`Assembly` is the parts i
 placement, the base held fixed, and the groups of parts that may stay together.
 :func:`make_assembly` validates: unique names, one dimension, an existing base and group
 members, and no two parts whose interiors overlap (touching parts are legal; overlapping ones
-are reported by pair and overlap area in 2D, overlap volume in 3D).
+are reported by pair and overlap area in 2D, overlap volume in 3D). Overlaps are decided per
+pair of parts, relative to that pair (its diameters, its own frame), never to the whole
+assembly, so far-away parts, translation and scale change nothing (``docs/formats.md``).
 
 Examples
 --------
@@ -40,6 +42,7 @@ assemblyplan.errors.InputError: bad: parts overlap in the given placement: A and
 from __future__ import annotations
 
 import functools
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -47,12 +50,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.decompose import convex_pieces
 from assemblyplan.geometry.obstacles import as_box
 from assemblyplan.geometry.polygon import PolygonWithHoles, make_polygon
 from assemblyplan.geometry.polytope import (
-    ConvexPolytope,
     box_polytope,
     intersection_volume,
     make_polytope,
@@ -188,7 +191,9 @@ class Assembly:
         return float(np.linalg.norm(hi - lo)) or 1.0
 
 
-def planar_part(name: str, polygon: Any, holes: Sequence[Any] = ()) -> Part:
+def planar_part(
+    name: str, polygon: Any, holes: Sequence[Any] = (), *, budget: Budget | None = None
+) -> Part:
     """Build a validated planar part from a polygon with holes.
 
     Parameters
@@ -198,6 +203,9 @@ def planar_part(name: str, polygon: Any, holes: Sequence[Any] = ()) -> Part:
         Exterior ring.
     holes : sequence of array_like
         Hole rings.
+    budget : Budget or None
+        Checked during the validation and the convex decomposition, long native calls
+        included (:class:`~assemblyplan.budget.Exhausted` propagates).
 
     Returns
     -------
@@ -209,13 +217,20 @@ def planar_part(name: str, polygon: Any, holes: Sequence[Any] = ()) -> Part:
         Naming the part and the fault of its polygon.
     """
     try:
-        poly = make_polygon(polygon, holes)
+        poly = make_polygon(polygon, holes, budget=budget)
     except ValueError as exc:
         raise InputError(f"part {name!r}: {exc}") from None
-    return Part(name, 2, convex_pieces(poly), (poly,))
+    return Part(name, 2, convex_pieces(poly, budget=budget), (poly,))
 
 
-def spatial_part(name: str, convex_pieces: Any = None, boxes: Any = None) -> Part:
+def spatial_part(
+    name: str,
+    convex_pieces: Any = None,
+    boxes: Any = None,
+    *,
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    budget: Budget | None = None,
+) -> Part:
     """Build a validated spatial part from convex pieces or axis-aligned boxes.
 
     Parameters
@@ -226,6 +241,10 @@ def spatial_part(name: str, convex_pieces: Any = None, boxes: Any = None) -> Par
     boxes : sequence of array_like of shape (6,), optional
         ``[xmin, ymin, zmin, xmax, ymax, zmax]`` each. Exactly one of ``convex_pieces`` and
         ``boxes`` is given.
+    tol : Tolerance
+        For the hulls of the point sets (:func:`~assemblyplan.geometry.polytope.make_polytope`).
+    budget : Budget or None
+        Checked before every piece (:class:`~assemblyplan.budget.Exhausted` propagates).
 
     Returns
     -------
@@ -267,14 +286,17 @@ def spatial_part(name: str, convex_pieces: Any = None, boxes: Any = None) -> Par
         raise InputError(f"part {name!r}: {field_name} must be a list; got {raw!r}") from None
     if not entries:
         raise InputError(f"part {name!r}: no pieces (a part needs at least one)")
-    polytopes: list[ConvexPolytope] = []
+    pieces: list[FloatArray] = []
     for k, entry in enumerate(entries):
+        if budget is not None:
+            budget.check()
         what = f"{kind} {k}"
         try:
             if boxes is None:
-                poly = make_polytope(entry, what)
+                poly = make_polytope(entry, what, tol=tol)
                 if poly.dimension != 3:
                     raise ValueError(f"{what}: expected [x, y, z] points; got 2 coordinates")
+                pieces.append(poly.vertices)
             else:
                 corners = np.asarray(entry, dtype=np.float64)
                 if corners.shape != (6,):
@@ -282,63 +304,184 @@ def spatial_part(name: str, convex_pieces: Any = None, boxes: Any = None) -> Par
                         f"{what}: expected [xmin, ymin, zmin, xmax, ymax, zmax]; "
                         f"got shape {corners.shape}"
                     )
-                poly = box_polytope(corners[:3], corners[3:], what)
+                pieces.append(_box_corners(corners, what))
         except (TypeError, ValueError) as exc:
             message = str(exc) if str(exc).startswith(what) else f"{what}: not numbers ({exc})"
             raise InputError(f"part {name!r}: {message}") from None
-        polytopes.append(poly)
-    return Part(name, 3, tuple(p.vertices for p in polytopes))
+    return Part(name, 3, tuple(pieces))
 
 
-def _overlaps(parts: Sequence[Part], tol_area: float) -> list[tuple[str, str, float]]:
+def _box_corners(corners: FloatArray, what: str) -> FloatArray:
+    """The 8 corners of ``[xmin, ymin, zmin, xmax, ymax, zmax]`` in lexicographic order, as
+    :func:`~assemblyplan.geometry.polytope.box_polytope` gives them (read-only), without
+    building the polytope; a bad box raises its :class:`ValueError`."""
+    lo, hi = corners[:3] + 0.0, corners[3:] + 0.0
+    if not (np.all(np.isfinite(corners)) and np.all(lo < hi)):
+        box_polytope(lo, hi, what)  # raises, naming the axis
+    out = np.array(list(itertools.product(*zip(lo, hi, strict=True))))
+    out.setflags(write=False)
+    return out
+
+
+def _threshold(tol: Tolerance, d_max: float, d_min: float, dimension: int) -> float:
+    """The overlap accepted as touching between two parts of diameters ``d_max >= d_min``:
+    ``tol.contact * d_max * d_min`` (area) in 2D, ``tol.contact * d_max * d_min**2`` (volume)
+    in 3D: a sliver ``tol.contact * d_max`` deep over a contact no larger than the smaller
+    part. Relative to the pair only, so far-away parts, translation and scaling change nothing.
+    """
+    return tol.contact * d_max * d_min ** (dimension - 1)
+
+
+def _overlaps(
+    parts: Sequence[Part], tol: Tolerance, budget: Budget | None = None
+) -> list[tuple[str, str, float]]:
+    """Pairs of planar parts whose interiors overlap by more than :func:`_threshold`, with the
+    area, each pair measured in its own frame (its lower corner at the origin)."""
     import shapely
 
-    shapes = [shapely.union_all([p.to_shapely() for p in part.polygons]) for part in parts]
+    shapes = []
+    for part in parts:
+        if budget is not None:
+            budget.check()
+        shapes.append(shapely.union_all([p.to_shapely() for p in part.polygons]))
+    bounds = shapely.bounds(np.array(shapes, dtype=object)).reshape(-1, 2, 2)  # (n, lo/hi, xy)
+    diameters = np.hypot(*(bounds[:, 1] - bounds[:, 0]).T)
     tree = shapely.STRtree(shapes)
     found = []
     left, right = tree.query(shapes, predicate="intersects")
     for i, j in zip(left.tolist(), right.tolist(), strict=True):
-        if i < j:
-            area = float(shapes[i].intersection(shapes[j]).area)
-            if area > tol_area:
-                found.append((parts[i].name, parts[j].name, area))
+        if i >= j:
+            continue
+        if budget is not None:
+            budget.check()
+        lo = np.minimum(bounds[i, 0], bounds[j, 0])
+        a, b = (shapely.transform(shapes[k], lambda c, lo=lo: c - lo) for k in (i, j))
+        area = float(a.intersection(b).area)
+        d_max, d_min = max(diameters[i], diameters[j]), min(diameters[i], diameters[j])
+        if area > _threshold(tol, d_max, d_min, 2):
+            found.append((parts[i].name, parts[j].name, area))
     return found
 
 
-def _polytopes(part: Part, where: str) -> list[ConvexPolytope]:
-    out = []
+def _piece_bounds(part: Part) -> FloatArray:
+    """``(pieces, 2, D)``: lower and upper corner of every piece of a part."""
+    return np.array([[p.min(axis=0), p.max(axis=0)] for p in part.pieces])
+
+
+def _check_solid(part: Part, tol: Tolerance, where: str) -> None:
+    """Every piece of a part that is not a box spans a volume (parts built directly, not by
+    :func:`spatial_part`, are checked here); :class:`InputError` naming the piece otherwise."""
+    boxes = part.boxes
     for k, piece in enumerate(part.pieces):
+        if boxes is not None and boxes[k] is not None:
+            continue
         try:
-            out.append(make_polytope(piece, f"piece {k}"))
+            make_polytope(piece - piece.min(axis=0), f"piece {k}", tol=tol)
         except ValueError as exc:
             raise InputError(f"{where}: part {part.name!r}: {exc}") from None
-    return out
+
+
+def _piece_overlap(
+    pa: FloatArray, pb: FloatArray, lo: FloatArray, tol: Tolerance, what: tuple[str, str]
+) -> float:
+    """Overlap volume of two convex pieces, measured with ``lo`` as the origin."""
+    try:
+        a = make_polytope(pa - lo, what[0], tol=tol)
+        b = make_polytope(pb - lo, what[1], tol=tol)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    return intersection_volume(a, b, tol=tol)
+
+
+_ALL_PAIRS = 4096  # piece pairs compared at once; more are swept along x
+
+
+def _box_pairs(a: FloatArray, b: FloatArray, budget: Budget | None = None) -> list[tuple[int, int]]:
+    """Index pairs of the boxes ``a`` ``(n, 2, D)`` and ``b`` ``(m, 2, D)`` that overlap with
+    positive volume, in the order of ``a``, then ``b``; all at once when ``n * m`` is small,
+    else by a sweep along x (memory linear in ``n + m``).
+
+    >>> a = np.array([[[0, 0], [2, 2]], [[5, 5], [6, 6]]], dtype=float)
+    >>> _box_pairs(a, np.array([[[1, 1], [3, 3]], [[2, 0], [4, 1]]], dtype=float))
+    [(0, 0)]
+    """
+
+    def overlapping(box: FloatArray, others: FloatArray) -> NDArray[np.bool_]:
+        lo = np.maximum(box[0], others[:, 0])
+        hi = np.minimum(box[1], others[:, 1])
+        return np.all(hi > lo, axis=1)
+
+    if len(a) * len(b) <= _ALL_PAIRS:
+        gap = np.minimum(a[:, None, 1], b[None, :, 1]) - np.maximum(a[:, None, 0], b[None, :, 0])
+        ia, ib = np.nonzero(np.all(gap > 0, axis=2))
+        return list(zip(ia.tolist(), ib.tolist(), strict=True))
+    found: list[tuple[int, int]] = []
+    ob = np.argsort(b[:, 0, 0], kind="stable")
+    bx = b[ob, 0, 0]
+    for i in range(len(a)):  # b starting in [a's xmin, a's xmax)
+        if budget is not None and i % 256 == 0:
+            budget.check()
+        near = ob[np.searchsorted(bx, a[i, 0, 0]) : np.searchsorted(bx, a[i, 1, 0])]
+        found += [(i, int(j)) for j in near[overlapping(a[i], b[near])]]
+    oa = np.argsort(a[:, 0, 0], kind="stable")
+    ax = a[oa, 0, 0]
+    for j in range(len(b)):  # a starting in (b's xmin, b's xmax)
+        if budget is not None and j % 256 == 0:
+            budget.check()
+        near = oa[np.searchsorted(ax, b[j, 0, 0], side="right") : np.searchsorted(ax, b[j, 1, 0])]
+        found += [(int(i), j) for i in near[overlapping(b[j], a[near])]]
+    return sorted(found)
 
 
 def _overlaps_3d(
-    parts: Sequence[Part], tol_volume: float, where: str
+    parts: Sequence[Part], tol: Tolerance, where: str, budget: Budget | None = None
 ) -> list[tuple[str, str, float]]:
-    """Pairs of parts whose pieces overlap by more than ``tol_volume``, with the volume."""
-    polys = [_polytopes(p, where) for p in parts]
-    boxes = [np.array([pp.bounds for pp in ps]) for ps in polys]  # (pieces, 2, 3)
-    part_boxes = np.array([[b[:, 0].min(axis=0), b[:, 1].max(axis=0)] for b in boxes])
+    """Pairs of spatial parts whose pieces overlap by more than :func:`_threshold`, with the
+    volume; every pair of pieces is measured in the pair's own frame (its lower corner at the
+    origin), boxes exactly."""
+    pieces = []
+    for part in parts:
+        if budget is not None:
+            budget.check()
+        _check_solid(part, tol, where)
+        pieces.append(_piece_bounds(part))
+    part_boxes = np.array([[b[:, 0].min(axis=0), b[:, 1].max(axis=0)] for b in pieces])
+    diameters = np.linalg.norm(part_boxes[:, 1] - part_boxes[:, 0], axis=1)
+    # sweep along x: the parts after i in the order of xmin that start before i ends
+    order = np.argsort(part_boxes[:, 0, 0], kind="stable")
+    xmin = part_boxes[order, 0, 0]
+    pairs = []
+    for rank, i in enumerate(order.tolist()):
+        if budget is not None:
+            budget.check()
+        end = int(np.searchsorted(xmin, part_boxes[i, 1, 0], side="left"))
+        near = order[rank + 1 : end]
+        lo = np.maximum(part_boxes[i, 0], part_boxes[near, 0])
+        hi = np.minimum(part_boxes[i, 1], part_boxes[near, 1])
+        pairs += [(min(i, j), max(i, j)) for j in near[np.all(hi > lo, axis=1)].tolist()]
     found = []
-    for i in range(len(parts)):
-        for j in range(i + 1, len(parts)):
-            lo = np.maximum(part_boxes[i, 0], part_boxes[j, 0])
-            hi = np.minimum(part_boxes[i, 1], part_boxes[j, 1])
-            if np.any(hi <= lo):
+    for i, j in sorted(pairs):  # in input order, as the messages list them
+        if budget is not None:
+            budget.check()
+        bi, bj = pieces[i], pieces[j]
+        origin = np.minimum(part_boxes[i, 0], part_boxes[j, 0])
+        boxes_i, boxes_j = parts[i].boxes, parts[j].boxes
+        volume = 0.0
+        for a, b in _box_pairs(bi, bj, budget):
+            if budget is not None:
+                budget.check()
+            if boxes_i[a] is not None and boxes_j[b] is not None:
+                gap = np.minimum(bi[a, 1], bj[b, 1]) - np.maximum(bi[a, 0], bj[b, 0])
+                volume += float(np.prod(gap))
                 continue
-            bi, bj = boxes[i], boxes[j]
-            # piece pairs whose bounding boxes overlap with positive volume
-            gap = np.minimum(bi[:, None, 1], bj[None, :, 1]) - np.maximum(
-                bi[:, None, 0], bj[None, :, 0]
-            )
-            volume = 0.0
-            for a, b in zip(*np.nonzero(np.all(gap > 0, axis=2)), strict=True):
-                volume += intersection_volume(polys[i][a], polys[j][b])
-            if volume > tol_volume:
-                found.append((parts[i].name, parts[j].name, volume))
+            what = (f"part {parts[i].name!r}: piece {a}", f"part {parts[j].name!r}: piece {b}")
+            try:
+                volume += _piece_overlap(parts[i].pieces[a], parts[j].pieces[b], origin, tol, what)
+            except InputError as exc:
+                raise InputError(f"{where}: {exc}") from None
+        d_max, d_min = max(diameters[i], diameters[j]), min(diameters[i], diameters[j])
+        if volume > _threshold(tol, d_max, d_min, 3):
+            found.append((parts[i].name, parts[j].name, volume))
     return found
 
 
@@ -351,6 +494,7 @@ def make_assembly(
     source: str = "",
     *,
     tol: Tolerance = DEFAULT_TOLERANCE,
+    budget: Budget | None = None,
 ) -> Assembly:
     """Validate parts and build an :class:`Assembly`.
 
@@ -367,8 +511,14 @@ def make_assembly(
     source : str
         File the assembly came from, for messages.
     tol : Tolerance
-        Interiors may overlap by at most ``tol.contact * scale**2`` in area (2D) or
-        ``tol.contact * scale**3`` in volume (3D); touching parts are legal.
+        Decided per pair of parts, relative to that pair only: the interiors of two parts of
+        diameters (bounding-box diagonals) ``D >= d`` may overlap by at most
+        ``tol.contact * D * d`` in area (2D) or ``tol.contact * D * d**2`` in volume (3D), a
+        sliver ``tol.contact * D`` deep over a contact no larger than the smaller part; each
+        pair is measured with its own lower corner as the origin. Touching parts are legal at
+        any scale and position; a far-away part changes nothing.
+    budget : Budget or None
+        Checked between parts and between the pairs compared (:class:`Exhausted` propagates).
 
     Returns
     -------
@@ -404,12 +554,12 @@ def make_assembly(
         clean_groups.append(tuple(g))
     asm = Assembly(name, dimension, tuple(parts), base_name, tuple(clean_groups), source, seen)
     if dimension == 2:
-        bad = _overlaps(parts, tol.contact * asm.scale**2)
+        bad = _overlaps(parts, tol, budget)
         if bad:
             listed = ", ".join(f"{a} and {b} (area {area:.6g})" for a, b, area in bad)
             raise InputError(f"{where}: parts overlap in the given placement: {listed}")
     else:
-        bad = _overlaps_3d(parts, tol.contact * asm.scale**3, where)
+        bad = _overlaps_3d(parts, tol, where, budget)
         if bad:
             listed = ", ".join(f"{a} and {b} (volume {vol:.6g})" for a, b, vol in bad)
             raise InputError(f"{where}: parts overlap in the given placement: {listed}")

@@ -167,7 +167,7 @@ def plan_solution(
             budget = Budget(time_limit, budget_cells, progress=progress)
         except ValueError as exc:
             raise InputError(str(exc)) from None
-    asm = solution_assembly(puzzle, problem, solution)
+    asm = solution_assembly(puzzle, problem, solution, budget=budget)
     # a piece peeled off the others held still may take more moves than BurrTools' fewest
     if method != "mhanded":
         options.setdefault("peeling", False)

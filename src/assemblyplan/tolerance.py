@@ -63,7 +63,7 @@ class Tolerance:
         components snapped to 0, facets a point satisfies with equality, parallel unit normals,
         collinear segments, rows with equal coefficients.
     length : float
-        Lengths in normalised units (the assembly has size 1) closer than this are equal:
+        Lengths in normalised units (the largest part has size 1) closer than this are equal:
         alignments of faces in the move search, snapped coordinates of floorgraph cells, unit
         norms of certificate directions, directions that satisfy a pair's cone.
     contact : float

@@ -2,7 +2,8 @@
 
 Subcommands, one module each (``add_parser(subparsers)`` and ``run(args) -> int``):
 
-* ``assemblyplan plan FILE [--method translational|dnodes|moves|mhanded] [--json] [-o PLAN]``
+* ``assemblyplan plan FILE [--method translational|dnodes|moves|mhanded] [--json] [-o PLAN]
+  [--force]``
   (:mod:`~assemblyplan.cli.plan`): plan a disassembly, verify it, print a summary or the plan;
   for a BurrTools ``.xmpuzzle`` every stored assembly of a problem (``--problem N``,
   ``--solution K | --all``, ``--fewest``, ``--export OUT``).
@@ -15,7 +16,11 @@ Subcommands, one module each (``add_parser(subparsers)`` and ``run(args) -> int`
 * ``assemblyplan bench unbounded|mhanded|translational|burr|paper``
   (:mod:`~assemblyplan.cli.bench`): the paper's tables measured here.
 
-Shared helpers are in :mod:`~assemblyplan.cli.common`.
+Shared helpers are in :mod:`~assemblyplan.cli.common`. Every file a command writes goes
+through :class:`~assemblyplan.cli.common.Output`: never over an input file, over an existing
+file only with ``--force``, written to a temporary file in the same folder and renamed into
+place. ``--time-limit`` is a positive finite number of seconds (no flag: no limit) and covers
+the whole command, loading included.
 
 Exit codes: 0 success (``plan``: disassemblable; ``verify``: the plan holds), 1 ``plan``:
 proved interlocked (``verify``: the plan fails), 2 bad input or usage, 3 ``plan``: unknown (a
@@ -28,6 +33,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from assemblyplan.cli import animate, bench, convert, plan, verify
@@ -74,7 +80,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = _parser().parse_args(argv)
         except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
             return int(exc.code or 0)
-        return int(args.func(args))
+        with warnings.catch_warnings():
+            if not os.environ.get("ASSEMBLYPLAN_DEBUG"):  # numpy's overflow notes: not for users
+                warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.func(args))
     except (UsageError, InputError) as exc:
         print(f"assemblyplan: error: {exc}", file=sys.stderr)
         return EXIT_USAGE

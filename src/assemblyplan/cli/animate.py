@@ -8,10 +8,11 @@ from typing import Any
 
 from assemblyplan.cli.common import (
     EXIT_OK,
+    add_force,
     add_puzzle_args,
     load_assembly,
     load_plan,
-    refuse_overwrite,
+    output,
 )
 
 
@@ -26,6 +27,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     an.add_argument(
         "-o", "--output", required=True, metavar="OUT", help="out.gif, out.mp4 or out.png"
     )
+    add_force(an)
     an.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
     an.add_argument("--seconds", type=float, default=4.0, help="length of the animation")
     an.set_defaults(func=run)
@@ -34,11 +36,26 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Draw ``args.plan`` of ``args.file`` into ``args.output``."""
+    from assemblyplan.errors import InputError
     from assemblyplan.viz import animate
+    from assemblyplan.viz.animate import SUFFIXES
 
-    refuse_overwrite(args.output, args.file, args.plan)
+    target = output(args.output, args, args.file, args.plan)
+    assert target is not None  # -o is required
+    suffix = target.path.suffix
+    if suffix.lower() not in SUFFIXES:
+        raise InputError(
+            f"cannot write {target.path.name!r}: unsupported suffix {suffix!r}; "
+            f"use one of {', '.join(SUFFIXES)}"
+        )
     asm = load_assembly(args)
     plan = load_plan(args.plan)
-    out = animate(asm, plan, args.output, fps=args.fps, seconds=args.seconds)
-    print(f"wrote {out}")
+    # drawn into a temporary file of the same suffix beside the output, then renamed
+    with target.staged(suffix) as tmp:
+        try:
+            animate(asm, plan, tmp, fps=args.fps, seconds=args.seconds)
+        except InputError as exc:  # its message names the temporary file: name the output
+            text = str(exc).replace(str(tmp), str(target)).replace(tmp.name, target.path.name)
+            raise InputError(text) from None
+    print(f"wrote {target}")
     return EXIT_OK

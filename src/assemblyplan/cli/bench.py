@@ -18,13 +18,20 @@ argparse.ArgumentTypeError: must be in (0, 1]; got 7
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
-from assemblyplan.cli.common import EXIT_OK, EXIT_USAGE, progress_message, write_json
+from assemblyplan.cli.common import (
+    EXIT_OK,
+    EXIT_USAGE,
+    Output,
+    add_force,
+    output,
+    progress_message,
+    time_limit,
+)
 
 
 def scale(text: str) -> float:
@@ -63,6 +70,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="also measure planning-size cells (d = 10, 20, 40, sparse pair rows)",
     )
     ub.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    add_force(ub)
     ub.add_argument("--seed", type=int, default=0, help="random seed of the cells (default 0)")
     ub.add_argument(
         "--scale",
@@ -84,6 +92,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "paths", nargs="*", default=["examples"], help="example files or folders (examples/)"
     )
     mb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    add_force(mb)
     mb.add_argument(
         "--baseline-budget",
         type=int,
@@ -103,9 +112,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "paths", nargs="*", default=["examples", "examples/voxel"], help="files or folders"
     )
     tb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
-    tb.add_argument(
-        "--time-limit", type=float, default=30.0, metavar="S", help="seconds per run (30)"
-    )
+    add_force(tb)
+    tb.add_argument("--time-limit", default="30", metavar="S", help="seconds per run (30)")
     tb.add_argument(
         "--runs",
         default="auto,dnodes,no-reduction",
@@ -120,9 +128,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     bb.add_argument("paths", nargs="+", help=".xmpuzzle files or folders")
     bb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
-    bb.add_argument(
-        "--time-limit", type=float, default=60.0, metavar="S", help="seconds per assembly (60)"
-    )
+    add_force(bb)
+    bb.add_argument("--time-limit", default="60", metavar="S", help="seconds per assembly (60)")
     bb.set_defaults(func=run_burr)
     pp = bsub.add_parser(
         "paper",
@@ -135,9 +142,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     pp.add_argument("folder", nargs="?", default="examples/paper", help="the models' folder")
     pp.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
-    pp.add_argument(
-        "--time-limit", type=float, default=120.0, metavar="S", help="seconds per run (120)"
-    )
+    add_force(pp)
+    pp.add_argument("--time-limit", default="120", metavar="S", help="seconds per run (120)")
     pp.add_argument("--tables", default="3,4,5", help="comma-separated among 3, 4, 5")
     pp.add_argument(
         "--orders",
@@ -156,52 +162,61 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     bg.add_argument("folder", nargs="?", default="examples", help="the examples folder")
     bg.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    add_force(bg)
     bg.add_argument("--limits", default="1,5", help="comma-separated time limits in seconds (1,5)")
     bg.set_defaults(func=run_budget)
     return bench
 
 
-def _table(rows: Any, text: str, key: str, json_path: str | None, missing: str) -> int:
+def _per_run(text: str) -> float:
+    """A benchmark's ``--time-limit`` (it has a default): positive finite seconds."""
+    seconds = time_limit(text)
+    assert seconds is not None  # the flag has a default
+    return seconds
+
+
+def _json_output(args: argparse.Namespace, *inputs: Any) -> Output | None:
+    """``--json FILE`` of a benchmark, checked before it measures anything (not onto one of
+    its input files or folders; an existing file only with ``--force``)."""
+    flat: list[str] = []
+    for item in inputs:
+        flat += [item] if isinstance(item, str) else list(item)
+    return output(args.json, args, *flat)
+
+
+def _table(rows: Any, text: str, key: str, out: Output | None, missing: str) -> int:
     """Print a benchmark's table and write its rows as ``{key: rows}``; usage error if none."""
     if not rows:
         print(f"assemblyplan: {missing}", file=sys.stderr)
         return EXIT_USAGE
     print(text)
-    return write_json(json_path, {key: rows})
+    if out is not None:
+        out.write_json({key: rows})
+        print(f"wrote {out}")
+    return EXIT_OK
 
 
 def run_unbounded(args: argparse.Namespace) -> int:
     """``bench unbounded``: Table 2."""
     from assemblyplan.bench import unbounded as ub
 
-    sink = None
-    if args.json:  # fail before a minute of measuring, not after
-        try:
-            sink = open(args.json, "w", encoding="utf-8")  # noqa: SIM115
-        except OSError as exc:
-            print(f"assemblyplan: cannot write {args.json}: {exc.strerror}", file=sys.stderr)
-            return EXIT_USAGE
+    target = _json_output(args)  # fail before a minute of measuring, not after
     t0 = time.perf_counter()
     out: dict[str, Any] = {"seed": args.seed, "quick": bool(args.quick), "scale": args.scale}
-    try:
-        rows = ub.run_table2(
-            quick=args.quick, seed=args.seed, progress=progress_message, d_scale=args.scale
-        )
-        out["table2"] = rows
-        print(ub.format_table2(rows))
-        if args.planning:
-            prow = ub.run_planning(seed=args.seed, quick=args.quick)
-            out["planning"] = prow
-            print()
-            print(ub.format_planning(prow))
-        out["seconds"] = time.perf_counter() - t0
-        if sink is not None:
-            json.dump(out, sink, indent=2)
-            sink.write("\n")
-            print(f"wrote {args.json}")
-    finally:
-        if sink is not None:
-            sink.close()
+    rows = ub.run_table2(
+        quick=args.quick, seed=args.seed, progress=progress_message, d_scale=args.scale
+    )
+    out["table2"] = rows
+    print(ub.format_table2(rows))
+    if args.planning:
+        prow = ub.run_planning(seed=args.seed, quick=args.quick)
+        out["planning"] = prow
+        print()
+        print(ub.format_planning(prow))
+    out["seconds"] = time.perf_counter() - t0
+    if target is not None:
+        target.write_json(out)
+        print(f"wrote {target}")
     return EXIT_OK
 
 
@@ -210,9 +225,10 @@ def run_mhanded(args: argparse.Namespace) -> int:
     from assemblyplan.bench.mhanded import format_mhanded
     from assemblyplan.bench.mhanded import run_mhanded as measure
 
+    target = _json_output(args, args.paths)
     rows = measure(args.paths, baseline_budget=args.baseline_budget, progress=progress_message)
     missing = "no m-handed examples with expected answers found"
-    return _table(rows, format_mhanded(rows), "mhanded", args.json, missing)
+    return _table(rows, format_mhanded(rows), "mhanded", target, missing)
 
 
 def run_translational(args: argparse.Namespace) -> int:
@@ -220,15 +236,17 @@ def run_translational(args: argparse.Namespace) -> int:
     from assemblyplan.bench.translational import format_translational
     from assemblyplan.bench.translational import run_translational as measure
 
+    target = _json_output(args, args.paths)
+    seconds = _per_run(args.time_limit)
     paths = [p for p in args.paths if Path(p).exists()] or args.paths
     rows = measure(
         paths,
-        time_limit=args.time_limit,
+        time_limit=seconds,
         runs=tuple(r.strip() for r in args.runs.split(",")),
         progress=progress_message,
     )
     missing = "no translational examples with expected answers"
-    return _table(rows, format_translational(rows), "translational", args.json, missing)
+    return _table(rows, format_translational(rows), "translational", target, missing)
 
 
 def run_burr(args: argparse.Namespace) -> int:
@@ -236,8 +254,10 @@ def run_burr(args: argparse.Namespace) -> int:
     from assemblyplan.bench.burr import format_burr
     from assemblyplan.bench.burr import run_burr as measure
 
-    rows = measure(args.paths, time_limit=args.time_limit, progress=progress_message)
-    return _table(rows, format_burr(rows), "burr", args.json, "no .xmpuzzle files found")
+    target = _json_output(args, args.paths)
+    seconds = _per_run(args.time_limit)
+    rows = measure(args.paths, time_limit=seconds, progress=progress_message)
+    return _table(rows, format_burr(rows), "burr", target, "no .xmpuzzle files found")
 
 
 def run_paper(args: argparse.Namespace) -> int:
@@ -245,6 +265,8 @@ def run_paper(args: argparse.Namespace) -> int:
     from assemblyplan.bench.paper import format_paper
     from assemblyplan.bench.paper import run_paper as measure
 
+    target = _json_output(args, args.folder)
+    seconds = _per_run(args.time_limit)
     tables = tuple(t.strip() for t in args.tables.split(","))
     orders = tuple(t.strip() for t in args.orders.split(","))
     bad = [t for t in tables if t not in ("3", "4", "5")]
@@ -254,13 +276,13 @@ def run_paper(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     rows = measure(
         args.folder,
-        time_limit=args.time_limit,
+        time_limit=seconds,
         tables=tables,
         orders=orders,
         progress=progress_message,
     )
     missing = f"no paper models in {args.folder}"
-    return _table(rows, format_paper(rows), "paper", args.json, missing)
+    return _table(rows, format_paper(rows), "paper", target, missing)
 
 
 def run_budget(args: argparse.Namespace) -> int:
@@ -268,6 +290,7 @@ def run_budget(args: argparse.Namespace) -> int:
     from assemblyplan.bench.budget import format_budget
     from assemblyplan.bench.budget import run_budget as measure
 
+    target = _json_output(args, args.folder)
     try:
         limits = [float(t) for t in args.limits.split(",")]
     except ValueError:
@@ -277,4 +300,4 @@ def run_budget(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     rows = measure(args.folder, limits=limits, progress=progress_message)
     missing = f"no budget cases found in {args.folder}"
-    return _table(rows, format_budget(rows), "budget", args.json, missing)
+    return _table(rows, format_budget(rows), "budget", target, missing)

@@ -12,13 +12,13 @@ Examples
 ('1 cell', '2 cells', '0 configurations')
 >>> applicable_flags("mhanded")
 ('--no-heuristic', '--search', '--min-hands', '--unbounded-test')
->>> time_limit("inf") is None, time_limit("2.5")
-(True, 2.5)
->>> time_limit("0")
+>>> time_limit("2.5"), time_limit(None)
+(2.5, None)
+>>> time_limit("inf")
 Traceback (most recent call last):
 ...
-assemblyplan.cli.common.UsageError: --time-limit must be a positive number of seconds \
-(inf for no limit); got 0
+assemblyplan.cli.common.UsageError: --time-limit must be a positive finite number of seconds \
+(leave it out for no limit); got inf
 """
 
 from __future__ import annotations
@@ -26,9 +26,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+import tempfile
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
+from contextlib import contextmanager, suppress
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -65,13 +68,14 @@ def is_puzzle(path: str) -> bool:
 
 
 def same_file(a: str | Path, b: str | Path) -> bool:
-    """Whether two paths name the same file (after resolving links; or the same inode)."""
+    """Whether two paths name the same file: equal after resolving links, or (when both exist)
+    the same inode (:func:`os.path.samefile`: hard links too)."""
     pa, pb = Path(a), Path(b)
     try:
         if pa.resolve() == pb.resolve():
             return True
-        return pa.exists() and pb.exists() and pa.samefile(pb)
-    except OSError:
+        return pa.exists() and pb.exists() and os.path.samefile(pa, pb)
+    except (OSError, RuntimeError):  # RuntimeError: a symlink loop (Python < 3.13)
         return False
 
 
@@ -82,6 +86,163 @@ def refuse_overwrite(output: str | Path | None, *inputs: str | Path) -> None:
     for source in inputs:
         if same_file(output, source):
             raise UsageError(f"refusing to overwrite the input file {source}")
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+class Output:
+    """A file the command writes, checked before the work starts and written safely at the end.
+
+    The rules (README.md, "Output files"): never over an input file (the same path after
+    resolving links, or the same file by :func:`os.path.samefile`: hard links too); an
+    existing file only with ``--force`` (``force``); the data goes to a temporary file in the
+    same folder, which is renamed into place once complete, so the file is either the old one
+    or the whole new one, never a part. Each fault is a :class:`UsageError` (exit 2).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> scratch = tempfile.TemporaryDirectory()
+    >>> folder = Path(scratch.name)
+    >>> out = Output(folder / "plan.json")
+    >>> out.write_text("{}\\n")
+    >>> Output(folder / "plan.json")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    assemblyplan.cli.common.UsageError: ...plan.json exists (use --force to overwrite)
+    >>> same = folder / "plan.json"
+    >>> Output(same, inputs=[same], force=True)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    assemblyplan.cli.common.UsageError: refusing to overwrite the input file ...plan.json
+    >>> sorted(p.name for p in folder.iterdir())  # no temporary file is left behind
+    ['plan.json']
+    >>> scratch.cleanup()
+    """
+
+    def __init__(
+        self, path: str | Path, *, inputs: Iterable[str | Path] = (), force: bool = False
+    ) -> None:
+        self.path = Path(path)
+        self.inputs = tuple(inputs)
+        self.force = force
+        self.check()
+
+    def __str__(self) -> str:
+        return str(self.path)
+
+    def check(self) -> None:
+        """:class:`UsageError` unless the file may be written now."""
+        refuse_overwrite(self.path, *self.inputs)
+        if self.path.is_dir():
+            raise UsageError(f"cannot write {self.path}: it is a folder")
+        if os.path.lexists(self.path) and not self.force:
+            raise UsageError(f"{self.path} exists (use --force to overwrite)")
+        folder = self.path.parent
+        if not folder.is_dir():
+            raise UsageError(f"cannot write {self.path}: no such folder {folder}")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise UsageError(f"cannot write {self.path}: the folder {folder} is not writable")
+
+    @contextmanager
+    def staged(self, suffix: str = ".tmp") -> Iterator[Path]:
+        """A new temporary file beside the output, for a writer that takes a path; renamed
+        into place when the block ends, removed when it raises."""
+        tmp = self.temporary(suffix)
+        try:
+            try:
+                yield tmp
+            except OSError as exc:
+                raise UsageError(f"cannot write {self.path}: {exc.strerror or exc}") from None
+            self.commit(tmp)
+        finally:
+            discard(tmp)
+
+    def write_bytes(self, data: bytes) -> None:
+        """Write ``data`` (atomically, see the class)."""
+        with self.staged() as tmp:
+            tmp.write_bytes(data)
+
+    def write_text(self, text: str) -> None:
+        """Write ``text`` as UTF-8 (atomically, see the class)."""
+        self.write_bytes(text.encode("utf-8"))
+
+    def write_json(self, data: Any) -> None:
+        """Write ``data`` as indented JSON (atomically, see the class)."""
+        self.write_text(json.dumps(data, indent=2) + "\n")
+
+    def temporary(self, suffix: str = ".tmp") -> Path:
+        """A new empty temporary file beside the output (after :meth:`check`), for
+        :meth:`commit` (or :func:`discard`)."""
+        self.check()
+        try:
+            fd, name = tempfile.mkstemp(
+                prefix=f".{self.path.name}.", suffix=suffix, dir=self.path.parent
+            )
+        except OSError as exc:
+            raise UsageError(f"cannot write {self.path}: {exc.strerror or exc}") from None
+        os.close(fd)
+        return Path(name)
+
+    def commit(self, tmp: Path) -> None:
+        """Rename the complete temporary file ``tmp`` onto the output; without ``force`` only
+        while the output still does not exist (by a hard link where the file system has
+        them, so a file that appeared meanwhile is not replaced either)."""
+        refuse_overwrite(self.path, *self.inputs)  # again: a link may have appeared meanwhile
+        try:
+            fd = os.open(tmp, os.O_RDONLY)
+            try:
+                os.fsync(fd)  # the data on disk before the name points at it
+            finally:
+                os.close(fd)
+            mode = None
+            if self.force and self.path.exists():
+                mode = self.path.stat().st_mode & 0o7777
+            os.chmod(tmp, 0o666 & ~_umask() if mode is None else mode)
+            if self.force:
+                os.replace(tmp, self.path)
+                return
+            try:
+                os.link(tmp, self.path)  # fails if the output exists: never replaced unasked
+            except FileExistsError:
+                raise UsageError(f"{self.path} exists (use --force to overwrite)") from None
+            except OSError:  # no hard links on this file system
+                if os.path.lexists(self.path):
+                    raise UsageError(f"{self.path} exists (use --force to overwrite)") from None
+                os.replace(tmp, self.path)
+        except OSError as exc:
+            raise UsageError(f"cannot write {self.path}: {exc.strerror or exc}") from None
+
+
+def discard(tmp: Path) -> None:
+    """Remove a temporary file, if it is still there."""
+    with suppress(OSError):
+        tmp.unlink()
+
+
+def output(
+    path: str | Path | None, args: argparse.Namespace, *inputs: str | Path | None
+) -> Output | None:
+    """The :class:`Output` of an output flag (None when not given), with ``args.force`` and
+    the inputs given."""
+    if path is None:
+        return None
+    return Output(
+        path, inputs=[p for p in inputs if p is not None], force=bool(getattr(args, "force", False))
+    )
+
+
+def add_force(parser: Any) -> None:
+    """``--force``: overwrite existing output files (never an input file)."""
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite existing output files (an input file is never overwritten)",
+    )
 
 
 PUZZLE_FLAGS = {
@@ -131,46 +292,11 @@ def load_assembly(args: argparse.Namespace) -> Any:
 
 
 def load_plan(path: str) -> Any:
-    """A plan file (:class:`~assemblyplan.plan.Plan`); :class:`InputError` naming the file."""
-    from assemblyplan.errors import InputError
-    from assemblyplan.plan import Plan
+    """A plan file (:func:`assemblyplan.io.plan_file.load_plan`: its size, nesting, depth and
+    numbers limited); :class:`InputError` naming the file."""
+    from assemblyplan.io.plan_file import load_plan as _load_plan
 
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        why = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
-        raise InputError(f"{path}: cannot read ({why})") from None
-    try:
-        return Plan.from_dict(data)
-    except InputError as exc:
-        raise InputError(f"{path}: {exc}") from None
-
-
-def save_json(path: str, data: Any) -> bool:
-    """Write ``data`` as JSON to ``path``; False (and one line on stderr) when it fails."""
-    try:
-        with open(path, "w", encoding="utf-8") as fh:
-            json.dump(data, fh, indent=2)
-            fh.write("\n")
-    except OSError as exc:
-        print(f"assemblyplan: cannot write {path}: {exc.strerror}", file=sys.stderr)
-        return False
-    return True
-
-
-def write_json(path: str | None, data: Any) -> int:
-    """Write ``data`` to ``path`` (if given) and say so; the exit code."""
-    if not path:
-        return EXIT_OK
-    if not save_json(path, data):
-        return EXIT_USAGE
-    print(f"wrote {path}")
-    return EXIT_OK
+    return _load_plan(path)
 
 
 # -- progress ----------------------------------------------------------------------------------
@@ -221,24 +347,26 @@ def progress_bar(quiet: bool) -> ProgressBar | None:
 
 
 def time_limit(text: str | float | None) -> float | None:
-    """``--time-limit``: positive seconds; ``inf`` (or None) is no limit.
+    """``--time-limit``: a positive finite number of seconds; None (the flag not given) is no
+    limit.
 
     Raises
     ------
     UsageError
-        For nan, 0, a negative number or no number.
+        For nan, inf, 0, a negative number or no number.
     """
     if text is None:
         return None
     try:
         value = float(text)
-    except ValueError:
+    except (TypeError, ValueError):
         value = math.nan
-    if not value > 0:  # also nan
+    if not (value > 0 and math.isfinite(value)):  # nan fails both
         raise UsageError(
-            f"--time-limit must be a positive number of seconds (inf for no limit); got {text}"
+            "--time-limit must be a positive finite number of seconds (leave it out for no "
+            f"limit); got {text}"
         )
-    return None if math.isinf(value) else value
+    return value
 
 
 def budget_cells(value: int | None) -> int | None:

@@ -24,9 +24,10 @@ from typing import Any
 
 from assemblyplan import planners
 from assemblyplan.cli.common import (
-    EXIT_USAGE,
+    Output,
     RemovedFlag,
     UsageError,
+    add_force,
     add_planner_flags,
     add_puzzle_args,
     budget_cells,
@@ -34,10 +35,10 @@ from assemblyplan.cli.common import (
     check_puzzle_flags,
     given_options,
     is_puzzle,
+    output,
     plural,
     progress_bar,
-    refuse_overwrite,
-    save_json,
+    same_file,
     time_limit,
 )
 
@@ -66,10 +67,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     pl.add_argument("--json", action="store_true", help="print the plan as JSON")
     pl.add_argument("-o", "--output", metavar="PLAN", help="write the plan to this JSON file")
+    add_force(pl)
     pl.add_argument(
         "--time-limit",
         metavar="S",
-        help="seconds before 'unknown' (a positive number; inf for no limit)",
+        help="seconds for the whole command before 'unknown' (a positive finite number; "
+        "no limit without the flag)",
     )
     pl.add_argument(
         "--budget-cells",
@@ -123,16 +126,17 @@ def combined_exit(verdicts: Sequence[Any]) -> int:
     return Verdict.DISASSEMBLABLE.exit_code
 
 
-def _check(args: argparse.Namespace) -> dict[str, Any]:
-    """Every misuse of ``plan`` as a :class:`UsageError`; the planner options given."""
+def _check(args: argparse.Namespace) -> tuple[dict[str, Any], Output | None, Output | None]:
+    """Every misuse of ``plan`` as a :class:`UsageError` (before any work); the planner options
+    given, the plan file (``-o``) and the exported puzzle (``--export``)."""
     check_puzzle_flags(args)
     options = given_options(args)
     check_planner_flags(args.method, options)
     args.time_limit = time_limit(args.time_limit)
     budget_cells(args.budget_cells)
-    refuse_overwrite(args.output, args.file)
-    refuse_overwrite(args.export, args.file)
-    return options
+    if args.output and args.export and same_file(args.output, args.export):
+        raise UsageError(f"-o and --export name the same file {args.output}")
+    return options, output(args.output, args, args.file), output(args.export, args, args.file)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -142,22 +146,26 @@ def run(args: argparse.Namespace) -> int:
     # one budget for the whole command: started before the planners and the file are loaded
     seconds = time_limit(args.time_limit)
     budget = Budget(seconds, budget_cells(args.budget_cells))
-    options = _check(args)
+    options, plan_out, export_out = _check(args)
     bar = progress_bar(args.quiet)
     budget.progress = bar
     if is_puzzle(args.file):
-        return _run_puzzle(args, options, budget)
+        return _run_puzzle(args, options, budget, plan_out, export_out)
     from assemblyplan.api import load, plan
+    from assemblyplan.budget import Exhausted
 
     try:
-        asm = load(args.file)
+        try:
+            asm = load(args.file, budget=budget)  # loading is inside --time-limit too
+        except Exhausted as exc:
+            return _unknown_while_loading(args, exc, budget, plan_out)
         result = plan(asm, args.method, budget=budget, **options)
     finally:
         if bar is not None:
             bar.close()
     data = result.to_dict()
-    if args.output and not save_json(args.output, data):
-        return EXIT_USAGE
+    if plan_out is not None:
+        plan_out.write_json(data)
     if args.json:
         print(json.dumps(data, indent=2))
     else:
@@ -167,14 +175,24 @@ def run(args: argparse.Namespace) -> int:
     return int(result.verdict.exit_code)
 
 
-def _run_puzzle(args: argparse.Namespace, options: dict[str, Any], budget: Any) -> int:
+def _run_puzzle(
+    args: argparse.Namespace,
+    options: dict[str, Any],
+    budget: Any,
+    plan_out: Output | None,
+    export_out: Output | None,
+) -> int:
+    from assemblyplan.budget import Exhausted
     from assemblyplan.io.xmpuzzle import read_xmpuzzle, write_xmpuzzle
     from assemblyplan.puzzles import plan_solution, select_solutions
 
     if args.method == "mhanded":
         raise UsageError("puzzles are planned with --method translational, dnodes or moves")
     try:
-        puzzle = read_xmpuzzle(args.file)
+        try:
+            puzzle = read_xmpuzzle(args.file, budget=budget)  # inside --time-limit too
+        except Exhausted as exc:
+            return _unknown_while_loading(args, exc, budget, plan_out)
         problem = args.problem or 0
         chosen = select_solutions(puzzle, problem, None if args.all else args.solution)
         results = []
@@ -192,17 +210,20 @@ def _run_puzzle(args: argparse.Namespace, options: dict[str, Any], budget: Any) 
     data: Any = [r.plan.to_dict() for r in results]
     if len(results) == 1:
         data = data[0]
-    if args.output and not save_json(args.output, data):
-        return EXIT_USAGE
+    if plan_out is not None:
+        plan_out.write_json(data)
     exported = False
-    if args.export:
-        for r in results:
-            if r.separation is None:
-                continue
-            source = args.export if exported else args.file
-            write_xmpuzzle(source, args.export, r.problem, r.solution, r.separation)
+    if export_out is not None:
+        separated = [(r, r.separation) for r in results if r.separation is not None]
+        if separated:
+            # every separation into one copy of the puzzle, renamed into place once complete
+            with export_out.staged(".xmpuzzle") as tmp:
+                source = args.file
+                for r, sep in separated:
+                    write_xmpuzzle(source, tmp, r.problem, r.solution, sep)
+                    source = str(tmp)
             exported = True
-        if not exported:
+        else:
             print("assemblyplan: nothing to export (no plan in voxel moves)", file=sys.stderr)
     if args.json:
         print(json.dumps(data, indent=2))
@@ -212,6 +233,35 @@ def _run_puzzle(args: argparse.Namespace, options: dict[str, Any], budget: Any) 
         if exported:
             print(f"wrote {args.export}")
     return combined_exit([r.plan.verdict for r in results])
+
+
+def _unknown_while_loading(
+    args: argparse.Namespace, exc: Any, budget: Any, plan_out: Output | None
+) -> int:
+    """The budget ran out while the file was read: verdict ``unknown`` (exit 3), no tree."""
+    from assemblyplan.plan import Plan, Stats, Verdict
+
+    seconds = float(budget.elapsed())
+    result = Plan(
+        Verdict.UNKNOWN,
+        None,
+        stats=Stats(seconds={"load": seconds, "total": seconds}),
+        extra={"method": args.method, "undecided_while": "loading"},
+        reason=exc.reason.value,
+    )
+    data = result.to_dict()
+    if plan_out is not None:
+        plan_out.write_json(data)
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(
+            f"{args.file}: unknown (undecided): reason {exc.reason.value} while reading the "
+            f"file; {seconds:.3f} s"
+        )
+        if plan_out is not None:
+            print(f"wrote {plan_out}")
+    return int(result.verdict.exit_code)
 
 
 def _burr_line(r: Any) -> str:
@@ -261,11 +311,15 @@ def summary(asm: Any, plan: Any) -> str:
     if oneshot:
         head = _ONESHOT_HEADS.get(verdict, head)
     lines = [f"{asm.name}: {plural(len(asm.parts), 'part')}, base {asm.base!r}: {head}"]
-    lines += _oneshot_lines(asm, plan) if oneshot else _tree_lines(plan)
+    decided_by = plan.extra.get("decided_by")
+    if decided_by:  # e.g. a single part: no search ran
+        lines.append(f"  {decided_by}")
+    else:
+        lines += _oneshot_lines(asm, plan) if oneshot else _tree_lines(plan)
     lines += _verdict_lines(plan, oneshot)
     if plan.tree is not None and plan.tree.escape is not None:
         lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
-    if verdict != "unknown":  # the unknown line has the counts
+    if verdict != "unknown" and not decided_by:  # the unknown line has the counts
         lines += _count_lines(plan, oneshot)
     return "\n".join(lines)
 

@@ -15,7 +15,10 @@ direction (§3). Two implementations answer them:
   systems; whatever the graph cannot settle goes to the LP.
 
 :func:`make_oracle` picks one by name. An LP the solver leaves undecided raises
-:class:`UndecidedLP`: the search then cannot claim exhaustiveness.
+:class:`UndecidedLP`: the search then cannot claim exhaustiveness. Every LP is bounded by the
+time the oracle's budget has left (given to :func:`make_oracle`, or the one passed to
+:meth:`CellOracle.first_met`); an LP stopped by that time raises
+:class:`~assemblyplan.budget.Exhausted` with reason ``time_limit`` instead.
 
 Examples
 --------
@@ -48,7 +51,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.budget import Budget
+from assemblyplan.budget import Budget, Exhausted, Reason
 from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 from assemblyplan.lp.difference import (
     DifferenceSystem,
@@ -105,6 +108,8 @@ class CellOracle(Protocol):
         Seconds spent in them.
     graph_calls : int
         Questions answered by graph algorithms instead of LPs.
+    budget : Budget or None
+        Its time left bounds every LP (``None``: no bound).
     """
 
     system: TranslationalSystem
@@ -114,6 +119,7 @@ class CellOracle(Protocol):
     utests: int
     utest_seconds: float
     graph_calls: int
+    budget: Budget | None
 
     def rows(self, node: Collection[tuple[int, int]]) -> tuple[FloatArray, FloatArray]:
         """``(A, b)`` of the cell choosing facet ``f`` of obstacle ``o`` for each ``(o, f)``."""
@@ -156,6 +162,10 @@ class LPCells:
         The LP solver (the thread's shared one when ``None``).
     method : {"new", "simple"}
         The unboundedness test (§3.3 or §3.2).
+    budget : Budget or None
+        Its time left bounds every LP; an LP stopped by it raises
+        :class:`~assemblyplan.budget.Exhausted` (``time_limit``). :meth:`first_met` adopts the
+        budget it is given.
     """
 
     kind = "lp"
@@ -165,8 +175,11 @@ class LPCells:
         system: TranslationalSystem,
         backend: HighsBackend | None = None,
         method: str = "new",
+        *,
+        budget: Budget | None = None,
     ) -> None:
         self.system, self.tol, self.method = system, system.tol, method
+        self.budget = budget
         self.backend = backend if backend is not None else default_backend()
         self.lp_calls = 0
         self.utests = 0
@@ -182,17 +195,23 @@ class LPCells:
         b = np.array([obs[o].rhs[f] for o, f in items])
         return A, b
 
+    def _time_left(self) -> float | None:
+        return None if self.budget is None else self.budget.time_left()
+
     def point(self, A: FloatArray, b: FloatArray) -> FloatArray | None:
-        """A point of ``{A x >= b}``, ``None`` if empty; raises when undecided."""
+        """A point of ``{A x >= b}``, ``None`` if empty; raises when undecided
+        (:class:`UndecidedLP`, or :class:`~assemblyplan.budget.Exhausted` for the time)."""
         if len(A) == 0:
             return self.system.start.copy()
         self.lp_calls += 1
-        r = feasible_point(A, b, tol=self.tol, backend=self.backend)
+        r = feasible_point(A, b, tol=self.tol, backend=self.backend, time_limit=self._time_left())
         if r.status is LPStatus.FEASIBLE:
             assert r.point is not None
             return r.point
         if r.status is LPStatus.INFEASIBLE:
             return None
+        if r.time_limited:
+            raise Exhausted(Reason.TIME_LIMIT)
         raise UndecidedLP()
 
     def meets_interior(self, A: FloatArray, b: FloatArray, ob: Obstacle) -> bool:
@@ -211,8 +230,10 @@ class LPCells:
         dsys: DifferenceSystem | None = None,
     ) -> Obstacle | None:
         """The first of ``obstacles`` whose interior ``{A x >= b}`` meets, or ``None``
-        (``budget`` checked before each; ``dsys``: the rows as a difference system, used by
-        the graph answers)."""
+        (``budget`` checked before each, and adopted for the LPs from now on; ``dsys``: the
+        rows as a difference system, used by the graph answers)."""
+        if budget is not None:
+            self.budget = budget
         for ob in obstacles:
             if budget is not None:
                 budget.check()
@@ -227,12 +248,16 @@ class LPCells:
             u[0] = 1.0
             return u
         t0 = time.perf_counter()
-        r = unboundedness_test(A, method=self.method, tol=self.tol, backend=self.backend)
+        r = unboundedness_test(
+            A, method=self.method, tol=self.tol, backend=self.backend, time_limit=self._time_left()
+        )
         self.utest_seconds += time.perf_counter() - t0
         if r.status is UStatus.UNBOUNDED:
             return r.direction
         if r.status is UStatus.BOUNDED:
             return None
+        if r.time_limited:
+            raise Exhausted(Reason.TIME_LIMIT)
         raise UndecidedLP()
 
 
@@ -244,7 +269,7 @@ class GraphCells(LPCells):
 
     Parameters
     ----------
-    system, backend, method
+    system, backend, method, budget
         As for :class:`LPCells`.
     lp_utests : bool
         Graph feasibility, but the LP unboundedness test ``method`` (``cells="mixed"``: to
@@ -260,8 +285,9 @@ class GraphCells(LPCells):
         method: str = "new",
         *,
         lp_utests: bool = False,
+        budget: Budget | None = None,
     ) -> None:
-        super().__init__(system, backend, method)
+        super().__init__(system, backend, method, budget=budget)
         self.lp_utests = lp_utests
         self.blocks = np.arange(self.system.d) % self.system.dimension  # one block per axis
         self._table: _BoxTable | None = None
@@ -293,6 +319,8 @@ class GraphCells(LPCells):
         the box of its per-axis bounds (longest paths), and it meets an obstacle's interior
         exactly when that box reaches into the obstacle's by the margin on every axis.
         ``dsys``: the rows already read as a difference system."""
+        if budget is not None:
+            self.budget = budget
         table = self._box_table()
         if table is None or not obstacles:
             return super().first_met(A, b, obstacles, budget=budget)
@@ -375,6 +403,8 @@ def make_oracle(
     cells: str = "auto",
     unbounded_test: str = "new",
     backend: HighsBackend | None = None,
+    *,
+    budget: Budget | None = None,
 ) -> CellOracle:
     """The cell questions of a search on ``system``, answered as ``cells`` says.
 
@@ -390,6 +420,8 @@ def make_oracle(
         The LP unboundedness test (§3.3 or §3.2).
     backend : HighsBackend or None
         The LP solver (the thread's shared one when ``None``).
+    budget : Budget or None
+        The search's budget: its time left bounds every LP (:class:`LPCells`).
 
     Returns
     -------
@@ -398,5 +430,7 @@ def make_oracle(
     if cells not in CELL_MODES:
         raise ValueError(f"cells must be 'auto', 'lp', 'graph' or 'mixed'; got {cells!r}")
     if cells in ("graph", "mixed") or (cells == "auto" and is_difference_system(system)):
-        return GraphCells(system, backend, unbounded_test, lp_utests=cells == "mixed")
-    return LPCells(system, backend, unbounded_test)
+        return GraphCells(
+            system, backend, unbounded_test, lp_utests=cells == "mixed", budget=budget
+        )
+    return LPCells(system, backend, unbounded_test, budget=budget)

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget
+from assemblyplan.constraints.translational import normalisation
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones import OverlapError, pair_directions
 from assemblyplan.geometry.minkowski import convex_hull_2d
@@ -91,7 +92,8 @@ class MHandedSystem:
     reference : (k, 2) float array
         A point inside each part's convex hull (its centroid).
     scale : float
-        The assembly's size (bounding-box diagonal).
+        User units per normalised unit: the size of the largest part (the diagonal of its own
+        bounding box; :func:`~assemblyplan.constraints.translational.normalisation`).
     tol : Tolerance
         The thresholds the planner decides with.
     """
@@ -157,9 +159,9 @@ def compile_mhanded(
         if idx != base:
             columns[idx] = 2 * len(columns)
     d = 2 * (k - 1)
-    # normalise coordinates: centre and unit size (directions do not change)
-    lo, hi = assembly.bounds
-    centre, size = (lo + hi) / 2, assembly.scale
+    # normalise coordinates: the assembly's centre, the largest part of unit size (directions
+    # do not change; a far-away part does not shrink the others)
+    centre, size = normalisation(assembly)
     pieces = [[(p - centre) / size for p in part.pieces] for part in assembly.parts]
     hulls = [convex_hull_2d(np.vstack(ps)) for ps in pieces]
     hull_shapes = [shapely.Polygon(h) for h in hulls]

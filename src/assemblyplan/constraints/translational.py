@@ -8,8 +8,12 @@ the disjunction over its facets ``f`` of ``n_f . (p_i - p_j) >= c_f``; embedded 
 space that is a row with ``2 D`` nonzeros (``D`` at the base). A *cell* chooses one facet of
 some obstacles; its region is the intersection of the chosen half-spaces.
 
-Coordinates are normalised: the assembly is centred and scaled to unit size, so one tolerance
-serves every model; :meth:`TranslationalSystem.offsets` maps a point back to the user's units.
+Coordinates are normalised (:func:`normalisation`): centred on the assembly's bounding box and
+divided by the size of its largest part (the diagonal of that part's own bounding box), so one
+tolerance serves every model; :meth:`TranslationalSystem.offsets` maps a point back to the
+user's units. The unit does not grow with the distances between parts: a part far away does
+not shrink the others to nothing in normalised units (issue 12), where the LP's absolute
+tolerances would swallow their geometry.
 
 Examples
 --------
@@ -37,7 +41,13 @@ from assemblyplan.geometry.obstacles import box_obstacle, obstacle_halfspaces
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["Obstacle", "Obstacles", "TranslationalSystem", "compile_translational"]
+__all__ = [
+    "Obstacle",
+    "Obstacles",
+    "TranslationalSystem",
+    "compile_translational",
+    "normalisation",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -176,7 +186,7 @@ class TranslationalSystem:
     fixed : (D,) float array
         The base's offset (normalised units).
     scale : float
-        User units per normalised unit.
+        User units per normalised unit: the size of the largest part (:func:`normalisation`).
     boxes : tuple of two (n, D) float arrays, or None
         When every obstacle is an axis-aligned box (all parts unions of boxes): the boxes'
         ``lo`` and ``hi`` corners, in the order of ``obstacles``.
@@ -214,6 +224,32 @@ class TranslationalSystem:
         return out
 
 
+def normalisation(assembly: Assembly) -> tuple[FloatArray, float]:
+    """The frame compiled systems work in: a centre and a unit of length (user units).
+
+    The centre is that of the assembly's bounding box; the unit the largest size of a part,
+    each part's size the diagonal of its own bounding box (1.0 for an assembly of points). The
+    unit depends on the parts, not on where they lie: moving a part far away, or adding one,
+    does not change it, and normalised coordinates of each part stay of order 1 or less.
+
+    Examples
+    --------
+    >>> from assemblyplan.problem import make_assembly, planar_part
+    >>> sq = lambda x, y, s: [[x, y], [x + s, y], [x + s, y + s], [x, y + s]]
+    >>> asm = make_assembly("far", 2, [planar_part("A", sq(0, 0, 3)),
+    ...                                planar_part("B", sq(1e6, 0, 4))])
+    >>> centre, unit = normalisation(asm)
+    >>> centre.tolist(), unit, round(asm.scale)
+    ([500002.0, 2.0], 5.656854249492381, 1000004)
+    """
+    lo, hi = assembly.bounds
+    unit = 0.0
+    for part in assembly.parts:
+        b = part.bounds
+        unit = max(unit, float(np.linalg.norm(b[1] - b[0])))
+    return (lo + hi) / 2, unit or 1.0
+
+
 def compile_translational(
     assembly: Assembly,
     offsets: Mapping[str, Sequence[float]] | None = None,
@@ -245,9 +281,7 @@ def compile_translational(
         if idx != base:
             columns[idx] = D * len(columns)
     d = D * (k - 1)
-    scale = assembly.scale
-    lo, hi = assembly.bounds
-    centre = (lo + hi) / 2
+    centre, scale = normalisation(assembly)
     pieces = [[(p - centre) / scale for p in part.pieces] for part in assembly.parts]
     off = np.zeros((k, D))
     for name, v in (offsets or {}).items():

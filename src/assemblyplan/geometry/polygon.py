@@ -28,6 +28,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget
+from assemblyplan.geometry.native import interruptible
+
 __all__ = ["PolygonWithHoles", "make_polygon", "ring_area"]
 
 FloatArray = NDArray[np.float64]
@@ -41,8 +44,14 @@ def ring_area(ring: FloatArray) -> float:
     >>> import numpy as np
     >>> ring_area(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
     0.5
+    >>> ring_area(np.array([[1e6, 1e6], [1e6 + 1e-3, 1e6], [1e6, 1e6 + 1e-3]])) > 0  # far out
+    True
+
+    The shoelace sum is taken from the ring's first vertex, so the round-off is relative to
+    the ring's own size, not to its distance from the origin.
     """
-    x, y = ring[:, 0], ring[:, 1]
+    d = ring - ring[0]
+    x, y = d[:, 0], d[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
@@ -98,7 +107,9 @@ def _clean_ring(raw: Any, what: str) -> FloatArray:
     return ring
 
 
-def make_polygon(exterior: Any, holes: Sequence[Any] = ()) -> PolygonWithHoles:
+def make_polygon(
+    exterior: Any, holes: Sequence[Any] = (), *, budget: Budget | None = None
+) -> PolygonWithHoles:
     """Validate rings and build a :class:`PolygonWithHoles`.
 
     Parameters
@@ -107,6 +118,11 @@ def make_polygon(exterior: Any, holes: Sequence[Any] = ()) -> PolygonWithHoles:
         Outer ring, either orientation, closing vertex optional.
     holes : sequence of array_like
         Hole rings.
+    budget : Budget or None
+        Checked while GEOS validates the rings: from
+        :data:`~assemblyplan.geometry.native.THREAD_SIZE` vertices on, GEOS runs in a worker
+        thread that the budget and Ctrl-C can abandon (its validity check is quadratic on spiky
+        rings: about 30 s for 10^5 vertices), raising :class:`~assemblyplan.budget.Exhausted`.
 
     Returns
     -------
@@ -118,35 +134,50 @@ def make_polygon(exterior: Any, holes: Sequence[Any] = ()) -> PolygonWithHoles:
         Fewer than three distinct vertices, NaN or inf, zero area, a self-intersecting ring,
         or a hole not inside the exterior (or touching it or another hole along a line).
     """
-    import shapely
-    from shapely.validation import explain_validity
-
+    if budget is not None:
+        budget.check()
     ext = _clean_ring(exterior, "the polygon")
     hs = [_clean_ring(h, f"hole {i}") for i, h in enumerate(holes)]
-    if np.linalg.matrix_rank(ext - ext.mean(axis=0)) < 2:
-        raise ValueError("the polygon has zero area (its vertices are collinear)")
-    outer = shapely.Polygon(ext)
-    if not outer.is_valid:
-        raise ValueError(f"the polygon is self-intersecting ({explain_validity(outer)})")
-    if abs(ring_area(ext)) <= 0.0:
-        raise ValueError("the polygon has zero area")
-    for i, h in enumerate(hs):
-        hp = shapely.Polygon(h)
-        if np.linalg.matrix_rank(h - h.mean(axis=0)) < 2:
-            raise ValueError(f"hole {i} has zero area (its vertices are collinear)")
-        if not hp.is_valid:
-            raise ValueError(f"hole {i} is self-intersecting ({explain_validity(hp)})")
-        if not outer.contains(hp):
-            raise ValueError(f"hole {i} is not inside the polygon")
+    size = len(ext) + sum(len(h) for h in hs)
+    fault = interruptible(_fault, ext, hs, budget=budget, size=size)
+    if fault is not None:
+        raise ValueError(fault)
     if ring_area(ext) < 0:
         ext = ext[::-1]
     hs = [h[::-1] if ring_area(h) > 0 else h for h in hs]
-    full = shapely.Polygon(ext, hs)
-    if not full.is_valid:
-        raise ValueError(f"the holes overlap or cut the polygon ({explain_validity(full)})")
-    if full.area <= 0:
-        raise ValueError("the polygon has zero area")
     # start the exterior at its lexicographically smallest vertex (canonical form)
     start = int(np.lexsort((ext[:, 1], ext[:, 0]))[0])
     ext = np.roll(ext, -start, axis=0)
     return PolygonWithHoles(_ro(ext), tuple(_ro(h) for h in hs))
+
+
+def _fault(ext: FloatArray, hs: Sequence[FloatArray]) -> str | None:
+    """What is wrong with the rings (either orientation), or ``None``: the checks of
+    :func:`make_polygon`, in its order. Shapely's functions, not the geometry properties: the
+    properties hold the GIL while GEOS works (measured), the functions release it."""
+    import shapely
+
+    if np.linalg.matrix_rank(ext - ext.mean(axis=0)) < 2:
+        return "the polygon has zero area (its vertices are collinear)"
+    outer = shapely.Polygon(ext)
+    if not shapely.is_valid(outer):
+        return f"the polygon is self-intersecting ({shapely.is_valid_reason(outer)})"
+    if abs(ring_area(ext)) <= 0.0:
+        return "the polygon has zero area"
+    if not hs:
+        return None  # the polygon is ``outer``, valid, of nonzero area
+    for i, h in enumerate(hs):
+        hp = shapely.Polygon(h)
+        if np.linalg.matrix_rank(h - h.mean(axis=0)) < 2:
+            return f"hole {i} has zero area (its vertices are collinear)"
+        if not shapely.is_valid(hp):
+            return f"hole {i} is self-intersecting ({shapely.is_valid_reason(hp)})"
+        if not shapely.contains(outer, hp):
+            return f"hole {i} is not inside the polygon"
+    ccw = ext[::-1] if ring_area(ext) < 0 else ext
+    full = shapely.Polygon(ccw, [h[::-1] if ring_area(h) > 0 else h for h in hs])
+    if not shapely.is_valid(full):
+        return f"the holes overlap or cut the polygon ({shapely.is_valid_reason(full)})"
+    if shapely.area(full) <= 0:
+        return "the polygon has zero area"
+    return None

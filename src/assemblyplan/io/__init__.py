@@ -22,7 +22,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
+from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.io.assembly_json import (
     PathLike,
@@ -31,12 +33,15 @@ from assemblyplan.io.assembly_json import (
     loads_json,
     save_json,
 )
+from assemblyplan.io.limits import DEFAULT_LIMITS, Limits
 from assemblyplan.io.svg import load_svg, loads_svg
 from assemblyplan.io.xmpuzzle import read_xmpuzzle, solution_assembly
 from assemblyplan.problem import Assembly
 
 __all__ = [
+    "DEFAULT_LIMITS",
     "LOADERS",
+    "Limits",
     "dump_json",
     "load",
     "load_json",
@@ -48,26 +53,44 @@ __all__ = [
 ]
 
 
-def load_xmpuzzle(path: PathLike, problem: int = 0, solution: int = 0) -> Assembly:
+def load_xmpuzzle(
+    path: PathLike,
+    problem: int = 0,
+    solution: int = 0,
+    *,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Assembly:
     """The assembly of one stored solution of a BurrTools puzzle file (indices from 0)."""
-    return solution_assembly(read_xmpuzzle(path), problem, solution)
+    puzzle = read_xmpuzzle(path, limits=limits, budget=budget)
+    return solution_assembly(puzzle, problem, solution, budget=budget)
 
 
-LOADERS: dict[str, Callable[[PathLike], Assembly]] = {
+LOADERS: dict[str, Callable[..., Assembly]] = {
     ".json": load_json,
     ".svg": load_svg,
     ".xmpuzzle": load_xmpuzzle,
 }
-"""The reader for each supported suffix (compared in lower case)."""
+"""The reader for each suffix (compared in lower case); each takes ``limits`` and ``budget``
+keywords."""
 
 
-def load(path: PathLike) -> Assembly:
+def load(
+    path: PathLike, *, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+) -> Assembly:
     """Read an assembly file, choosing the reader by its suffix.
 
     Parameters
     ----------
     path : str or os.PathLike
-        A ``.json`` assembly file or an ``.svg`` drawing (suffix case is ignored).
+        A ``.json`` assembly file, an ``.svg`` drawing or a ``.xmpuzzle`` puzzle (suffix case
+        is ignored).
+    limits : Limits
+        What the reader accepts (:mod:`assemblyplan.io.limits`, ``docs/formats.md``).
+    budget : Budget or None
+        Checked while reading, between parts and while they are compared;
+        :class:`~assemblyplan.budget.Exhausted` propagates (the caller reports the verdict
+        ``unknown``).
 
     Returns
     -------
@@ -77,8 +100,8 @@ def load(path: PathLike) -> Assembly:
     Raises
     ------
     InputError
-        An unsupported suffix (listing the supported ones), a missing file, or any fault of the
-        file's content.
+        An unsupported suffix (listing the supported ones), a missing file, any fault of the
+        file's content, or a limit exceeded.
     """
     p = Path(path)
     suffix = p.suffix.lower()
@@ -89,4 +112,5 @@ def load(path: PathLike) -> Assembly:
         raise InputError(f"{p}: unsupported file type {shown} (supported: {supported})")
     if not p.exists():
         raise InputError(f"{p}: no such file")
-    return reader(path)
+    options: dict[str, Any] = {"limits": limits, "budget": budget}
+    return reader(path, **options)

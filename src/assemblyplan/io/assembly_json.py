@@ -30,7 +30,9 @@ or line) and boxes with an empty extent, duplicate names, a base or group member
 part, and parts whose interiors overlap (named by pair with the overlap area, in 3D the overlap
 volume; touching parts are legal). Every fault is an :class:`~assemblyplan.errors.InputError`
 whose message starts with the file, names the part (by name, or by index when it has no usable
-name), in 3D the piece or box index, and says what is wrong.
+name), in 3D the piece or box index, and says what is wrong. The limits of
+:mod:`assemblyplan.io.limits` (``limits=``: bytes, nesting, digits, coordinates, parts,
+vertices) are checked before the work they bound, and ``budget=`` is checked between parts.
 
 Examples
 --------
@@ -54,13 +56,22 @@ Examples
 from __future__ import annotations
 
 import json
-import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
+from assemblyplan.io.jsondecode import LongNumber, decode_json
+from assemblyplan.io.limits import (
+    DEFAULT_LIMITS,
+    Limits,
+    check_coordinate,
+    check_count,
+    check_digits,
+    read_capped,
+)
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part, spatial_part
 
 __all__ = [
@@ -97,8 +108,9 @@ PathLike = str | os.PathLike[str]
 # reading files (shared with the SVG loader)
 
 
-def read_source(path: PathLike) -> bytes:
-    """The bytes of ``path``, or an :class:`InputError` saying why they cannot be read.
+def read_source(path: PathLike, limits: Limits = DEFAULT_LIMITS) -> bytes:
+    """The bytes of ``path`` (at most ``limits.max_bytes``), or an :class:`InputError` saying
+    why they cannot be read.
 
     Examples
     --------
@@ -107,15 +119,7 @@ def read_source(path: PathLike) -> bytes:
     ...
     assemblyplan.errors.InputError: /nonexistent/x.json: no such file
     """
-    p = Path(path)
-    try:
-        return p.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{p}: is a directory, not a file") from None
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    return read_capped(path, limits)
 
 
 def default_name(source: str) -> str:
@@ -154,23 +158,28 @@ class _Object(dict[str, Any]):
         self.repeated = tuple(repeated)
 
 
-def _decode(text: str, source: str) -> Any:
-    try:
-        return json.loads(text, parse_constant=_NonFinite, object_pairs_hook=_Object)
-    except json.JSONDecodeError as exc:
-        raise InputError(
-            f"{source}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
-        ) from None
-    except RecursionError:
-        raise InputError(f"{source}: invalid JSON: nested too deeply") from None
-    except ValueError as exc:  # e.g. an integer literal longer than python's digit limit
-        raise InputError(f"{source}: invalid JSON: {exc}") from None
+def _decode(text: str, source: str, limits: Limits) -> Any:
+    return decode_json(text, source, limits, parse_constant=_NonFinite, object_pairs_hook=_Object)
+
+
+def _too_deep(value: Any, levels: int) -> bool:
+    """Whether lists / objects nest more than ``levels`` deep in ``value`` (no recursion)."""
+    stack = [(value, 0)]
+    while stack:
+        v, depth = stack.pop()
+        if isinstance(v, list | dict):
+            if depth >= levels:
+                return True
+            stack.extend((x, depth + 1) for x in (v.values() if isinstance(v, dict) else v))
+    return False
 
 
 def _kind(value: Any) -> str:
     """The JSON type of ``value``, for messages."""
     if isinstance(value, _NonFinite):
         return f"the literal {value.literal}"
+    if isinstance(value, LongNumber):
+        return f"a number with too many digits ({value!r})"
     if isinstance(value, dict):
         return "an object"
     if isinstance(value, list):
@@ -188,6 +197,10 @@ def _show(value: Any) -> str:
     """A short JSON rendering of ``value`` for messages."""
     if isinstance(value, _NonFinite):
         return value.literal
+    if isinstance(value, LongNumber):
+        return repr(value)
+    if _too_deep(value, 8):
+        return "[[[[..." if isinstance(value, list) else "{...}"
     try:
         text = json.dumps(value, default=repr)
     except ValueError:
@@ -250,32 +263,43 @@ def _dimension(doc: _Object) -> int:
     return int(dim)
 
 
-def _coordinate(value: Any, what: str) -> float:
+def _coordinate(value: Any, what: str, limits: Limits = DEFAULT_LIMITS) -> float:
     if isinstance(value, _NonFinite):
         raise ValueError(
             f"{what} has the coordinate {value.literal}; coordinates must be finite numbers "
             "(NaN and Infinity are not allowed)"
         )
+    if isinstance(value, LongNumber):
+        check_digits(value.text, limits, what)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ValueError(f"{what} has a coordinate that is not a number: {_kind(value)}")
     try:
         x = float(value)
     except OverflowError:
-        x = math.inf
-    if not math.isfinite(x):
-        raise ValueError(f"{what} has a coordinate too large to be finite: {_show(value)}")
+        raise ValueError(
+            f"{what} has a coordinate too large to be finite: {_show(value)}"
+        ) from None
+    check_coordinate(x, limits, what)
     return x
 
 
-def _ring(raw: Any, what: str) -> list[list[float]]:
+def _vertex_count(raw: list[Any], what: str, limits: Limits) -> None:
+    if len(raw) > limits.max_vertices:
+        raise ValueError(
+            f"{what} has {len(raw)} vertices; the limit is {limits.max_vertices} (max_vertices)"
+        )
+
+
+def _ring(raw: Any, what: str, limits: Limits = DEFAULT_LIMITS) -> list[list[float]]:
     """Check the JSON structure of a ring; its geometry is checked by ``planar_part``."""
     if not isinstance(raw, list):
         raise ValueError(f"{what} must be a list of [x, y] points; got {_kind(raw)}")
+    _vertex_count(raw, what, limits)
     points = []
     for k, point in enumerate(raw):
         if not isinstance(point, list) or len(point) != 2:
             raise ValueError(f"{what} point {k} must be [x, y]; got {_show(point)}")
-        points.append([_coordinate(c, f"{what} point {k}") for c in point])
+        points.append([_coordinate(c, f"{what} point {k}", limits) for c in point])
     return points
 
 
@@ -290,25 +314,26 @@ _MISPLACED_3D = {
 }
 
 
-def _points_3d(raw: Any, what: str) -> list[list[float]]:
+def _points_3d(raw: Any, what: str, limits: Limits = DEFAULT_LIMITS) -> list[list[float]]:
     """Check the JSON structure of one convex piece; its geometry is checked by ``spatial_part``."""
     if not isinstance(raw, list):
         raise ValueError(f"{what} must be a list of [x, y, z] points; got {_kind(raw)}")
+    _vertex_count(raw, what, limits)
     points = []
     for k, point in enumerate(raw):
         if not isinstance(point, list) or len(point) != 3:
             raise ValueError(f"{what} point {k} must be [x, y, z]; got {_show(point)}")
-        points.append([_coordinate(c, f"{what} point {k}") for c in point])
+        points.append([_coordinate(c, f"{what} point {k}", limits) for c in point])
     return points
 
 
-def _box(raw: Any, what: str) -> list[float]:
+def _box(raw: Any, what: str, limits: Limits = DEFAULT_LIMITS) -> list[float]:
     if not isinstance(raw, list) or len(raw) != 6:
         raise ValueError(f"{what} must be [xmin, ymin, zmin, xmax, ymax, zmax]; got {_show(raw)}")
-    return [_coordinate(c, what) for c in raw]
+    return [_coordinate(c, what, limits) for c in raw]
 
 
-def _spatial_geometry(raw: _Object, label: str) -> dict[str, Any]:
+def _spatial_geometry(raw: _Object, label: str, limits: Limits) -> dict[str, Any]:
     """The keyword arguments of ``spatial_part`` from a part of a 3D document."""
     given = [key for key in ("convex_pieces", "boxes") if key in raw]
     if not given:
@@ -323,17 +348,24 @@ def _spatial_geometry(raw: _Object, label: str) -> dict[str, Any]:
                 f"{label}: 'convex_pieces' must be a non-empty list of pieces (lists of "
                 f"[x, y, z] points); got {_show(entries)}"
             )
-        pieces = [_points_3d(p, f"{label}: piece {k}") for k, p in enumerate(entries)]
+        pieces = [_points_3d(p, f"{label}: piece {k}", limits) for k, p in enumerate(entries)]
         return {"convex_pieces": pieces}
     if not isinstance(entries, list) or not entries:
         raise ValueError(
             f"{label}: 'boxes' must be a non-empty list of [xmin, ymin, zmin, xmax, ymax, zmax]; "
             f"got {_show(entries)}"
         )
-    return {"boxes": [_box(b, f"{label}: box {k}") for k, b in enumerate(entries)]}
+    return {"boxes": [_box(b, f"{label}: box {k}", limits) for k, b in enumerate(entries)]}
 
 
-def _part(raw: Any, index: int, source: str, dimension: int = 2) -> Part:
+def _part(
+    raw: Any,
+    index: int,
+    source: str,
+    dimension: int = 2,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Part:
     """Validate one entry of ``parts`` and build the part."""
     if not isinstance(raw, _Object):
         needs = "'polygon'" if dimension == 2 else "'convex_pieces' or 'boxes'"
@@ -351,11 +383,11 @@ def _part(raw: Any, index: int, source: str, dimension: int = 2) -> Part:
                 raise ValueError(f"{label}: 'name' is missing")
             if not good_name:
                 raise ValueError(f"{label}: 'name' must be a non-empty string; got {_kind(name)}")
-            geometry = _spatial_geometry(raw, label)
+            geometry = _spatial_geometry(raw, label, limits)
         except ValueError as exc:
             raise _fail(source, str(exc)) from None
         try:
-            return spatial_part(str(name), **geometry)
+            return spatial_part(str(name), **geometry, budget=budget)
         except InputError as exc:  # "part 'B': piece 1: its points lie on one plane (...)"
             raise _fail(source, str(exc)) from None
     try:
@@ -366,15 +398,21 @@ def _part(raw: Any, index: int, source: str, dimension: int = 2) -> Part:
             raise ValueError(f"{label}: 'name' must be a non-empty string; got {_kind(name)}")
         if "polygon" not in raw:
             raise ValueError(f"{label}: 'polygon' is missing")
-        polygon = _ring(raw["polygon"], f"{label}: the polygon")
+        polygon = _ring(raw["polygon"], f"{label}: the polygon", limits)
         holes_raw = raw.get("holes", [])
         if not isinstance(holes_raw, list):
             raise ValueError(f"{label}: 'holes' must be a list of rings; got {_kind(holes_raw)}")
-        holes = [_ring(h, f"{label}: hole {i}") for i, h in enumerate(holes_raw)]
+        holes = [_ring(h, f"{label}: hole {i}", limits) for i, h in enumerate(holes_raw)]
+        total = len(polygon) + sum(len(h) for h in holes)
+        if total > limits.max_vertices:
+            raise ValueError(
+                f"{label}: the polygon and its holes have {total} vertices; the limit is "
+                f"{limits.max_vertices} (max_vertices)"
+            )
     except ValueError as exc:
         raise _fail(source, str(exc)) from None
     try:
-        return planar_part(str(name), polygon, holes)
+        return planar_part(str(name), polygon, holes, budget=budget)
     except InputError as exc:  # "part 'B': hole 0 is not inside the polygon"
         raise _fail(source, str(exc)) from None
 
@@ -401,7 +439,9 @@ def _groups(doc: _Object) -> list[list[str]]:
     return groups
 
 
-def _assembly(doc: Any, source: str) -> Assembly:
+def _assembly(
+    doc: Any, source: str, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+) -> Assembly:
     """Validate a decoded document and build the assembly."""
     if not isinstance(doc, _Object):
         raise _fail(source, f"the document must be a JSON object; got {_kind(doc)}")
@@ -423,15 +463,26 @@ def _assembly(doc: Any, source: str) -> Assembly:
         groups = _groups(doc)
     except ValueError as exc:
         raise _fail(source, str(exc)) from None
-    parts = [_part(raw, i, source, dimension) for i, raw in enumerate(raw_parts)]
-    return make_assembly(name, dimension, parts, base, groups, source=source)
+    check_count(len(raw_parts), limits, "max_parts", f"{source}: 'parts'", "parts")
+    parts = []
+    for i, raw in enumerate(raw_parts):
+        if budget is not None:
+            budget.check()
+        parts.append(_part(raw, i, source, dimension, limits, budget))
+    return make_assembly(name, dimension, parts, base, groups, source=source, budget=budget)
 
 
 # ---------------------------------------------------------------------------------------------
 # public API
 
 
-def loads_json(text: str, source: str = "<string>") -> Assembly:
+def loads_json(
+    text: str,
+    source: str = "<string>",
+    *,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Assembly:
     """Read an assembly from the text of a format-1 JSON assembly file.
 
     Parameters
@@ -441,6 +492,11 @@ def loads_json(text: str, source: str = "<string>") -> Assembly:
     source : str
         Where the text came from; it starts every error message and becomes
         ``Assembly.source``.
+    limits : Limits
+        Nesting, digits, coordinates, parts, vertices (:mod:`assemblyplan.io.limits`).
+    budget : Budget or None
+        Checked between parts (and inside them); :class:`~assemblyplan.budget.Exhausted`
+        propagates.
 
     Returns
     -------
@@ -452,7 +508,8 @@ def loads_json(text: str, source: str = "<string>") -> Assembly:
     Raises
     ------
     InputError
-        Any fault of the document, naming the source, the part and the fault.
+        Any fault of the document, naming the source, the part and the fault, or a limit
+        exceeded.
 
     Examples
     --------
@@ -490,16 +547,27 @@ def loads_json(text: str, source: str = "<string>") -> Assembly:
     """
     if not isinstance(text, str):
         raise InputError(f"{source}: expected the document as text; got {type(text).__name__}")
-    return _assembly(_decode(text, source), source)
+    if len(text) > limits.max_bytes:
+        raise InputError(
+            f"{source}: the document is larger than the limit of {limits.max_bytes} bytes "
+            "(max_bytes)"
+        )
+    return _assembly(_decode(text, source, limits), source, limits, budget)
 
 
-def load_json(path: PathLike) -> Assembly:
+def load_json(
+    path: PathLike, *, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+) -> Assembly:
     """Read a format-1 JSON assembly file (see :func:`loads_json`).
 
     Parameters
     ----------
     path : str or os.PathLike
         The file, UTF-8 encoded.
+    limits : Limits
+        See :func:`loads_json`; ``max_bytes`` bounds the file.
+    budget : Budget or None
+        See :func:`loads_json`.
 
     Returns
     -------
@@ -513,12 +581,12 @@ def load_json(path: PathLike) -> Assembly:
         the path.
     """
     source = str(path)
-    data = read_source(path)
+    data = read_source(path, limits)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InputError(f"{source}: not UTF-8 text (byte {exc.start})") from None
-    return loads_json(text, source)
+    return loads_json(text, source, limits=limits, budget=budget)
 
 
 def dump_json(assembly: Assembly) -> dict[str, Any]:

@@ -20,6 +20,8 @@ are read; other namespaces (editor metadata) and elements that draw nothing (``d
 :func:`assemblyplan.problem.planar_part` and :func:`assemblyplan.problem.make_assembly`
 (self-intersection, degenerate rings, holes outside, duplicate ids, overlapping parts); every
 fault is an :class:`~assemblyplan.errors.InputError` starting with the file and naming the part.
+The XML is parsed incrementally under the limits of :mod:`assemblyplan.io.limits` (nesting,
+elements, bytes; then digits, coordinates after the transforms, parts, vertices per part).
 
 Examples
 --------
@@ -44,8 +46,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.io.assembly_json import PathLike, default_name, read_source
+from assemblyplan.io.limits import DEFAULT_LIMITS, Limits, check_count, check_digits, parse_xml
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
 
 __all__ = ["load_svg", "loads_svg", "parse_path", "parse_transform"]
@@ -77,15 +81,40 @@ _CURVES = "CcSsQqTtAa"
 # attribute grammars (each raises ValueError with the fault; the caller adds file and part)
 
 
-def _numbers(text: str) -> list[float]:
-    """Numbers separated by whitespace and/or commas (SVG's number-list grammar)."""
-    values = []
+def _short(text: str, most: int = 60) -> str:
+    """``text``, cut to ``most`` characters for a message."""
+    return text if len(text) <= most else text[: most - 3] + "..."
+
+
+def _number(m: re.Match[str], limits: Limits, what: str) -> float:
+    """The value of a matched number, refused when it has more than ``max_digits`` digits
+    (``what`` names where it is)."""
+    text = m.group()
+    if len(text) > limits.max_digits:
+        check_digits(text, limits, what)
+    return float(text)
+
+
+def _numbers(
+    text: str,
+    limits: Limits = DEFAULT_LIMITS,
+    most: int | None = None,
+    what: str = "the list of numbers",
+) -> list[float]:
+    """Numbers separated by whitespace and/or commas (SVG's number-list grammar); at most
+    ``most`` of them (a :class:`ValueError` saying so beyond)."""
+    values: list[float] = []
     pos = _SEPARATOR.match(text, 0).end()  # type: ignore[union-attr]
     while pos < len(text):
         m = _NUMBER.match(text, pos)
         if m is None:
-            raise ValueError(f"unexpected {text[pos]!r} at character {pos} of {text!r}")
-        value = float(m.group())
+            raise ValueError(f"unexpected {text[pos]!r} at character {pos} of {_short(text)!r}")
+        if most is not None and len(values) >= most:
+            raise ValueError(
+                f"more than {most // 2} points; the limit is {limits.max_vertices} vertices "
+                "(max_vertices)"
+            )
+        value = _number(m, limits, what)
         if not math.isfinite(value):
             raise ValueError(f"the number {m.group()!r} is too large to be finite")
         values.append(value)
@@ -93,7 +122,7 @@ def _numbers(text: str) -> list[float]:
     return values
 
 
-def parse_transform(text: str) -> FloatArray:
+def parse_transform(text: str, limits: Limits = DEFAULT_LIMITS) -> FloatArray:
     """The ``3 x 3`` affine matrix of an SVG ``transform`` attribute.
 
     Parameters
@@ -126,23 +155,25 @@ def parse_transform(text: str) -> FloatArray:
     ValueError: transform 'shear(1)': cannot read 'shear(1)' (expected matrix, translate, ...)
     """
     total = np.eye(3)
+    shown = _short(text)
     pos = 0
     while text[pos:].strip(" \t\r\n,"):
         m = _TRANSFORM.match(text, pos)
         if m is None:
             raise ValueError(
-                f"transform {text!r}: cannot read {text[pos:].strip()!r} "
+                f"transform {shown!r}: cannot read {_short(text[pos:].strip())!r} "
                 "(expected matrix, translate, scale, rotate, skewX or skewY)"
             )
         name, raw = m.group(1), m.group(2)
         try:
-            args = _numbers(raw)
+            args = _numbers(raw, limits, what=name)
         except ValueError as exc:
-            raise ValueError(f"transform {text!r}: {name}: {exc}") from None
+            raise ValueError(f"transform {shown!r}: {name}: {exc}") from None
         if len(args) not in _ARITY[name]:
             counts = " or ".join(str(n) for n in _ARITY[name])
-            raise ValueError(f"transform {text!r}: {name} takes {counts} numbers; got {len(args)}")
-        total = total @ _function(name, args)
+            raise ValueError(f"transform {shown!r}: {name} takes {counts} numbers; got {len(args)}")
+        with np.errstate(over="ignore", invalid="ignore"):  # inf is refused when placed
+            total = total @ _function(name, args)
         pos = m.end()
     return total
 
@@ -171,8 +202,10 @@ def _function(name: str, args: list[float]) -> FloatArray:
     return m
 
 
-def _path_tokens(d: str) -> list[str | float]:
+def _path_tokens(d: str, limits: Limits = DEFAULT_LIMITS) -> list[str | float]:
     tokens: list[str | float] = []
+    numbers = 0
+    most = 2 * limits.max_vertices  # every vertex takes one or two numbers
     pos = 0
     while True:
         pos = _SEPARATOR.match(d, pos).end()  # type: ignore[union-attr]
@@ -193,20 +226,28 @@ def _path_tokens(d: str) -> list[str | float]:
         m = _NUMBER.match(d, pos)
         if m is None:
             raise ValueError(f"unexpected {ch!r} at character {pos} of the path data")
-        value = float(m.group())
+        numbers += 1
+        if numbers > most:
+            raise ValueError(
+                f"the path data has more than {limits.max_vertices} vertices; the limit is "
+                f"{limits.max_vertices} (max_vertices)"
+            )
+        value = _number(m, limits, "the path data")
         if not math.isfinite(value):
             raise ValueError(f"the number {m.group()!r} is too large to be finite")
         tokens.append(value)
         pos = m.end()
 
 
-def parse_path(d: str) -> list[list[tuple[float, float]]]:
+def parse_path(d: str, limits: Limits = DEFAULT_LIMITS) -> list[list[tuple[float, float]]]:
     """The subpaths of straight-segment SVG path data, as lists of points (SVG frame).
 
     Parameters
     ----------
     d : str
         Path data with ``M L H V Z`` / ``m l h v z`` only.
+    limits : Limits
+        ``max_digits`` per number, ``max_vertices`` for all subpaths together.
 
     Returns
     -------
@@ -217,7 +258,8 @@ def parse_path(d: str) -> list[list[tuple[float, float]]]:
     Raises
     ------
     ValueError
-        A curve command, a missing moveto, a command with too few numbers, or stray text.
+        A curve command, a missing moveto, a command with too few numbers, stray text, or a
+        limit exceeded.
 
     Examples
     --------
@@ -231,7 +273,7 @@ def parse_path(d: str) -> list[list[tuple[float, float]]]:
     ...
     ValueError: the curve command 'Q' is not supported; only straight segments (M, L, H, V, Z ...)
     """
-    tokens = _path_tokens(d)
+    tokens = _path_tokens(d, limits)
     if not tokens:
         raise ValueError("the path data is empty")
     if tokens[0] not in ("M", "m"):
@@ -283,7 +325,9 @@ def parse_path(d: str) -> list[list[tuple[float, float]]]:
     return rings
 
 
-def _length(el: ET.Element, attr: str, default: float | None = None) -> float:
+def _length(
+    el: ET.Element, attr: str, default: float | None = None, limits: Limits = DEFAULT_LIMITS
+) -> float:
     raw = el.get(attr)
     if raw is None or raw.strip() == "":
         if default is None:
@@ -294,8 +338,8 @@ def _length(el: ET.Element, attr: str, default: float | None = None) -> float:
         text = text[:-2]
     m = _NUMBER.fullmatch(text.strip())
     if m is None:
-        raise ValueError(f"{attr}={raw!r} is not a number in user units")
-    value = float(m.group())
+        raise ValueError(f"{attr}={_short(raw, 40)!r} is not a number in user units")
+    value = _number(m, limits, repr(attr))
     if not math.isfinite(value):
         raise ValueError(f"{attr}={raw!r} is too large to be finite")
     return value
@@ -326,12 +370,12 @@ def _label(el: ET.Element, kind: str) -> str:
     return f"<{kind} id={ident!r}>" if ident else f"<{kind}>"
 
 
-def _shapes(root: ET.Element, source: str) -> list[_Shape]:
+def _shapes(root: ET.Element, source: str, limits: Limits = DEFAULT_LIMITS) -> list[_Shape]:
     """The part elements in document order, each with its composed transform (SVG frame)."""
 
     def transform(el: ET.Element, kind: str) -> FloatArray:
         try:
-            return parse_transform(el.get("transform", ""))
+            return parse_transform(el.get("transform", ""), limits)
         except ValueError as exc:
             ident = el.get("id")
             who = f"part {ident!r}" if ident and kind in SHAPES else _label(el, kind)
@@ -349,10 +393,14 @@ def _shapes(root: ET.Element, source: str) -> list[_Shape]:
         if ns not in ("", SVG_NS):
             continue  # editor metadata (inkscape, sodipodi, ...)
         if kind in CONTAINERS:
-            inner = matrix @ transform(el, kind)
+            with np.errstate(over="ignore", invalid="ignore"):
+                inner = matrix @ transform(el, kind)
             stack.extend((c, inner) for c in reversed(el))
         elif kind in SHAPES:
-            found.append(_Shape(el, kind, len(found), matrix @ transform(el, kind)))
+            check_count(len(found) + 1, limits, "max_parts", source, "parts or more")
+            with np.errstate(over="ignore", invalid="ignore"):  # inf is refused when placed
+                placed = matrix @ transform(el, kind)
+            found.append(_Shape(el, kind, len(found), placed))
         elif kind in REFUSED:
             raise InputError(
                 f"{source}: {_label(el, kind)}: <{kind}> elements are not supported "
@@ -361,37 +409,51 @@ def _shapes(root: ET.Element, source: str) -> list[_Shape]:
     return found
 
 
-def _rings(shape: _Shape) -> list[list[tuple[float, float]]]:
+def _rings(shape: _Shape, limits: Limits = DEFAULT_LIMITS) -> list[list[tuple[float, float]]]:
     el = shape.element
     if shape.kind == "polygon":
         raw = el.get("points")
         if raw is None:
             raise ValueError("the attribute 'points' is missing")
-        values = _numbers(raw)
+        values = _numbers(raw, limits, most=2 * limits.max_vertices, what="'points'")
         if len(values) % 2:
             raise ValueError(f"'points' has an odd number of coordinates ({len(values)})")
         return [list(zip(values[::2], values[1::2], strict=True))]
     if shape.kind == "rect":
-        x, y = _length(el, "x", 0.0), _length(el, "y", 0.0)
-        w, h = _length(el, "width"), _length(el, "height")
+        x, y = _length(el, "x", 0.0, limits), _length(el, "y", 0.0, limits)
+        w, h = _length(el, "width", None, limits), _length(el, "height", None, limits)
         if w <= 0 or h <= 0:
             raise ValueError(f"a <rect> needs positive width and height; got {w:g} x {h:g}")
-        if _length(el, "rx", 0.0) != 0 or _length(el, "ry", 0.0) != 0:
+        if _length(el, "rx", 0.0, limits) != 0 or _length(el, "ry", 0.0, limits) != 0:
             raise ValueError("rounded corners (rx, ry) are not supported; use a <path>")
         return [[(x, y), (x + w, y), (x + w, y + h), (x, y + h)]]
     d = el.get("d")
     if d is None:
         raise ValueError("the attribute 'd' is missing")
-    return parse_path(d)
+    return parse_path(d, limits)
 
 
-def _place(ring: list[tuple[float, float]], matrix: FloatArray) -> FloatArray:
-    """Apply the composed transform, then flip y; ``+ 0.0`` turns ``-0.0`` into ``0.0``."""
+def _place(
+    ring: list[tuple[float, float]], matrix: FloatArray, limits: Limits = DEFAULT_LIMITS
+) -> FloatArray:
+    """Apply the composed transform, then flip y; ``+ 0.0`` turns ``-0.0`` into ``0.0``.
+
+    The placed coordinates must be finite and at most ``max_coordinate`` in absolute value.
+    """
     if not ring:
         return np.zeros((0, 2))
     pts = np.asarray(ring, dtype=np.float64)
-    full = _FLIP @ matrix
-    out: FloatArray = pts @ full[:2, :2].T + full[:2, 2] + 0.0
+    with np.errstate(over="ignore", invalid="ignore"):
+        full = _FLIP @ matrix
+        out: FloatArray = pts @ full[:2, :2].T + full[:2, 2] + 0.0
+    if not np.isfinite(out).all():
+        raise ValueError("a point is too large to be finite after its transforms")
+    big = float(np.abs(out).max())
+    if big > limits.max_coordinate:
+        raise ValueError(
+            f"a point has the coordinate {big:.6g} after its transforms, too large: the limit "
+            f"is {limits.max_coordinate:g} in absolute value (max_coordinate)"
+        )
     return out
 
 
@@ -401,11 +463,13 @@ def _is_base(shape: _Shape, name: str) -> bool:
         return False
     value = raw.strip().lower()
     if value not in ("true", "false"):
-        raise ValueError(f'data-base must be "true" or "false"; got {raw!r}')
+        raise ValueError(f'data-base must be "true" or "false"; got {_short(raw)!r}')
     return value == "true"
 
 
-def _part(shape: _Shape, source: str) -> tuple[Part, bool]:
+def _part(
+    shape: _Shape, source: str, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+) -> tuple[Part, bool]:
     name = shape.element.get("id", "").strip()
     if not name:
         raise InputError(
@@ -413,15 +477,18 @@ def _part(shape: _Shape, source: str) -> tuple[Part, bool]:
             "every part is named by its id"
         )
     try:
-        rings = _rings(shape)
+        rings = _rings(shape, limits)
         base = _is_base(shape, name)
         if not rings:
             raise ValueError("the path draws nothing")
-        placed = [_place(r, shape.matrix) for r in rings]
+        total = sum(len(r) for r in rings)
+        if total > limits.max_vertices:
+            raise ValueError(f"{total} vertices; the limit is {limits.max_vertices} (max_vertices)")
+        placed = [_place(r, shape.matrix, limits) for r in rings]
     except ValueError as exc:
         raise InputError(f"{source}: part {name!r} (<{shape.kind}>): {exc}") from None
     try:
-        return planar_part(name, placed[0], placed[1:]), base
+        return planar_part(name, placed[0], placed[1:], budget=budget), base
     except InputError as exc:  # "part 'B': hole 0 is not inside the polygon"
         raise InputError(f"{source}: {exc}") from None
 
@@ -430,7 +497,13 @@ def _part(shape: _Shape, source: str) -> tuple[Part, bool]:
 # public API
 
 
-def loads_svg(text: str | bytes, source: str = "<string>") -> Assembly:
+def loads_svg(
+    text: str | bytes,
+    source: str = "<string>",
+    *,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Assembly:
     """Read an assembly from the text of an SVG drawing (see the module docstring).
 
     Parameters
@@ -440,6 +513,12 @@ def loads_svg(text: str | bytes, source: str = "<string>") -> Assembly:
     source : str
         Where the text came from; it starts every error message and becomes
         ``Assembly.source``.
+    limits : Limits
+        Bytes, XML nesting and elements, digits, coordinates (after the transforms), parts,
+        vertices per part (:mod:`assemblyplan.io.limits`).
+    budget : Budget or None
+        Checked while parsing and between parts; :class:`~assemblyplan.budget.Exhausted`
+        propagates.
 
     Returns
     -------
@@ -449,7 +528,7 @@ def loads_svg(text: str | bytes, source: str = "<string>") -> Assembly:
     Raises
     ------
     InputError
-        Naming the source, the part (or the element) and the fault.
+        Naming the source, the part (or the element) and the fault, or a limit exceeded.
 
     Examples
     --------
@@ -467,8 +546,13 @@ def loads_svg(text: str | bytes, source: str = "<string>") -> Assembly:
     ...
     assemblyplan.errors.InputError: peg.svg: part 'frame' (<path>): the curve command 'q' is ...
     """
+    if len(text) > limits.max_bytes:
+        raise InputError(
+            f"{source}: the document is larger than the limit of {limits.max_bytes} bytes "
+            "(max_bytes)"
+        )
     try:
-        root = ET.fromstring(text)
+        root = parse_xml(text, source, limits, budget)
     except ET.ParseError as exc:
         line, column = exc.position
         reason = str(exc).split(":")[0]
@@ -478,13 +562,15 @@ def loads_svg(text: str | bytes, source: str = "<string>") -> Assembly:
     ns, kind = _local(root.tag)
     if kind != "svg" or ns not in ("", SVG_NS):
         raise InputError(f"{source}: the root element is <{kind}>, not <svg>")
-    shapes = _shapes(root, source)
+    shapes = _shapes(root, source, limits)
     if not shapes:
         raise InputError(f"{source}: no parts: the drawing has no <polygon>, <rect> or <path>")
     parts: list[Part] = []
     bases: list[str] = []
     for shape in shapes:
-        part, is_base = _part(shape, source)
+        if budget is not None:
+            budget.check()
+        part, is_base = _part(shape, source, limits, budget)
         parts.append(part)
         if is_base:
             bases.append(part.name)
@@ -492,15 +578,21 @@ def loads_svg(text: str | bytes, source: str = "<string>") -> Assembly:
         listed = ", ".join(repr(b) for b in bases)
         raise InputError(f'{source}: more than one part has data-base="true": {listed}')
     name = root.get("data-name") or default_name(source)
-    return make_assembly(name, 2, parts, bases[0] if bases else None, source=source)
+    return make_assembly(name, 2, parts, bases[0] if bases else None, source=source, budget=budget)
 
 
-def load_svg(path: PathLike) -> Assembly:
+def load_svg(
+    path: PathLike, *, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+) -> Assembly:
     """Read an assembly from an SVG file (see the module docstring; y is flipped to point up).
 
     Parameters
     ----------
     path : str or os.PathLike
+    limits : Limits
+        See :func:`loads_svg`; ``max_bytes`` bounds the file.
+    budget : Budget or None
+        See :func:`loads_svg`.
 
     Returns
     -------
@@ -514,4 +606,4 @@ def load_svg(path: PathLike) -> Assembly:
         A missing or unreadable file, or any fault of the drawing; every message starts with
         the path.
     """
-    return loads_svg(read_source(path), str(path))
+    return loads_svg(read_source(path, limits), str(path), limits=limits, budget=budget)

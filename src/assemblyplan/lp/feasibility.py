@@ -56,6 +56,9 @@ class FeasibilityResult:
         What was tried, in order (``"simplex:kOptimal"``, ``"ipm:kUnknown"``, ...).
     lp_calls : int
         LP runs made.
+    time_limited : bool
+        ``UNKNOWN`` because an LP stopped on its time limit (the rest of the chain was not
+        tried).
     """
 
     status: LPStatus
@@ -63,6 +66,7 @@ class FeasibilityResult:
     farkas: tuple[FloatArray, FloatArray] | None
     attempts: tuple[str, ...]
     lp_calls: int
+    time_limited: bool = False
 
 
 def _farkas_from_ray(
@@ -131,6 +135,9 @@ def solve_feasibility(
     for solver, presolve in (("simplex", False), ("ipm", True)):
         raw = be.solve(np.zeros(d), M, lo, up, solver=solver, presolve=presolve)
         attempts.append(f"{solver}:{raw.highs_status}")
+        if raw.time_limited:  # no time for the rest of the chain
+            calls = be.calls - calls0
+            return FeasibilityResult(LPStatus.UNKNOWN, None, None, tuple(attempts), calls, True)
         if raw.status is LPStatus.FEASIBLE and raw.x is not None:
             if check_point_unit(sys.A, sys.b, sys.A_eq, sys.b_eq, raw.x, tol):
                 return FeasibilityResult(
@@ -161,6 +168,7 @@ def feasible_point(
     *,
     tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
+    time_limit: float | None = None,
 ) -> FeasibilityResult:
     """Is ``{x : A x >= b, A_eq x = b_eq}`` nonempty? A certified answer.
 
@@ -176,6 +184,9 @@ def feasible_point(
         Their right-hand sides (``None``: zero).
     tol : Tolerance
     backend : HighsBackend or None
+    time_limit : float or None
+        Seconds for the LPs together (:meth:`HighsBackend.limit`); stopped by it, the status is
+        ``UNKNOWN`` with ``time_limited`` set.
 
     Returns
     -------
@@ -188,7 +199,9 @@ def feasible_point(
         On wrong shapes or non-finite input.
     """
     sys = normalise(A, b, A_eq, b_eq, tol)
-    res = solve_feasibility(sys, tol, backend)
+    be = backend if backend is not None else default_backend()
+    with be.limit(time_limit):
+        res = solve_feasibility(sys, tol, be)
     if res.farkas is None:
         return res
     if sys.zero_violation is not None:

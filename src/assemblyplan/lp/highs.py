@@ -9,6 +9,15 @@ when they change, and returns a :class:`RawSolution` whose status went through t
 ``(0, None)`` default of ``linprog``). Nothing here is trusted: callers check every answer against
 its certificate (:mod:`assemblyplan.lp.certificates`).
 
+**Time limits.** A solve can be bounded by ``time_limit`` seconds, and a group of solves (the
+fallback chain of one test) by :meth:`HighsBackend.limit`, which sets a deadline for every solve
+inside it. HiGHS compares its ``time_limit`` option with its run clock, which adds up over all
+runs of one ``Highs`` object (ERGO-Code/HiGHS#1477), so the option is set to that clock plus the
+seconds left; without a limit it stays infinite and is not touched (the option is set only when
+it changes: no cost per call). A solve stopped by its limit has HiGHS status ``kTimeLimit``,
+status ``UNKNOWN`` and :attr:`RawSolution.time_limited`; a solve asked for after the deadline is
+not run and answers the same. The backend counts them (:attr:`HighsBackend.time_limited`).
+
 Examples
 --------
 >>> import numpy as np
@@ -19,11 +28,19 @@ Examples
 ('feasible', True)
 >>> be.solve(np.zeros(1), np.array([[1.0], [-1.0]]), np.array([1.0, 0.0])).status.value
 'infeasible'
+>>> with be.limit(0.0):  # past the deadline: not run
+...     late = be.solve(np.zeros(1), np.array([[1.0]]), np.array([1.0]))
+>>> late.status.value, late.highs_status, late.time_limited, be.time_limited
+('unknown', 'kTimeLimit', True, 1)
 """
 
 from __future__ import annotations
 
+import math
 import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -34,7 +51,7 @@ from assemblyplan.errors import SolverError
 from assemblyplan.lp.status import LPStatus, status_from_highs
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["HighsBackend", "RawSolution", "default_backend"]
+__all__ = ["TIME_LIMIT_STATUS", "HighsBackend", "RawSolution", "default_backend"]
 
 FloatArray = NDArray[np.float64]
 
@@ -65,6 +82,15 @@ class RawSolution:
     row_dual: FloatArray | None
     dual_ray: FloatArray | None
     objective: float
+
+    @property
+    def time_limited(self) -> bool:
+        """Whether the solve stopped on its time limit (or was not run: no time was left)."""
+        return self.highs_status == TIME_LIMIT_STATUS
+
+
+TIME_LIMIT_STATUS = "kTimeLimit"
+"""HiGHS' model status of a solve stopped by its time limit."""
 
 
 class HighsBackend:
@@ -100,12 +126,17 @@ class HighsBackend:
         self._bounds: dict[int, tuple[FloatArray, FloatArray, NDArray[np.int32]]] = {}
         self._options: dict[str, Any] = {}
         self._set("threads", 1)
+        self._set("time_limit", math.inf)
         # Callers pass unit rows: HiGHS' own scaling only costs time (measured 5-25% faster).
         self._set("simplex_scale_strategy", 0)
         self._set("primal_feasibility_tolerance", tol.feasibility / 10)
         self._set("dual_feasibility_tolerance", tol.dual / 10)
         self.calls = 0
         """Number of LP runs made by this backend."""
+        self.time_limited = 0
+        """Number of solves stopped by their time limit (or not run: no time was left)."""
+        self.deadline: float | None = None
+        """``time.perf_counter()`` time by which every solve must stop (:meth:`limit`)."""
 
     def _free(self, k: int) -> tuple[FloatArray, FloatArray, NDArray[np.int32]]:
         """Cached (-inf, +inf, zero integrality) arrays of length ``k`` (never written to)."""
@@ -122,6 +153,30 @@ class HighsBackend:
             self._h.setOptionValue(name, value)
             self._options[name] = value
 
+    @contextmanager
+    def limit(self, seconds: float | None) -> Iterator[HighsBackend]:
+        """Bound every solve inside the ``with`` block: they stop ``seconds`` from now.
+
+        ``None`` adds no limit; an enclosing limit that is tighter stays. The deadline of
+        before is restored on leaving the block.
+        """
+        before = self.deadline
+        if seconds is not None:
+            mine = time.perf_counter() + max(float(seconds), 0.0)
+            self.deadline = mine if before is None else min(before, mine)
+        try:
+            yield self
+        finally:
+            self.deadline = before
+
+    def out_of_time(self) -> bool:
+        """Whether the deadline of :meth:`limit` has passed; counted in :attr:`time_limited`
+        (a caller that stops work on it has been stopped by the time limit)."""
+        if self.deadline is None or time.perf_counter() < self.deadline:
+            return False
+        self.time_limited += 1
+        return True
+
     def solve(
         self,
         c: FloatArray,
@@ -135,6 +190,7 @@ class HighsBackend:
         solver: str = "simplex",
         presolve: bool = False,
         want_ray: bool = True,
+        time_limit: float | None = None,
     ) -> RawSolution:
         """Solve one LP.
 
@@ -156,6 +212,9 @@ class HighsBackend:
             HiGHS presolve (off by default: faster on small LPs, and dual rays need it off).
         want_ray : bool
             Ask for a dual ray when the LP is infeasible.
+        time_limit : float or None
+            Seconds this solve may take (also bounded by the deadline of :meth:`limit`).
+            Stopped by it, the status is ``UNKNOWN`` and ``time_limited`` is true.
 
         Returns
         -------
@@ -166,6 +225,17 @@ class HighsBackend:
         start = np.zeros(n + 1, dtype=np.int32)
         np.cumsum(mask.sum(axis=1), out=start[1:])
         cols = np.nonzero(mask)[1].astype(np.int32)
+        left = time_limit
+        if self.deadline is not None:
+            until = self.deadline - time.perf_counter()
+            left = until if left is None else min(left, until)
+        if left is None:
+            self._set("time_limit", math.inf)
+        elif left <= 0:
+            self.time_limited += 1
+            return RawSolution(LPStatus.UNKNOWN, TIME_LIMIT_STATUS, None, None, None, math.nan)
+        else:  # HiGHS' run clock adds up over the runs of this object
+            self._set("time_limit", self._h.getRunTime() + left)
         free = self._free(d)
         self._set("solver", solver)
         self._set("presolve", "on" if presolve else "off")
@@ -196,6 +266,8 @@ class HighsBackend:
         if known is None:
             known = self._statuses[code] = (code.name, status_from_highs(code.name))
         name, status = known
+        if name == TIME_LIMIT_STATUS:
+            self.time_limited += 1
         if status is LPStatus.FEASIBLE:
             sol = h.getSolution()
             return RawSolution(

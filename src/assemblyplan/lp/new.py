@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.lp.certificates import check_bounded_unit, check_direction_unit
 from assemblyplan.lp.highs import HighsBackend, RawSolution, default_backend
-from assemblyplan.lp.outcome import HomogeneousOutcome, UStatus
+from assemblyplan.lp.outcome import TIME_LIMIT, HomogeneousOutcome, UStatus
 from assemblyplan.lp.rank import RankMethod, rank_step
 from assemblyplan.lp.status import LPStatus
 from assemblyplan.lp.system import LinearSystem
@@ -166,7 +166,8 @@ def step3(
     """Step 3 with its fallbacks; assumes full rank. Returns (verdict, u, z, w, attempts).
 
     The form asked for runs first (dual simplex, presolve off), then the others in the order
-    stiemke, box, equality, and last the box LP with the interior-point solver.
+    stiemke, box, equality, and last the box LP with the interior-point solver; a solve stopped
+    by its time limit ends the chain (undecided).
     """
     plan = [(lp_form, "simplex")]
     plan += [(f, "simplex") for f in LP_FORMS if f != lp_form]
@@ -178,6 +179,8 @@ def step3(
         attempts.append(f"{form}/{solver}:{raw.highs_status}" + ("" if verdict else "(rejected)"))
         if verdict:
             return verdict, u, z, w, attempts
+        if raw.time_limited:  # no time for the fallbacks
+            break
     return "", None, None, None, attempts
 
 
@@ -236,6 +239,14 @@ def new_test(
                 seconds=seconds,
                 attempts=tuple(attempts),
             )
+    if be.out_of_time():  # no time for the factorisation (nor for the LP)
+        return HomogeneousOutcome(
+            UStatus.UNKNOWN,
+            decided_by=TIME_LIMIT,
+            feasibility_tests=tests,
+            seconds=seconds,
+            attempts=tuple(attempts),
+        )
     t = time.perf_counter()
     rs = rank_step(sys.stacked(), tol, rank_method)
     seconds["rank"] = time.perf_counter() - t

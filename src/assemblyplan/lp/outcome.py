@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "TIME_LIMIT",
     "BoundedCertificate",
     "EmptyCertificate",
     "HomogeneousOutcome",
@@ -25,6 +26,9 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+TIME_LIMIT = "time_limit"
+"""``UnboundednessStats.decided_by`` of a test stopped by its time limit."""
 
 
 class UStatus(Enum):
@@ -39,7 +43,8 @@ class UStatus(Enum):
     NUMERICAL = "numerical"
     """Every formulation tried failed or gave an answer whose certificate did not check."""
     UNKNOWN = "unknown"
-    """A budget (``max_feasibility_tests``) ran out before a decision."""
+    """A budget ran out before a decision: ``max_feasibility_tests``, or the time limit
+    (then ``stats.decided_by`` is ``"time_limit"``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,7 +85,8 @@ class UnboundednessStats:
         All LP runs, retries and the point LP included.
     decided_by : str
         ``"rank"`` (step 1), ``"combined_direction"`` (step 2, ``a* = 0``), ``"lp"`` (step 3),
-        ``"simple"``, ``"point"`` (the cell is empty), or ``"none"``.
+        ``"simple"``, ``"point"`` (the cell is empty), ``"time_limit"`` (an LP stopped on the
+        time limit and nothing was decided: status ``UNKNOWN``), or ``"none"``.
     rank : int
         Numerical rank of ``[A; A_eq]`` (-1 when not computed).
     seconds : dict of str to float
@@ -123,6 +129,11 @@ class UnboundednessResult:
     def unbounded(self) -> bool:
         """Whether the status is ``UNBOUNDED``."""
         return self.status is UStatus.UNBOUNDED
+
+    @property
+    def time_limited(self) -> bool:
+        """Whether the test was left undecided because its time limit ran out."""
+        return self.status is UStatus.UNKNOWN and self.stats.decided_by == TIME_LIMIT
 
 
 @dataclass(frozen=True, slots=True)

@@ -34,7 +34,7 @@ from assemblyplan.lp.certificates import (
     full_column_rank,
 )
 from assemblyplan.lp.highs import HighsBackend, default_backend
-from assemblyplan.lp.outcome import HomogeneousOutcome, UStatus
+from assemblyplan.lp.outcome import TIME_LIMIT, HomogeneousOutcome, UStatus
 from assemblyplan.lp.status import LPStatus
 from assemblyplan.lp.system import LinearSystem
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
@@ -158,6 +158,14 @@ def simple_test(
                     presolve=presolve,
                 )
                 attempts.append(f"e{i}{'+' if s > 0 else '-'}/{solver}:{raw.highs_status}")
+                if raw.time_limited:  # no time left for the other tests
+                    return HomogeneousOutcome(
+                        UStatus.UNKNOWN,
+                        decided_by=TIME_LIMIT,
+                        feasibility_tests=tests,
+                        seconds={"lp": time.perf_counter() - t0},
+                        attempts=tuple(attempts),
+                    )
                 if raw.status is LPStatus.FEASIBLE and raw.x is not None:
                     u = raw.x / float(np.linalg.norm(raw.x))
                     if check_direction_unit(A, E, u, tol):

@@ -54,6 +54,7 @@ from assemblyplan.lp.feasibility import solve_feasibility
 from assemblyplan.lp.highs import HighsBackend, default_backend
 from assemblyplan.lp.new import LP_FORMS, new_test
 from assemblyplan.lp.outcome import (
+    TIME_LIMIT,
     BoundedCertificate,
     EmptyCertificate,
     UnboundednessResult,
@@ -63,7 +64,7 @@ from assemblyplan.lp.outcome import (
 from assemblyplan.lp.rank import RANK_METHODS, RankMethod
 from assemblyplan.lp.simple import simple_test
 from assemblyplan.lp.status import LPStatus
-from assemblyplan.lp.system import normalise
+from assemblyplan.lp.system import LinearSystem, normalise
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["METHODS", "check_result", "unboundedness_test"]
@@ -90,6 +91,7 @@ def unboundedness_test(
     max_feasibility_tests: int | None = None,
     tol: Tolerance = DEFAULT_TOLERANCE,
     backend: HighsBackend | None = None,
+    time_limit: float | None = None,
 ) -> UnboundednessResult:
     """Does the cell ``{x : A x >= b, A_eq x = b_eq}`` contain a ray? A certified answer.
 
@@ -121,6 +123,11 @@ def unboundedness_test(
     tol : Tolerance
     backend : HighsBackend or None
         LP back end; defaults to the calling thread's shared one.
+    time_limit : float or None
+        Seconds for all the LPs of the test together (:meth:`HighsBackend.limit`). When one
+        stops on it and nothing is decided, the status is ``UNKNOWN`` with
+        ``stats.decided_by == "time_limit"`` (:attr:`UnboundednessResult.time_limited`): never a
+        decided status. ``None``: no limit of its own (an enclosing ``backend.limit`` holds).
 
     Returns
     -------
@@ -138,6 +145,53 @@ def unboundedness_test(
     t_start = time.perf_counter()
     sys = normalise(A, b, A_eq, b_eq, tol)
     be = backend if backend is not None else default_backend()
+    limited0 = be.time_limited
+    with be.limit(time_limit):
+        result = _test(
+            sys,
+            A,
+            b,
+            b_eq,
+            method,
+            feasibility_first,
+            rank_method,
+            lp_form,
+            max_feasibility_tests,
+            tol,
+            be,
+            t_start,
+        )
+    undecided = result.status in (UStatus.NUMERICAL, UStatus.UNKNOWN)
+    if undecided and be.time_limited > limited0:
+        st = result.stats
+        stats = UnboundednessStats(
+            st.method,
+            st.feasibility_tests,
+            st.lp_calls,
+            TIME_LIMIT,
+            st.rank,
+            st.seconds,
+            st.attempts,
+        )
+        return UnboundednessResult(UStatus.UNKNOWN, None, result.point, None, stats)
+    return result
+
+
+def _test(
+    sys: LinearSystem,
+    A: Any,
+    b: Any,
+    b_eq: Any,
+    method: str,
+    feasibility_first: bool,
+    rank_method: RankMethod,
+    lp_form: str,
+    max_feasibility_tests: int | None,
+    tol: Tolerance,
+    be: HighsBackend,
+    t_start: float,
+) -> UnboundednessResult:
+    """:func:`unboundedness_test` on the normalised system ``sys``."""
     calls0 = be.calls
     seconds: dict[str, float] = {}
     point = None

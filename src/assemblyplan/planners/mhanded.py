@@ -23,6 +23,11 @@ over the pairs of (disjunctions of) convex cones, compiled by
    that already satisfies the remaining disjunctions ends the search. Both are exhaustive when
    they answer "interlocked"; a budget that runs out answers "unknown".
 
+**Time.** Every LP (the unboundedness tests, the heuristic's, the certificate's) is bounded by
+the time the budget has left (a HiGHS time limit per solve, :meth:`HighsBackend.limit`); one
+stopped by it ends the search with "unknown" for reason ``time_limit``, never
+``undecided_lp``, which is kept for LPs the solver could not decide.
+
 The answer is a velocity per part; parts of equal velocity form groups, and the number of hands
 is the number of groups that move relative to the base (groups minus one). ``min_hands``
 searches for the fewest hands of any one-shot separating motion (:func:`min_hands_search`).
@@ -173,19 +178,31 @@ def _satisfies(system: MHandedSystem, pair: PairConstraint, x: FloatArray, tol: 
 
 
 class _Tester:
-    """Unboundedness tests of cells, counted against the budget."""
+    """Unboundedness tests of cells, counted against the budget.
+
+    Each test's LPs are bounded by the time the budget has left; a test left undecided
+    because that time ran out raises :class:`~assemblyplan.budget.Exhausted` (reason
+    ``time_limit``), so that the answer is "unknown" for the time, not for the solver.
+    """
 
     def __init__(
-        self, system: MHandedSystem, method: str, tol: Tolerance, backend: HighsBackend
+        self,
+        system: MHandedSystem,
+        method: str,
+        tol: Tolerance,
+        backend: HighsBackend,
+        budget: Budget | None = None,
     ) -> None:
         self.system, self.method, self.tol, self.backend = system, method, tol, backend
+        self.budget = budget
         self.tests = 0
         self.numerical = 0
         self.bounded: BoundedCertificate | None = None
         """The Stiemke certificate of the last cell found bounded (``None`` for ``d = 0``)."""
 
     def test(self, A: FloatArray, E: FloatArray) -> tuple[str, FloatArray | None]:
-        """``("unbounded", u)``, ``("bounded", None)`` or ``("unknown", None)``."""
+        """``("unbounded", u)``, ``("bounded", None)`` or ``("unknown", None)``; raises
+        :class:`~assemblyplan.budget.Exhausted` when the time ran out during the test."""
         self.tests += 1
         self.bounded = None
         if self.system.d == 0:
@@ -200,6 +217,7 @@ class _Tester:
             method=self.method,
             tol=self.tol,
             backend=self.backend,
+            time_limit=None if self.budget is None else self.budget.time_left(),
         )
         if r.status is UStatus.UNBOUNDED:
             return "unbounded", r.direction
@@ -207,6 +225,8 @@ class _Tester:
             if isinstance(r.certificate, BoundedCertificate):
                 self.bounded = r.certificate
             return "bounded", None
+        if r.time_limited:
+            raise Exhausted(Reason.TIME_LIMIT)
         self.numerical += 1
         return "unknown", None
 
@@ -364,18 +384,29 @@ def _heuristic(
     pairs: list[PairConstraint],
     tol: Tolerance,
     backend: HighsBackend,
+    budget: Budget | None = None,
 ) -> tuple[list[PairConstraint], int]:
-    """Drop the disjunctive pairs whose constraint the convex cell already implies (§4.2.1)."""
+    """Drop the disjunctive pairs whose constraint the convex cell already implies (§4.2.1).
+
+    ``budget`` is checked per pair and bounds every LP by the time it has left; an LP stopped
+    by that time raises :class:`~assemblyplan.budget.Exhausted`."""
     left = []
     calls = 0
     for pair in pairs:
+        if budget is not None:
+            budget.check()
         L = system.relative_map(pair.i, pair.j)
         settled = False
         for cone in pair.rel_cones:
             ok = True
             for row in cone:
                 calls += 1
-                if implied_inequality(A, E, row @ L, tol, backend).value != "feasible":
+                stopped = backend.time_limited
+                with backend.limit(None if budget is None else budget.time_left()):
+                    got = implied_inequality(A, E, row @ L, tol, backend)
+                if backend.time_limited > stopped:
+                    raise Exhausted(Reason.TIME_LIMIT)
+                if got.value != "feasible":
                     ok = False
                     break
             if ok:
@@ -622,8 +653,12 @@ def _decide(
         res = MHandedResult(verdict, stats=stats, reason=reason)
         if verdict == "interlocked" and tree is not None:
             t = time.perf_counter()
-            res.certificate = tree.certificate(base_blocks)
+            stopped = be.time_limited
+            with be.limit(budget.time_left()):  # the certificate's LPs too
+                res.certificate = tree.certificate(base_blocks)
             seconds["certificate"] = time.perf_counter() - t
+            if res.certificate is None and be.time_limited > stopped:
+                tree.failed = "the time limit ran out while it was written"
             if res.certificate is None:
                 stats["certificate"] = tree.failed
         if verdict == "disassemblable":
@@ -639,7 +674,7 @@ def _decide(
     base_blocks = [p.alternatives[0] for p in convex]
     if extra_equalities is not None and len(extra_equalities):
         base_blocks.append((np.zeros((0, d)), extra_equalities))
-    tester = _Tester(system, unbounded_test, tol, be)
+    tester = _Tester(system, unbounded_test, tol, be, budget)
     tree = _Tree(system, tester) if certify else None
     if len(system.names) < 2:
         if tree is not None:  # no velocity at all (d = 0): nothing to prove
@@ -672,7 +707,7 @@ def _decide(
     if heuristic:
         t = time.perf_counter()
         before = len(disjunctive)
-        disjunctive, _ = _heuristic(system, A, E, disjunctive, tol, be)
+        disjunctive, _ = _heuristic(system, A, E, disjunctive, tol, be, budget)
         stats["heuristic_settled"] = before - len(disjunctive)
         seconds["heuristic"] = time.perf_counter() - t
     t = time.perf_counter()

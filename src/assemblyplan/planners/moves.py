@@ -300,13 +300,17 @@ def _crossing(g: int, incident: list[list[tuple[int, int, int]]], k: int) -> lis
 
 def _lattice(system: TranslationalSystem, boxes: _Boxes) -> int | None:
     """``m`` such that every box face (from the assembly's centre) and start offset is a whole
-    multiple of ``1 / m`` user units, if one of :data:`LATTICE_DIVISIONS` fits."""
+    multiple of ``1 / m`` user units, if one of :data:`LATTICE_DIVISIONS` fits and the step is
+    no longer than the smallest obstacle (parts of 1e-9 units are not on the unit lattice)."""
     values = np.concatenate([boxes.lo.ravel(), boxes.hi.ravel(), system.start, system.fixed])
+    extent = float((boxes.hi - boxes.lo).min(initial=np.inf))
     for m in LATTICE_DIVISIONS:
-        v = values / _unit(system, m)
+        unit = _unit(system, m)
+        v = values / unit
         if (
             np.abs(v - np.round(v)).max(initial=0.0) <= system.tol.integral
             and np.abs(v).max(initial=0) < LATTICE_RANGE
+            and extent / unit >= 1 - system.tol.integral  # the step resolves every obstacle
         ):
             return m
     return None

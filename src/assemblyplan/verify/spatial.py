@@ -12,13 +12,17 @@ so its face normals are those of the piece and ``d x e`` (``d`` the motion, ``e`
 the piece), and its edges are the piece's and ``d``. Projected on those, on the other piece's
 face normals and on the cross products of the two edge sets, the least overlap of the two
 intervals is the penetration depth (positive exactly when the interiors meet). A pair of parts
-collides when some pair of pieces penetrates by more than the verifier's contact depth
-(:class:`~assemblyplan.verify.thresholds.VerifyTolerance`, ``tol.contact`` times the size of
-the assembly); touching and sliding contact have depth 0. Part and piece bounding boxes skip
-far pairs; the projections of all candidate pairs of a step are computed in a few vectorised
-numpy calls, with the edge-edge axes only for pairs the face normals do not separate. The
-round-off cutoffs of the kernel (coplanar hull triangles, parallel edges, merged directions)
-are ``tol.roundoff``.
+collides when some pair of pieces penetrates by more than the pair's contact depth
+(:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.depth`, ``tol.contact`` times the
+larger of the two parts' sizes, each the diagonal of the part's own bounding box); touching and
+sliding contact have depth 0. Every pair is decided **in its own frame**: the pieces of each
+part are kept relative to the centre of the part's bounding box, and part ``i`` is placed in
+the frame of part ``j`` by the difference of the two centres plus the relative offset, so the
+projections are of the size of the two parts and their relative motion, wherever the assembly
+lies and whatever else it holds. Part and piece bounding boxes skip far pairs; the projections
+of all candidate pairs of a step are computed in a few vectorised numpy calls, with the
+edge-edge axes only for pairs the face normals do not separate. The round-off cutoffs of the
+kernel (coplanar hull triangles, parallel edges, merged directions) are ``tol.roundoff``.
 
 Examples
 --------
@@ -32,6 +36,8 @@ Examples
 >>> one, zero = np.array([1]), np.zeros((1, 3))
 >>> problems, solids.collisions(one, one - 1, zero, np.array([[-0.25, 0.0, 0.0]]), vt)
 ([], [(0, 0.25)])
+>>> solids.centre.tolist(), solids.size.round(6).tolist()
+([[0.5, 0.5, 0.5], [1.5, 0.5, 0.5]], [1.732051, 1.732051])
 """
 
 from __future__ import annotations
@@ -217,7 +223,7 @@ def _sat_depths(
     eb: FloatArray,
     r0: FloatArray,
     r1: FloatArray,
-    tol: float,
+    tol: float | FloatArray,
     axis_min: float,
 ) -> FloatArray:
     """Separating-axis test of ``H`` swept pieces against ``H`` pieces, ``(H,)`` depths.
@@ -230,7 +236,8 @@ def _sat_depths(
     ``a`` and ``d``. So the axes ``na``, ``nb``, ``d x ea``, ``ea x eb`` and ``d x eb`` contain
     every facet normal of ``S - b``: the least overlap over them is the exact penetration depth
     when positive, and non-positive exactly when the interiors are disjoint. The face normals
-    are tried first; only pairs they leave overlapping by more than ``tol`` get the edge-edge
+    are tried first; only pairs they leave overlapping by more than ``tol`` (one number or
+    ``(H,)``) get the edge-edge
     axes (their result is then exact; the others' is an upper bound, already ``<= tol``).
     Cross products shorter than ``axis_min`` are no axes.
     """
@@ -355,15 +362,17 @@ class _Pieces:
         return _Pieces(vpad, normals, edges, nv, nf, ne, lo, hi, vt.axis_min)
 
     def depths(
-        self, a: IntArray, b: IntArray, r0: FloatArray, r1: FloatArray, tol: float
+        self, a: IntArray, b: IntArray, r0: FloatArray, r1: FloatArray, tol: float | FloatArray
     ) -> FloatArray:
         """``(H,)`` penetration depths of pieces ``a`` swept from ``r0`` to ``r1`` (``(H, 3)``)
-        into pieces ``b`` (exact when above ``tol``, otherwise at most ``tol``).
+        into pieces ``b`` (exact when above ``tol``, one number or one per pair, otherwise at
+        most ``tol``).
 
         Pairs are sorted by size and screened in chunks padded to the largest piece of each
         chunk, so one big piece does not inflate the arrays of all the small ones.
         """
         out = np.empty(len(a))
+        limit = np.broadcast_to(np.asarray(tol, dtype=np.float64), (len(a),))
         cost = (self.nv[a] + self.nv[b]) * (
             self.nf[a] + self.nf[b] + self.ne[a] * (self.ne[b] + 1) + self.ne[b]
         )
@@ -382,26 +391,40 @@ class _Pieces:
             nb = self.normals[bc, : int(self.nf[bc].max())]
             ea = self.edges[ac, : int(self.ne[ac].max())]
             eb = self.edges[bc, : int(self.ne[bc].max())]
-            out[c] = _sat_depths(va, na, ea, vb, nb, eb, r0[c], r1[c], tol, self.axis_min)
+            out[c] = _sat_depths(va, na, ea, vb, nb, eb, r0[c], r1[c], limit[c], self.axis_min)
             i = j
         return out
 
 
 @dataclass(frozen=True, eq=False)
 class SpatialGeometry:
-    """The spatial kernel: convex pieces of all 3D parts in their input placement, with boxes.
+    """The spatial kernel: convex pieces of all 3D parts, each part in its own frame, with boxes.
 
     Built by :meth:`build` (which also reports malformed input); :meth:`collisions` answers for
-    one straight-line step of many pairs of parts, and ``lo``/``hi`` (each part's bounding box)
-    serve the escape's clear time.
+    one straight-line step of many pairs of parts. ``centre`` (each part's bounding-box centre
+    in the input placement) places the parts; ``llo``/``lhi`` (each part's bounding box
+    relative to its centre) and ``size`` (its diagonal) serve the thresholds and the escape's
+    clear time; ``lo``/``hi`` are the boxes in the input placement.
     """
 
     measure: ClassVar[str] = "penetrate by depth"  # how a collision's size is reported
 
-    pieces: _Pieces
+    pieces: _Pieces  # vertices relative to their part's centre
     start: IntArray  # (k + 1,) pieces of part p are start[p]:start[p + 1]
-    lo: FloatArray  # (k, 3) bounding box of each part
-    hi: FloatArray
+    centre: FloatArray  # (k, 3) centre of each part's bounding box (input placement)
+    size: FloatArray  # (k,) diagonal of each part's bounding box
+    llo: FloatArray  # (k, 3) bounding box of each part, relative to its centre
+    lhi: FloatArray
+
+    @property
+    def lo(self) -> FloatArray:
+        """``(k, 3)`` lower corners of the parts' bounding boxes in the input placement."""
+        return self.centre + self.llo
+
+    @property
+    def hi(self) -> FloatArray:
+        """``(k, 3)`` upper corners of the parts' bounding boxes in the input placement."""
+        return self.centre + self.lhi
 
     @staticmethod
     def build(parts: Sequence[Part], vt: VerifyTolerance) -> tuple[SpatialGeometry, list[str]]:
@@ -409,9 +432,9 @@ class SpatialGeometry:
         problems: list[str] = []
         points: list[FloatArray] = []
         hulls: list[_Hull] = []
-        counts = []
+        owner: list[int] = []
         cache: dict[tuple[int, bytes], _Hull | None] = {}  # translates of a piece share a hull
-        for part in parts:
+        for p, part in enumerate(parts):
             before, faults = len(hulls), len(problems)
             for k, piece in enumerate(part.pieces):
                 where = f"part {part.name}, piece {k}"
@@ -432,37 +455,52 @@ class SpatialGeometry:
                     if h is not None:  # a flat piece has no interior: nothing can enter it
                         points.append(pts)
                         hulls.append(h)
-            counts.append(len(hulls) - before)
-            if counts[-1] == 0 and len(problems) == faults:
+                        owner.append(p)
+            if len(hulls) == before and len(problems) == faults:
                 problems.append(
                     f"part {part.name} has no solid piece (a convex piece spanning a volume) "
                     f"to verify against"
                 )
-        pieces = _Pieces.build(points, hulls, vt)
+        k = len(parts)
+        counts = np.bincount(np.array(owner, dtype=np.intp), minlength=k)
         start = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)
-        lo, hi = np.zeros((len(parts), 3)), np.zeros((len(parts), 3))
-        for p in range(len(parts)):  # a part without pieces is reported; its box is unused
+        plo = np.array([pts.min(axis=0) for pts in points]).reshape(-1, 3)
+        phi = np.array([pts.max(axis=0) for pts in points]).reshape(-1, 3)
+        lo, hi = np.zeros((k, 3)), np.zeros((k, 3))
+        for p in range(k):  # a part without pieces is reported; its box is unused
             if start[p + 1] > start[p]:
-                lo[p] = pieces.lo[start[p] : start[p + 1]].min(axis=0)
-                hi[p] = pieces.hi[start[p] : start[p + 1]].max(axis=0)
-        return SpatialGeometry(pieces, start, lo, hi), problems
+                lo[p] = plo[start[p] : start[p + 1]].min(axis=0)
+                hi[p] = phi[start[p] : start[p + 1]].max(axis=0)
+        centre = (lo + hi) / 2
+        local = [pts - centre[o] for pts, o in zip(points, owner, strict=True)]
+        pieces = _Pieces.build(local, hulls, vt)
+        size = np.linalg.norm(hi - lo, axis=1)
+        geo = SpatialGeometry(
+            pieces, start, centre, np.where(size > 0.0, size, 1.0), lo - centre, hi - centre
+        )
+        return geo, problems
 
     def penetration(
-        self, pi: IntArray, pj: IntArray, r0: FloatArray, r1: FloatArray, tol: float
+        self, pi: IntArray, pj: IntArray, r0: FloatArray, r1: FloatArray, tol: float | FloatArray
     ) -> FloatArray:
         """Deepest penetration of each pair when part ``pi[p]`` moves from ``r0[p]`` to ``r1[p]``
         relative to part ``pj[p]`` (``(P,)`` parts, ``(P, 3)`` relative offsets): the maximum
         over pieces ``s`` of ``pi[p]`` and ``u`` of ``pj[p]`` of the depth of
-        ``hull(s + r0, s + r1)`` in ``u``. Exact when above ``tol``; ``-inf`` for a pair whose
-        boxes (swept, shrunk by ``tol``) do not meet: on a box axis the overlap is at most the
-        boxes' overlap, so such pairs cannot penetrate by more than ``tol``."""
+        ``hull(s + r0, s + r1)`` in ``u``, computed in the frame of ``pj[p]``. Exact when above
+        ``tol`` (one number or one per pair); ``-inf`` for a pair whose boxes (swept, shrunk by
+        ``tol``) do not meet: on a box axis the overlap is at most the boxes' overlap, so such
+        pairs cannot penetrate by more than ``tol``."""
         out = np.full(len(pi), -np.inf)
         if len(pi) == 0:
             return out
+        limit = np.broadcast_to(np.asarray(tol, dtype=np.float64), (len(pi),))
+        shift = self.centre[pi] - self.centre[pj]  # part i's centre in the frame of part j
+        r0, r1 = r0 + shift, r1 + shift
         rlo, rhi = np.minimum(r0, r1), np.maximum(r0, r1)
+        lim = limit[:, None]
         near = np.flatnonzero(
-            np.all(self.lo[pi] + rlo < self.hi[pj] - tol, axis=1)
-            & np.all(self.hi[pi] + rhi > self.lo[pj] + tol, axis=1)
+            np.all(self.llo[pi] + rlo < self.lhi[pj] - lim, axis=1)
+            & np.all(self.lhi[pi] + rhi > self.llo[pj] + lim, axis=1)
         )
         if len(near) == 0:
             return out
@@ -474,7 +512,7 @@ class SpatialGeometry:
             hi = max(
                 lo + 1, int(np.searchsorted(ends, ends[lo] - sizes[lo] + _PIECE_PAIRS, "right"))
             )
-            self._block(near[lo:hi], pi, pj, r0, r1, rlo, rhi, tol, out)
+            self._block(near[lo:hi], pi, pj, r0, r1, rlo, rhi, limit, out)
             lo = hi
         return out
 
@@ -487,10 +525,11 @@ class SpatialGeometry:
         r1: FloatArray,
         rlo: FloatArray,
         rhi: FloatArray,
-        tol: float,
+        tol: FloatArray,
         out: FloatArray,
     ) -> None:
-        """:meth:`penetration` for the pairs ``near`` (whose part boxes meet), into ``out``."""
+        """:meth:`penetration` for the pairs ``near`` (whose part boxes meet), into ``out``
+        (offsets already in the frame of ``pj``, ``tol`` one number per pair)."""
         first_i, first_j = self.start[pi[near]], self.start[pj[near]]
         ci = self.start[pi[near] + 1] - first_i
         cj = self.start[pj[near] + 1] - first_j
@@ -500,13 +539,14 @@ class SpatialGeometry:
         cjr = np.repeat(cj, sizes)
         a = np.repeat(first_i, sizes) + offset // cjr
         b = np.repeat(first_j, sizes) + offset % cjr
+        lim = tol[pair][:, None]
         keep = np.flatnonzero(
-            np.all(self.pieces.lo[a] + rlo[pair] < self.pieces.hi[b] - tol, axis=1)
-            & np.all(self.pieces.hi[a] + rhi[pair] > self.pieces.lo[b] + tol, axis=1)
+            np.all(self.pieces.lo[a] + rlo[pair] < self.pieces.hi[b] - lim, axis=1)
+            & np.all(self.pieces.hi[a] + rhi[pair] > self.pieces.lo[b] + lim, axis=1)
         )
         if len(keep):
             a, b, pair = a[keep], b[keep], pair[keep]
-            d = self.pieces.depths(a, b, r0[pair], r1[pair], tol)
+            d = self.pieces.depths(a, b, r0[pair], r1[pair], tol[pair])
             np.maximum.at(out, pair, d)
 
     def collisions(
@@ -514,6 +554,7 @@ class SpatialGeometry:
     ) -> list[tuple[int, float]]:
         """The pairs ``p`` (with their penetration depth) that collide when part ``pi[p]``
         moves from ``r0[p]`` to ``r1[p]`` relative to part ``pj[p]``: some pair of pieces
-        penetrates by more than ``vt.depth``."""
-        depth = self.penetration(pi, pj, r0, r1, vt.depth)
-        return [(int(p), float(depth[p])) for p in np.flatnonzero(depth > vt.depth).tolist()]
+        penetrates by more than the pair's contact depth ``vt.depth(size_i, size_j)``."""
+        limit = vt.depth(self.size[pi], self.size[pj])
+        depth = self.penetration(pi, pj, r0, r1, limit)
+        return [(int(p), float(depth[p])) for p in np.flatnonzero(depth > limit).tolist()]

@@ -12,16 +12,33 @@ belongs to the assembly (``plan.assembly``'s fingerprint, the root's parts, the 
 ``plan.stuck``), then walks the tree: every straight-line step of every node is swept by the
 planar (:mod:`assemblyplan.verify.planar`) or spatial (:mod:`assemblyplan.verify.spatial`)
 kernel, for all pairs of the node's parts (waypoints may move parts of one group relative to
-each other). The escape is checked as one more straight-line step (for pairs in different
-groups), from the last waypoint to the time ``T`` after which the bounding boxes of every two
-groups are disjoint on some axis on which they move apart or not at all (so they stay disjoint
-for ever); see :func:`clear_time`. Last, the verdict's negative claims are listed and re-checked
+each other). The escape is checked as one more straight-line step for every pair of parts in
+different groups, from the last waypoint to the time after which the bounding boxes of **those
+two parts** are disjoint on some axis on which they move apart or not at all (so they stay
+disjoint for ever); the node's clear time ``T`` (:func:`clear_time`, over the groups' boxes) is
+reported and bounds every pair's. Last, the verdict's negative claims are listed and re-checked
 by the plan's certificate (:mod:`assemblyplan.verify.claims`).
 
+Every decision is made per pair of parts in that pair's own frame, with thresholds relative to
+the two parts (:mod:`assemblyplan.verify.thresholds`): overlap area at most ``tol.contact``
+times the product of the parts' sizes (2D), penetration depth at most ``tol.contact`` times
+the larger size (3D), waypoints that must agree within ``tol.roundoff`` times the part's size
+and the numbers' magnitude. Nothing depends on the assembly's extent, its placement or its
+other parts. Escape velocities only give directions: each node's are divided by its largest
+speed first (the motion's path does not change; the reported clear time is in the plan's own
+velocities).
+
+Numbers float geometry cannot carry are failures, not answers: a waypoint coordinate of a part
+beyond ``1 / tol.roundoff`` times the part's size, escape velocities that are all zero, two
+groups whose velocities differ by round-off only (at most ``tol.roundoff`` times the node's
+largest speed), and a step whose relative positions are so large that their round-off exceeds
+the pair's contact depth where the two parts come close
+(:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.roundoff_bound`).
+
 Every fault is a failure message, never an exception: a plan made for another assembly,
-unknown or missing parts, vectors of the wrong dimension or not finite, a root that does not
-start in the input placement (all offsets equal), a child that does not start where its parent
-ended or that is not one of its parent's groups, a node without escape that is not in
+unknown or missing parts, vectors of the wrong dimension, not finite or too large, a root that
+does not start in the input placement (all offsets equal), a child that does not start where
+its parent ended or that is not one of its parent's groups, a node without escape that is not in
 ``plan.stuck``, a group with neither a child nor a ``stuck`` entry, a verdict the tree
 contradicts, a certificate that does not hold, and every colliding step, named by node, step,
 pair and overlap area (2D) or penetration depth (3D). An assembly of another dimension, or with
@@ -233,8 +250,13 @@ def _vector(v: Any, dim: int) -> FloatArray | str:
     return a
 
 
-def _offsets(run: _Run, w: Any, parts: Sequence[str], what: str) -> FloatArray | None:
-    """A waypoint or escape as a ``(k, D)`` array (rows in ``parts`` order), or None on failure."""
+def _offsets(
+    run: _Run, w: Any, parts: Sequence[str], what: str, waypoint: bool = True
+) -> FloatArray | None:
+    """A waypoint or escape as a ``(k, D)`` array (rows in ``parts`` order), or None on failure.
+
+    A waypoint's coordinates must lie within :meth:`VerifyTolerance.reach` of the part's size.
+    """
     if not isinstance(w, Mapping):
         run.failures.append(f"{what} is not a mapping from part names to vectors")
         return None
@@ -249,8 +271,20 @@ def _offsets(run: _Run, w: Any, parts: Sequence[str], what: str) -> FloatArray |
         if isinstance(v, str):
             run.failures.append(f"{what}: the vector of {p} {v}")
             ok = False
-        else:
-            rows.append(v)
+            continue
+        if waypoint:
+            size = float(run.geo.size[run.assembly.index(p)])
+            reach = float(run.vt.reach(size))
+            big = float(np.abs(v).max(initial=0.0))
+            if big > reach:
+                run.failures.append(
+                    f"{what}: the offset of {p} has a coordinate of magnitude {_fmt(big)}, "
+                    f"beyond {_fmt(reach)} (1 / tol.roundoff times the part's size "
+                    f"{_fmt(size)}): too far for float geometry"
+                )
+                ok = False
+                continue
+        rows.append(v)
     return np.array(rows).reshape(len(parts), run.assembly.dimension) if ok else None
 
 
@@ -299,7 +333,11 @@ def _parse(
         return None
     waypoints = [_offsets(run, w, parts, f"{name}, waypoint {s}") for s, w in enumerate(path)]
     escape_raw = getattr(node, "escape", None)
-    escape = None if escape_raw is None else _offsets(run, escape_raw, parts, f"{name}, escape")
+    escape = (
+        None
+        if escape_raw is None
+        else _offsets(run, escape_raw, parts, f"{name}, escape", waypoint=False)
+    )
     if len(run.failures) > before:
         return None
     path_arr = np.array(waypoints).reshape(len(path), len(parts), run.assembly.dimension)
@@ -314,24 +352,62 @@ def _sweep(
     parts: Sequence[str],
     a: IntArray,
     b: IntArray,
-    p0: FloatArray,
-    p1: FloatArray,
+    r0: FloatArray,
+    r1: FloatArray,
 ) -> None:
-    """Check the straight-line motion from positions ``p0`` to ``p1`` for node pairs ``(a, b)``."""
+    """Check the straight-line motion of node pairs ``(a, b)`` from relative offsets ``r0`` to
+    ``r1`` (``p_a - p_b``, ``(P, D)``).
+
+    A pair whose round-off bound exceeds its contact depth and whose boxes come within that
+    bound of each other cannot be decided: it is swept all the same (a collision found is
+    reported as one), and reported as undecidable when no collision is found.
+    """
     run.steps += 1
     if len(a) == 0:
         return
-    r0 = p0[a] - p0[b]
-    r1 = p1[a] - p1[b]
-    for p, amount in run.geo.collisions(idx[a], idx[b], r0, r1, run.vt):
+    geo, vt = run.geo, run.vt
+    ia, ib = idx[a], idx[b]
+    shift = geo.centre[ia] - geo.centre[ib]
+    magnitude = np.abs(np.concatenate([shift, r0, r1], axis=1)).max(axis=1)
+    si, sj = geo.size[ia], geo.size[ib]
+    bound = vt.roundoff_bound(magnitude, si, sj)
+    undecided: set[int] = set()
+    risky = np.flatnonzero(bound > vt.depth(si, sj))
+    if len(risky):
+        s0, s1 = r0[risky] + shift[risky], r1[risky] + shift[risky]
+        pad = bound[risky][:, None]
+        near = np.all(
+            geo.llo[ia[risky]] + np.minimum(s0, s1) - pad < geo.lhi[ib[risky]], axis=1
+        ) & np.all(geo.lhi[ia[risky]] + np.maximum(s0, s1) + pad > geo.llo[ib[risky]], axis=1)
+        undecided = set(risky[near].tolist())
+    for p, amount in geo.collisions(ia, ib, r0, r1, vt):
+        undecided.discard(p)
         run.failures.append(
-            f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} {run.geo.measure} "
+            f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} {geo.measure} "
             f"{_fmt(amount)}"
+        )
+    for p in sorted(undecided):
+        run.failures.append(
+            f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} cannot be checked "
+            f"to the contact tolerance: their relative position (magnitude "
+            f"{_fmt(float(magnitude[p]))}) is too large for parts of size "
+            f"{_fmt(float(max(si[p], sj[p])))} (round-off {_fmt(float(bound[p]))})"
         )
 
 
-def _mismatch(x: FloatArray, y: FloatArray, tol: float) -> bool:
-    return bool(np.max(np.abs(x - y)) > tol)
+def _pair_clear_times(
+    lo_a: FloatArray, hi_a: FloatArray, lo_b: FloatArray, hi_b: FloatArray, w: FloatArray
+) -> FloatArray:
+    """``(P,)`` times after which box ``a`` moving with velocity ``w`` relative to box ``b``
+    (``(P, D)`` each) is disjoint from it for ever: :func:`clear_time` for two boxes, vectorised
+    (finite for every ``w`` with a component that is not tiny: axes of tiny components
+    overflow to infinity, and the earliest axis counts)."""
+    with np.errstate(all="ignore"):
+        up = (hi_b - lo_a) / w
+        down = (lo_b - hi_a) / w
+    apart = (hi_a <= lo_b) | (hi_b <= lo_a)
+    t = np.where(w > 0, up, np.where(w < 0, down, np.where(apart, 0.0, np.inf)))
+    return np.maximum(t.min(axis=1), 0.0)
 
 
 def _node(
@@ -350,16 +426,19 @@ def _node(
     idx = np.array([run.assembly.index(p) for p in parts], dtype=np.intp)
     k = len(parts)
 
+    size = run.geo.size[idx]
     if parent is None:
-        drift = path[0] - path[0][:1]
-        if _mismatch(drift, np.zeros_like(drift), run.vt.match):
+        common = path[0][0]
+        if not all(
+            run.vt.agree(path[0][i], common, float(max(size[i], size[0]))) for i in range(k)
+        ):
             run.failures.append(
                 f"{name}, waypoint 0: the root must start in the input placement (every part "
                 f"at one common offset); got "
                 + ", ".join(f"{p} {path[0][i].tolist()}" for i, p in enumerate(parts))
             )
     elif start is not None:
-        bad = [i for i in range(k) if _mismatch(path[0][i], start[i], run.vt.match)]
+        bad = [i for i in range(k) if not run.vt.agree(path[0][i], start[i], float(size[i]))]
         if bad:
             run.failures.append(
                 f"{name}, waypoint 0: does not start where its parent ended: "
@@ -371,9 +450,11 @@ def _node(
 
     a, b = (x.astype(np.intp) for x in np.triu_indices(k, 1))
     if len(path) == 1:
-        _sweep(run, name, "waypoint 0", idx, parts, a, b, path[0], path[0])
+        r = path[0][a] - path[0][b]
+        _sweep(run, name, "waypoint 0", idx, parts, a, b, r, r)
     for s in range(1, len(path)):
-        _sweep(run, name, f"step {s - 1}->{s}", idx, parts, a, b, path[s - 1], path[s])
+        r0, r1 = path[s - 1][a] - path[s - 1][b], path[s][a] - path[s][b]
+        _sweep(run, name, f"step {s - 1}->{s}", idx, parts, a, b, r0, r1)
 
     children = tuple(getattr(node, "children", ()) or ())
     if escape is None:
@@ -389,20 +470,13 @@ def _node(
     for i, g in enumerate(group):
         members.setdefault(g, []).append(parts[i])
     last = path[-1]
+    speed = float(np.abs(escape).max(initial=0.0))
     if len(members) == 1 and k > 1:
-        run.failures.append(f"{name}, escape: every part has the same velocity; nothing separates")
+        what = "every velocity is zero" if speed == 0.0 else "every part has the same velocity"
+        run.failures.append(f"{name}, escape: {what}; nothing separates")
     T = 0.0
-    if len(members) > 1:
-        T, never = clear_time(run.geo.lo[idx] + last, run.geo.hi[idx] + last, escape, group)
-        if never is not None:
-            run.failures.append(
-                f"{name}, escape: groups ({', '.join(members[never[0]])}) and "
-                f"({', '.join(members[never[1]])}) never get clear of each other"
-            )
-        else:
-            apart = np.array([group[i] != group[j] for i, j in zip(a, b, strict=True)], bool)
-            step = f"escape (t <= {_fmt(T)})"
-            _sweep(run, name, step, idx, parts, a[apart], b[apart], last, last + T * escape)
+    if len(members) > 1:  # two different velocities: the largest speed is positive
+        T = _escape(run, name, idx, parts, a, b, last, escape, group, members)
     run.clear.append((parts, T))
 
     big = {frozenset(m): m for m in members.values() if len(m) > 1}
@@ -441,6 +515,63 @@ def _node(
     return T
 
 
+def _escape(
+    run: _Run,
+    name: str,
+    idx: IntArray,
+    parts: Sequence[str],
+    a: IntArray,
+    b: IntArray,
+    last: FloatArray,
+    velocity: FloatArray,
+    group: Sequence[int],
+    members: Mapping[int, Sequence[str]],
+) -> float:
+    """Check a node's escape ``velocity`` (of at least two groups) from the last waypoint
+    ``last``; return the node's clear time.
+
+    The velocities are scaled to largest speed 1 first; every pair of parts in different groups
+    is swept until its own boxes are clear for ever (never later than the node's clear time).
+    """
+    geo, vt = run.geo, run.vt
+    speed = float(np.abs(velocity).max())
+    u = velocity / speed
+    first = {g: i for i, g in reversed(list(enumerate(group)))}
+    labels = sorted(first)
+    before = len(run.failures)
+    for x, gx in enumerate(labels):
+        for gy in labels[x + 1 :]:
+            gap = float(np.abs(u[first[gx]] - u[first[gy]]).max())
+            if gap <= vt.roundoff:
+                run.failures.append(
+                    f"{name}, escape: groups ({', '.join(members[gx])}) and "
+                    f"({', '.join(members[gy])}) move at velocities equal up to round-off "
+                    f"(relative difference {_fmt(gap)}); they do not separate"
+                )
+    ref = geo.centre[idx[0]]  # the node's boxes in the frame of its first part
+    lo = geo.llo[idx] + (geo.centre[idx] - ref) + last
+    hi = geo.lhi[idx] + (geo.centre[idx] - ref) + last
+    with np.errstate(all="ignore"):  # groups equal up to round-off: their time overflows
+        T, never = clear_time(lo, hi, u, group)
+    if never is not None and len(run.failures) == before:
+        run.failures.append(
+            f"{name}, escape: groups ({', '.join(members[never[0]])}) and "
+            f"({', '.join(members[never[1]])}) never get clear of each other"
+        )
+    w_all = u[a] - u[b]
+    # pairs of one group do not move apart; pairs of groups equal up to round-off are reported
+    # above and not swept (their clear time may overflow)
+    apart = np.abs(w_all).max(axis=1, initial=0.0) > vt.roundoff
+    aa, bb, w = a[apart], b[apart], w_all[apart]
+    ia, ib = idx[aa], idx[bb]
+    r0 = last[aa] - last[bb]
+    shift = geo.centre[ia] - geo.centre[ib] + r0  # part a's centre in the frame of part b
+    t = _pair_clear_times(geo.llo[ia] + shift, geo.lhi[ia] + shift, geo.llo[ib], geo.lhi[ib], w)
+    step = f"escape (t <= {_fmt(T / speed)})"
+    _sweep(run, name, step, idx, parts, aa, bb, r0, r0 + t[:, None] * w)
+    return T / speed
+
+
 def _walk(
     assembly: Assembly, tree: Any, stuck: set[frozenset[str]], tol: Tolerance
 ) -> tuple[list[str], int, list[tuple[tuple[str, ...], float]], float | None]:
@@ -470,7 +601,7 @@ def _walk(
         geo, problems = SpatialGeometry.build(assembly.parts, VerifyTolerance.of(tol))
     if problems:  # bad pieces: nothing is swept
         return problems, 0, [], None
-    run = _Run(assembly, geo, stuck, VerifyTolerance.of(tol, assembly.scale))
+    run = _Run(assembly, geo, stuck, VerifyTolerance.of(tol))
     clear = _node(run, tree, None, None)
     return run.failures, run.steps, run.clear, clear
 
@@ -528,11 +659,15 @@ def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -
         ``assembly`` record against the assembly's :func:`fingerprint`, its verdict against
         the tree and its ``certificate`` (if any) by the certificate's checker.
     tol : Tolerance
-        Thresholds (:class:`~assemblyplan.verify.thresholds.VerifyTolerance`): ``tol.contact``
-        times the assembly's size (squared in 2D) is the largest overlap depth (area) of a pair
-        of parts in one straight-line motion accepted as contact, ``tol.roundoff`` times its
-        size the largest difference between waypoints that must agree (and ``tol.roundoff``
-        the cutoff of the spatial kernel's degenerate normals and axes).
+        Thresholds (:class:`~assemblyplan.verify.thresholds.VerifyTolerance`), all relative to
+        the parts involved (a part's size is its own bounding-box diagonal): ``tol.contact``
+        times the larger size of a pair of parts is the largest penetration depth (3D), times
+        the product of their sizes the largest overlap area (2D), accepted as contact in one
+        straight-line motion; ``tol.roundoff`` times a part's size (plus the values'
+        magnitude) the largest difference between waypoints that must agree, its inverse
+        times the part's size the largest waypoint coordinate, times the node's largest speed
+        the smallest difference of two groups' velocities (and ``tol.roundoff`` the cutoff of
+        the spatial kernel's degenerate normals and axes).
 
     Returns
     -------

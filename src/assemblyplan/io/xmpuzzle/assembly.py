@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.io.assembly_json import default_name
 from assemblyplan.io.burr_orientations import orientation
@@ -56,7 +57,7 @@ __all__ = [
 ]
 
 
-def voxel_boxes(cells: Any) -> list[list[int]]:
+def voxel_boxes(cells: Any, budget: Budget | None = None) -> list[list[int]]:
     """Merge unit cells into few pairwise disjoint axis-aligned boxes covering exactly them.
 
     Greedy maximal boxes: from the first uncovered cell (in the order z, y, x), grow along x,
@@ -66,6 +67,9 @@ def voxel_boxes(cells: Any) -> list[list[int]]:
     ----------
     cells : (n, 3) int array_like
         Min corners of unit cubes (repeats are ignored).
+    budget : Budget or None
+        Checked for every row of the grid (:class:`~assemblyplan.budget.Exhausted`
+        propagates).
 
     Returns
     -------
@@ -94,8 +98,10 @@ def voxel_boxes(cells: Any) -> list[list[int]]:
     boxes = []
     for z in range(nz):
         for y in range(ny):
-            for x in range(nx):
-                if not todo[x, y, z]:
+            if budget is not None:
+                budget.check()
+            for x in np.flatnonzero(todo[:, y, z]).tolist():
+                if not todo[x, y, z]:  # covered by a box grown from this row
                     continue
                 x1 = x + 1
                 while x1 < nx and todo[x1, y, z]:
@@ -126,7 +132,10 @@ def placed_cells(shape: Shape, placement: Placement) -> IntArray:
     [[5, 5, 4], [5, 5, 5]]
     """
     rel = shape.cells - np.array(shape.hotspot, dtype=np.int64)
-    out = rel @ orientation(placement.t).T + np.array(placement.position, dtype=np.int64)
+    rot = orientation(placement.t)
+    axis = np.argmax(rot != 0, axis=1)  # a rotation of the cube grid: a signed permutation
+    sign = rot[np.arange(3), axis]
+    out = rel[:, axis] * sign + np.array(placement.position, dtype=np.int64)
     return readonly(out, (3,))
 
 
@@ -209,7 +218,12 @@ def part_positions(
 
 
 def solution_assembly(
-    puzzle: Puzzle, problem: int = 0, solution: int = 0, *, skip_unplaced: bool = False
+    puzzle: Puzzle,
+    problem: int = 0,
+    solution: int = 0,
+    *,
+    skip_unplaced: bool = False,
+    budget: Budget | None = None,
 ) -> Assembly:
     """The 3D assembly of a stored solution: one part per placed piece, made of voxel boxes.
 
@@ -224,6 +238,9 @@ def solution_assembly(
         Indices from 0.
     skip_unplaced : bool
         Leave unplaced pieces out instead of refusing the solution.
+    budget : Budget or None
+        Checked between pieces and while they are merged into boxes and compared
+        (:class:`~assemblyplan.budget.Exhausted` propagates).
 
     Returns
     -------
@@ -263,6 +280,8 @@ not placed (pass skip_unplaced=True to leave it out)
     parts = []
     groups: dict[int, list[str]] = {}
     for piece, placement in zip(prob.pieces, sol.placements, strict=True):
+        if budget is not None:
+            budget.check()
         name = names[piece.index]
         if placement is None:
             if skip_unplaced:
@@ -275,7 +294,8 @@ not placed (pass skip_unplaced=True to leave it out)
         shape = puzzle.shapes[piece.shape]
         if len(shape.cells) == 0:
             raise fail(where, f"piece {piece.index} ({name!r}): shape {shape.id} has no cells")
-        parts.append(spatial_part(name, boxes=voxel_boxes(placed_cells(shape, placement))))
+        boxes = voxel_boxes(placed_cells(shape, placement), budget)
+        parts.append(spatial_part(name, boxes=boxes, budget=budget))
         if piece.group:
             groups.setdefault(piece.group, []).append(name)
     if not parts:
@@ -287,11 +307,16 @@ not placed (pass skip_unplaced=True to leave it out)
         parts,
         groups=[g for g in groups.values() if len(g) > 1],
         source=puzzle.source,
+        budget=budget,
     )
 
 
-def puzzle_assemblies(puzzle: Puzzle, problem: int = 0) -> Iterator[tuple[int, Assembly]]:
+def puzzle_assemblies(
+    puzzle: Puzzle, problem: int = 0, *, budget: Budget | None = None
+) -> Iterator[tuple[int, Assembly]]:
     """``(solution index, assembly)`` for every stored solution of a problem, in file order.
+
+    ``budget`` is passed to every :func:`solution_assembly`.
 
     Raises
     ------
@@ -317,6 +342,6 @@ it in BurrTools first)
 
     def generate() -> Iterator[tuple[int, Assembly]]:
         for sol in prob.solutions:
-            yield sol.index, solution_assembly(puzzle, problem, sol.index)
+            yield sol.index, solution_assembly(puzzle, problem, sol.index, budget=budget)
 
     return generate()

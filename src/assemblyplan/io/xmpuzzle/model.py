@@ -70,14 +70,31 @@ def fail(where: str, message: str) -> InputError:
 
 def info_tree(values: Sequence[int], pos: int = 0) -> tuple[Any, int]:
     """Parse ``<separationInfo>`` values (prefix order node, left, removed; 0 for none) from
-    ``pos``: ``(node, next position)``, node ``None`` or ``(states, left, removed)``."""
-    if pos >= len(values):
-        raise ValueError("the tree is incomplete")
-    if values[pos] == 0:
-        return None, pos + 1
-    left, pos2 = info_tree(values, pos + 1)
-    removed, pos3 = info_tree(values, pos2)
-    return (values[pos], left, removed), pos3
+    ``pos``: ``(node, next position)``, node ``None`` or ``(states, left, removed)``.
+
+    Read without recursion (a tree may have as many levels as the puzzle has pieces).
+
+    >>> info_tree([3, 2, 0, 0, 0])
+    ((3, (2, None, None), None), 5)
+    """
+    open_nodes: list[tuple[int, list[Any]]] = []  # (states, children read so far)
+    while True:
+        if pos >= len(values):
+            raise ValueError("the tree is incomplete")
+        states = values[pos]
+        pos += 1
+        if states != 0:
+            open_nodes.append((states, []))
+            continue
+        node: Any = None
+        while open_nodes:
+            open_nodes[-1][1].append(node)
+            if len(open_nodes[-1][1]) < 2:
+                break
+            done, (left, removed) = open_nodes.pop()
+            node = (done, left, removed)
+        else:
+            return node, pos
 
 
 # ---------------------------------------------------------------------------------------------

@@ -9,7 +9,12 @@ attribute, a voxel text of the wrong length or with a bad character, an unknown 
 orientation out of range, a wrong number of placements, an inconsistent separation tree.
 
 Reading snaps no coordinate (every number of the file is an integer), so it takes no
-:class:`~assemblyplan.tolerance.Tolerance`.
+:class:`~assemblyplan.tolerance.Tolerance`. It takes the limits of :mod:`assemblyplan.io.limits`:
+gzip is inflated in chunks and stops at ``max_bytes``, the XML is parsed incrementally (nesting,
+elements), every integer has at most ``max_digits`` digits and fits in 64 bits, positions are
+within ``max_coordinate``, a shape's grid (and all shapes' together) within ``max_cells``, a
+problem's pieces within ``max_parts`` (checked on the copy counts, before any copy is made),
+and counts are not negative. Separation trees are read without recursion.
 
 Conventions chosen here:
 
@@ -33,17 +38,26 @@ Examples
 
 from __future__ import annotations
 
-import gzip
-import re
 import xml.etree.ElementTree as ET
-import zlib
+from typing import Any
 
 import numpy as np
 
+from assemblyplan.budget import Budget
 from assemblyplan.io.assembly_json import PathLike, read_source
 from assemblyplan.io.burr_orientations import ORIENTATIONS
+from assemblyplan.io.limits import (
+    DEFAULT_LIMITS,
+    INT64_MAX,
+    INT64_MIN,
+    Limits,
+    digit_count,
+    gunzip_capped,
+    parse_xml,
+)
 from assemblyplan.io.xmpuzzle.model import (
     FREED,
+    IntArray,
     Piece,
     Placement,
     Problem,
@@ -68,53 +82,94 @@ _GRIDS = {
     3: "rhombic dodecahedra",
     4: "tetrahedra-octahedra",
 }
-_CELL = re.compile(r"([_#+])(\d*)")
 _GZIP_MAGIC = b"\x1f\x8b"
+_COLOUR_DIGITS = 18  # a colour number of more digits would not fit in int64
+_IS_SYMBOL = np.isin(np.arange(256), [ord("_"), ord("#"), ord("+")])
+_IS_DIGIT = np.isin(np.arange(256), np.arange(ord("0"), ord("9") + 1))
 
 
 # ---------------------------------------------------------------------------------------------
 # parsing helpers
 
 
-def _int(text: str, where: str, what: str) -> int:
+def _int(text: str, where: str, what: str, limits: Limits = DEFAULT_LIMITS) -> int:
+    """An integer of the file: at most ``max_digits`` digits and within int64."""
+    s = text.strip()
+    if len(s) > limits.max_digits:
+        n = digit_count(s)
+        if n > limits.max_digits:
+            raise fail(
+                where,
+                f"{what} has {n} digits ({s[:20]}...); the limit is {limits.max_digits} "
+                "(max_digits)",
+            )
     try:
-        return int(text.strip())
+        value = int(s)
     except ValueError:
-        raise fail(where, f"{what} must be an integer; got {text!r}") from None
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise fail(where, f"{what} must be an integer; got {shown!r}") from None
+    if not INT64_MIN <= value <= INT64_MAX:
+        raise fail(where, f"{what} is {value}, outside the 64-bit integers")
+    return value
 
 
-def _attr(elem: ET.Element, name: str, where: str, default: int | None = None) -> int:
+def _attr(
+    elem: ET.Element,
+    name: str,
+    where: str,
+    default: int | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> int:
     raw = elem.get(name)
     if raw is None or raw.strip() == "":
         if default is None:
             raise fail(where, f"<{elem.tag}> has no attribute {name!r}")
         return default
-    return _int(raw, where, f"attribute {name!r} of <{elem.tag}>")
+    return _int(raw, where, f"attribute {name!r} of <{elem.tag}>", limits)
 
 
-def _ints(text: str | None, where: str, what: str) -> list[int]:
-    out = []
-    for token in (text or "").split():
-        out.append(_int(token, where, f"every number of {what}"))
-    return out
+def _ints(text: str | None, where: str, what: str, limits: Limits = DEFAULT_LIMITS) -> list[int]:
+    return [_int(t, where, f"every number of {what}", limits) for t in (text or "").split()]
 
 
-def decode_text(data: bytes | str, source: str) -> tuple[ET.Element, str]:
-    """The root element and the encoding (``"utf-8"`` or ``"latin-1"``) of a file's bytes."""
+def _coordinates(values: Any, where: str, what: str, limits: Limits) -> None:
+    """Refuse positions beyond ``max_coordinate``."""
+    arr = np.asarray(values, dtype=np.int64)
+    if arr.size and int(np.abs(arr).max()) > limits.max_coordinate:
+        raise fail(
+            where,
+            f"{what} has the coordinate {int(arr.flat[np.abs(arr).argmax()])}, too large: the "
+            f"limit is {limits.max_coordinate:g} in absolute value (max_coordinate)",
+        )
+
+
+def decode_text(
+    data: bytes | str,
+    source: str,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> tuple[ET.Element, str]:
+    """The root element and the encoding (``"utf-8"`` or ``"latin-1"``) of a file's bytes.
+
+    Gzip is inflated in chunks up to ``max_bytes``; the XML is parsed incrementally under
+    ``max_elements`` and a nesting of ``max(max_nesting, max_parts + 16)`` (a separation tree
+    nests once per level, and has fewer levels than pieces).
+    """
+    if len(data) > limits.max_bytes:
+        raise fail(source, f"larger than the limit of {limits.max_bytes} bytes (max_bytes)")
     if isinstance(data, str):
         text, encoding = data, "utf-8"
     else:
         if data[:2] == _GZIP_MAGIC:
-            try:
-                data = gzip.decompress(data)
-            except (OSError, EOFError, zlib.error) as exc:
-                raise fail(source, f"not a valid gzip file ({exc})") from None
+            data = gunzip_capped(data, source, limits, budget)
         try:
             text, encoding = data.decode("utf-8-sig"), "utf-8"
         except UnicodeDecodeError:
             text, encoding = data.decode("latin-1"), "latin-1"
+    del data
+    nesting = max(limits.max_nesting, limits.max_parts + 16)
     try:
-        root = ET.fromstring(text)
+        root = parse_xml(text, source, limits, budget, nesting=nesting)
     except ET.ParseError as exc:
         raise fail(source, f"not well-formed XML ({exc})") from None
     if root.tag != "puzzle":
@@ -122,9 +177,9 @@ def decode_text(data: bytes | str, source: str) -> tuple[ET.Element, str]:
     return root, encoding
 
 
-def _grid(root: ET.Element, source: str) -> None:
+def _grid(root: ET.Element, source: str, limits: Limits = DEFAULT_LIMITS) -> None:
     grid = root.find("gridType")
-    kind = 0 if grid is None else _attr(grid, "type", source, default=0)
+    kind = 0 if grid is None else _attr(grid, "type", source, 0, limits)
     if kind != 0:
         name = _GRIDS.get(kind, "unknown")
         raise fail(
@@ -133,81 +188,153 @@ def _grid(root: ET.Element, source: str) -> None:
         )
 
 
-def _shape(elem: ET.Element, index: int, source: str) -> Shape:
+def _voxel_text(text: str, where: str) -> tuple[IntArray, IntArray, IntArray]:
+    """``(cell index, kind code, colour)`` of every cell of a voxel text (no whitespace).
+
+    A cell is ``_``, ``#`` or ``+``, optionally followed by a colour number (vectorised: a
+    shape may have millions of cells).
+    """
+    try:
+        codes: Any = np.frombuffer(text.encode("ascii"), dtype=np.uint8)
+    except UnicodeEncodeError as exc:
+        raise fail(
+            where,
+            f"the voxel text has {text[exc.start]!r} at position {exc.start} (expected _ # +)",
+        ) from None
+    is_symbol = _IS_SYMBOL[codes]
+    is_digit = _IS_DIGIT[codes]
+    bad = ~(is_symbol | is_digit)
+    if len(codes) and is_digit[0]:
+        bad[0] = True
+    if bad.any():
+        pos = int(np.argmax(bad))
+        raise fail(where, f"the voxel text has {text[pos]!r} at position {pos} (expected _ # +)")
+    del bad
+    starts = np.flatnonzero(is_symbol)
+    colours = np.zeros(len(starts), dtype=np.int64)
+    if is_digit.any():
+        owner = np.cumsum(is_symbol, dtype=np.int32)[is_digit] - 1  # the cell of each digit
+        digit_at = np.flatnonzero(is_digit)
+        ends = np.append(starts[1:], len(codes))  # one past each cell's text
+        place = ends[owner] - 1 - digit_at  # the digit's power of ten
+        del digit_at, ends
+        if int(place.max()) >= _COLOUR_DIGITS:
+            cell = int(owner[np.argmax(place)])
+            raise fail(
+                where,
+                f"the voxel text has a colour number of more than {_COLOUR_DIGITS} digits at "
+                f"position {int(starts[cell])}",
+            )
+        values = codes[is_digit].astype(np.int64) - ord("0")
+        tens = place > 0  # most colours have one digit
+        values[tens] *= 10 ** place[tens].astype(np.int64)
+        first = np.flatnonzero(np.diff(owner, prepend=-1))  # each coloured cell's first digit
+        colours[owner[first]] = np.add.reduceat(values, first)
+    return starts, codes[starts].astype(np.int64), colours
+
+
+def _shape(
+    elem: ET.Element,
+    index: int,
+    source: str,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Shape:
     name = elem.get("name", "")
     where = f"{source}: shape {index}" + (f" {name!r}" if name else "")
-    kind = _attr(elem, "type", where, default=0)
+    kind = _attr(elem, "type", where, 0, limits)
     if kind != 0:
         raise fail(where, f"unsupported grid: voxel type {kind}; only cubes (type 0) are read")
-    size = tuple(_attr(elem, axis, where) for axis in "xyz")
+    size = tuple(_attr(elem, axis, where, None, limits) for axis in "xyz")
     if min(size) < 0:
         raise fail(where, f"negative size {size}")
-    hotspot = tuple(_attr(elem, f"h{axis}", where, default=0) for axis in "xyz")
-    text = "".join((elem.text or "").split())
-    kinds: list[str] = []
-    colors: list[int] = []
-    pos = 0
-    while pos < len(text):
-        m = _CELL.match(text, pos)
-        if m is None:
-            raise fail(
-                where, f"the voxel text has {text[pos]!r} at position {pos} (expected _ # +)"
-            )
-        kinds.append(m.group(1))
-        colors.append(int(m.group(2) or 0))
-        pos = m.end()
     sx, sy, sz = size
+    if sx * sy * sz > limits.max_cells:
+        raise fail(
+            where,
+            f"x*y*z = {sx}*{sy}*{sz} = {sx * sy * sz} grid cells; the limit is "
+            f"{limits.max_cells} (max_cells)",
+        )
+    hotspot = tuple(_attr(elem, f"h{axis}", where, 0, limits) for axis in "xyz")
+    _coordinates(hotspot, where, "the hotspot", limits)
+    text = "".join((elem.text or "").split())
+    if budget is not None:
+        budget.check()
+    _, kinds, colours = _voxel_text(text, where)
+    if budget is not None:
+        budget.check()
     if len(kinds) != sx * sy * sz:
         raise fail(
             where,
             f"the voxel text has {len(kinds)} cells; "
             f"expected x*y*z = {sx}*{sy}*{sz} = {sx * sy * sz}",
         )
-    filled, color, optional = [], [], []
-    for i, (k, c) in enumerate(zip(kinds, colors, strict=True)):
-        cell = (i % sx, (i // sx) % sy, i // (sx * sy))
-        if k == "#":
-            filled.append(cell)
-            color.append(c)
-        elif k == "+":
-            optional.append(cell)
+
+    def cells(mask: Any) -> IntArray:
+        i = np.flatnonzero(mask).astype(np.int64)
+        if len(i) == 0:
+            return readonly(np.zeros((0, 3), dtype=np.int64))
+        return readonly(np.stack([i % sx, (i // sx) % sy, i // (sx * sy)], axis=1))
+
+    filled = kinds == ord("#")
     return Shape(
         index,
         name,
         (sx, sy, sz),
         (hotspot[0], hotspot[1], hotspot[2]),
-        readonly(filled, (3,)),
-        readonly(color),
-        readonly(optional, (3,)),
+        cells(filled),
+        readonly(colours[filled]),
+        cells(kinds == ord("+")),
     )
 
 
-def _pieces(elem: ET.Element, where: str, n_shapes: int) -> tuple[Piece, ...]:
+def _pieces(
+    elem: ET.Element,
+    where: str,
+    n_shapes: int,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> tuple[Piece, ...]:
     pieces: list[Piece] = []
     copies: dict[int, int] = {}
     listed = elem.find("shapes")
     for k, entry in enumerate([] if listed is None else listed.findall("shape")):
+        if budget is not None:
+            budget.check()
         here = f"{where}: shape entry {k}"
-        sid = _attr(entry, "id", here)
+        sid = _attr(entry, "id", here, None, limits)
         if not 0 <= sid < n_shapes:
             raise fail(here, f"unknown shape id {sid} (the file has {n_shapes} shapes)")
         if entry.get("count") is not None:
-            count = _attr(entry, "count", here)
+            count = _attr(entry, "count", here, None, limits)
         else:
-            count = _attr(entry, "max", here, default=1)
+            count = _attr(entry, "max", here, 1, limits)
         if count < 0:
             raise fail(here, f"negative count {count}")
-        group = _attr(entry, "group", here, default=0)
+        if len(pieces) + count > limits.max_parts:
+            raise fail(
+                here,
+                f"{count} copies make {len(pieces) + count} pieces; the limit is "
+                f"{limits.max_parts} (max_parts)",
+            )
+        group = _attr(entry, "group", here, 0, limits)
+        if group < 0:
+            raise fail(here, f"negative group {group}")
         groups = [group] * count
         if group == 0:
-            groups = []
+            splits = []
             for split in entry.findall("group"):
-                gid = _attr(split, "group", here)
-                groups += [gid] * _attr(split, "count", here)
-            if len(groups) > count:
-                raise fail(
-                    here, f"its <group> entries hold {len(groups)} copies; the shape has {count}"
-                )
+                gid = _attr(split, "group", here, None, limits)
+                n = _attr(split, "count", here, None, limits)
+                if gid < 0:
+                    raise fail(here, f"<group> has the negative group {gid}")
+                if n < 0:
+                    raise fail(here, f"<group group={gid!r}> has the negative count {n}")
+                splits.append((gid, n))
+            held = sum(n for _, n in splits)
+            if held > count:
+                raise fail(here, f"its <group> entries hold {held} copies; the shape has {count}")
+            groups = [gid for gid, n in splits for _ in range(n)]
             groups += [0] * (count - len(groups))
         for g in groups:
             copy = copies.get(sid, 0)
@@ -216,40 +343,69 @@ def _pieces(elem: ET.Element, where: str, n_shapes: int) -> tuple[Piece, ...]:
     return tuple(pieces)
 
 
-def _placements(text: str | None, where: str, n_pieces: int) -> tuple[Placement | None, ...]:
+def _placements(
+    text: str | None, where: str, n_pieces: int, limits: Limits = DEFAULT_LIMITS
+) -> tuple[Placement | None, ...]:
     tokens = (text or "").split()
     out: list[Placement | None] = []
     pos = 0
     while pos < len(tokens):
         here = f"{where}: piece {len(out)}"
+        if len(out) >= n_pieces:
+            break  # reported below, with the count
         if tokens[pos].lower() == "x":
             out.append(None)
             pos += 1
             continue
         if pos + 4 > len(tokens):
             raise fail(here, f"incomplete placement {' '.join(tokens[pos:])!r} (expected x y z t)")
-        x, y, z, t = (_int(s, here, "a placement") for s in tokens[pos : pos + 4])
+        x, y, z, t = (_int(s, here, "a placement", limits) for s in tokens[pos : pos + 4])
         pos += 4
         if t == UNPLACED_OLD:
             out.append(None)
             continue
         if not 0 <= t < len(ORIENTATIONS):
             raise fail(here, f"orientation {t} is out of range 0..{len(ORIENTATIONS) - 1}")
+        _coordinates((x, y, z), here, "the placement", limits)
         out.append(Placement(x, y, z, t))
-    if len(out) != n_pieces:
+    if len(out) != n_pieces or pos < len(tokens):
+        given = len(out) + _placement_count(tokens[pos:])
         raise fail(
             where,
-            f"wrong number of placements: {len(out)} given, the problem has {n_pieces} pieces",
+            f"wrong number of placements: {given} given, the problem has {n_pieces} pieces",
         )
     return tuple(out)
 
 
-def _separation(elem: ET.Element, where: str, n_pieces: int) -> Separation:
+def _placement_count(tokens: list[str]) -> int:
+    """How many placements the remaining tokens hold (``x`` or four numbers each)."""
+    n = pos = 0
+    while pos < len(tokens):
+        pos += 1 if tokens[pos].lower() == "x" else 4
+        n += 1
+    return n
+
+
+class _Node:
+    """A separation while it is read: its own data and its children (by kind)."""
+
+    __slots__ = ("children", "pieces", "states")
+
+    def __init__(self, pieces: tuple[int, ...], states: IntArray) -> None:
+        self.pieces = pieces
+        self.states = states
+        self.children: dict[str, _Node] = {}
+
+
+def _separation_node(
+    elem: ET.Element, where: str, n_pieces: int, limits: Limits
+) -> tuple[_Node, dict[str, set[int]]]:
+    """One ``<separation>`` without its subtrees: the node and the pieces of each side."""
     listed = elem.find("pieces")
     if listed is None:
         raise fail(where, "<pieces> is missing")
-    count = _attr(listed, "count", where)
-    pieces = _ints(listed.text, where, "<pieces>")
+    count = _attr(listed, "count", where, None, limits)
+    pieces = _ints(listed.text, where, "<pieces>", limits)
     if len(pieces) != count:
         raise fail(where, f"<pieces count={count!r}> lists {len(pieces)} pieces")
     bad = [p for p in pieces if not 0 <= p < n_pieces]
@@ -264,46 +420,80 @@ def _separation(elem: ET.Element, where: str, n_pieces: int) -> Separation:
             e = state.find(axis)
             if e is None:
                 raise fail(where, f"state {k}: <{axis}> is missing")
-            values = _ints(e.text, where, f"state {k} <{axis}>")
+            values = _ints(e.text, where, f"state {k} <{axis}>", limits)
             if len(values) != count:
                 raise fail(
                     where, f"state {k}: <{axis}> has {len(values)} numbers; expected {count}"
                 )
             rows.append(values)
+        _coordinates(rows, where, f"state {k}", limits)
         states.append(np.array(rows, dtype=np.int64).T.reshape(count, 3))
     if not states:
         raise fail(where, "no <state>")
-    children: dict[str, Separation] = {}
-    subs = elem.findall("separation")
-    if subs:
-        freed = np.any(np.abs(states[-1]) > FREED, axis=1)
-        sides = {
-            "removed": {p for p, f in zip(pieces, freed, strict=True) if f},
-            "left": {p for p, f in zip(pieces, freed, strict=True) if not f},
-        }
+    freed = np.any(np.abs(states[-1]) > FREED, axis=1)
+    sides = {
+        "removed": {p for p, f in zip(pieces, freed, strict=True) if f},
+        "left": {p for p, f in zip(pieces, freed, strict=True) if not f},
+    }
+    return _Node(tuple(pieces), np.array(states)), sides
+
+
+def _separation(
+    elem: ET.Element,
+    where: str,
+    n_pieces: int,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Separation:
+    """A ``<separation>`` tree, read without recursion (trees nest once per level)."""
+    root, root_sides = _separation_node(elem, where, n_pieces, limits)
+    order = [root]
+    todo = [(elem, where, root, root_sides)]
+    while todo:
+        if budget is not None:
+            budget.check()
+        el, here, node, sides = todo.pop()
+        subs = el.findall("separation")
+        if not subs:
+            continue
         if not sides["removed"] or not sides["left"]:
-            raise fail(where, "has sub-separations but its last state does not split the pieces")
+            raise fail(here, "has sub-separations but its last state does not split the pieces")
+        found: list[tuple[ET.Element, str, _Node, dict[str, set[int]]]] = []
         for sub in subs:
             kind = sub.get("type", "")
             if kind not in sides:
-                raise fail(where, f"a sub-separation has type {kind!r} (expected removed or left)")
-            if kind in children:
-                raise fail(where, f"more than one {kind!r} sub-separation")
-            child = _separation(sub, f"{where}.{kind}", n_pieces)
+                raise fail(here, f"a sub-separation has type {kind!r} (expected removed or left)")
+            if kind in node.children:
+                raise fail(here, f"more than one {kind!r} sub-separation")
+            label = f"{here}.{kind}"
+            child, child_sides = _separation_node(sub, label, n_pieces, limits)
             if set(child.pieces) != sides[kind]:
                 raise fail(
-                    f"{where}.{kind}",
+                    label,
                     f"lists pieces {sorted(child.pieces)}; the last state of its parent "
                     f"{'frees' if kind == 'removed' else 'leaves'} {sorted(sides[kind])}",
                 )
-            children[kind] = child
-    return Separation(
-        tuple(pieces), np.array(states), children.get("removed"), children.get("left")
-    )
+            node.children[kind] = child
+            order.append(child)
+            found.append((sub, label, child, child_sides))
+        todo.extend(reversed(found))
+    built: dict[int, Separation] = {}
+    for node in reversed(order):  # children after their parents in ``order``
+        removed = node.children.get("removed")
+        left = node.children.get("left")
+        built[id(node)] = Separation(
+            node.pieces,
+            node.states,
+            None if removed is None else built[id(removed)],
+            None if left is None else built[id(left)],
+        )
+    return built[id(root)]
 
 
-def _separation_info(text: str | None, where: str) -> tuple[int, ...]:
-    values = _ints(text, where, "<separationInfo>")
+def _separation_info(
+    text: str | None, where: str, limits: Limits = DEFAULT_LIMITS
+) -> tuple[int, ...]:
+    values = _ints(text, where, "<separationInfo>", limits)
     if any(v < 0 for v in values):
         raise fail(where, "<separationInfo> has a negative number")
     try:
@@ -315,27 +505,38 @@ def _separation_info(text: str | None, where: str) -> tuple[int, ...]:
     return tuple(values)
 
 
-def _problem(elem: ET.Element, index: int, source: str, n_shapes: int) -> Problem:
+def _problem(
+    elem: ET.Element,
+    index: int,
+    source: str,
+    n_shapes: int,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Problem:
     name = elem.get("name", "")
     where = f"{source}: problem {index}" + (f" {name!r}" if name else "")
-    pieces = _pieces(elem, where, n_shapes)
+    pieces = _pieces(elem, where, n_shapes, limits, budget)
     result_elem = elem.find("result")
     result = None
     if result_elem is not None:
-        result = _attr(result_elem, "id", where)
+        result = _attr(result_elem, "id", where, None, limits)
         if not 0 <= result < n_shapes:
             raise fail(where, f"<result> names unknown shape id {result} ({n_shapes} shapes)")
     solutions = []
     listed = elem.find("solutions")
     for k, sol in enumerate([] if listed is None else listed.findall("solution")):
+        if budget is not None:
+            budget.check()
         here = f"{where}: solution {k}"
         assembly = sol.find("assembly")
         if assembly is None:
             raise fail(here, "<assembly> is missing")
-        placements = _placements(assembly.text, here, len(pieces))
+        placements = _placements(assembly.text, here, len(pieces), limits)
         sep_elem = sol.find("separation")
         sep = (
-            None if sep_elem is None else _separation(sep_elem, f"{here}: separation", len(pieces))
+            None
+            if sep_elem is None
+            else _separation(sep_elem, f"{here}: separation", len(pieces), limits, budget)
         )
         if sep is not None:
             placed = {i for i, p in enumerate(placements) if p is not None}
@@ -345,7 +546,7 @@ def _problem(elem: ET.Element, index: int, source: str, n_shapes: int) -> Proble
                     f"lists pieces {sorted(sep.pieces)}; the placed pieces are {sorted(placed)}",
                 )
         info_elem = sol.find("separationInfo")
-        info = None if info_elem is None else _separation_info(info_elem.text, here)
+        info = None if info_elem is None else _separation_info(info_elem.text, here, limits)
         solutions.append(Solution(k, placements, sep, info))
     return Problem(index, name, pieces, result, tuple(solutions))
 
@@ -354,7 +555,13 @@ def _problem(elem: ET.Element, index: int, source: str, n_shapes: int) -> Proble
 # reading
 
 
-def parse_xmpuzzle(data: bytes | str, source: str = "<string>") -> Puzzle:
+def parse_xmpuzzle(
+    data: bytes | str,
+    source: str = "<string>",
+    *,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+) -> Puzzle:
     """Read a puzzle from the bytes (gzip or plain XML) or the text of a ``.xmpuzzle`` file.
 
     Parameters
@@ -363,6 +570,12 @@ def parse_xmpuzzle(data: bytes | str, source: str = "<string>") -> Puzzle:
         The file's bytes (gzip-compressed or not; UTF-8, else latin-1) or its decoded text.
     source : str
         Where the data came from; it starts every error message.
+    limits : Limits
+        Bytes (inflated too), XML nesting and elements, digits and int64, coordinates, grid
+        cells (per shape and in all), pieces per problem (:mod:`assemblyplan.io.limits`).
+    budget : Budget or None
+        Checked while inflating and parsing, and between shapes, problems, solutions and
+        separation nodes; :class:`~assemblyplan.budget.Exhausted` propagates.
 
     Returns
     -------
@@ -374,7 +587,7 @@ def parse_xmpuzzle(data: bytes | str, source: str = "<string>") -> Puzzle:
         Broken gzip or XML, a grid other than cubes, a missing or non-integer attribute, a
         voxel text of the wrong length or with a bad character, an unknown shape id, an
         orientation out of range, a wrong number of placements, an inconsistent separation
-        tree; naming the shape / problem / solution / piece.
+        tree, a limit exceeded; naming the shape / problem / solution / piece.
 
     Examples
     --------
@@ -393,25 +606,46 @@ x*y*z = 2*2*1 = 4
     ...
     assemblyplan.errors.InputError: b.xmpuzzle: not a valid gzip file (...)
     """
-    root, _ = decode_text(data, source)
-    _grid(root, source)
+    root, _ = decode_text(data, source, limits, budget)
+    _grid(root, source, limits)
     shapes_elem = root.find("shapes")
     voxels = [] if shapes_elem is None else shapes_elem.findall("voxel")
-    shapes = tuple(_shape(v, i, source) for i, v in enumerate(voxels))
+    shapes = []
+    cells = 0
+    for i, v in enumerate(voxels):
+        if budget is not None:
+            budget.check()
+        shape = _shape(v, i, source, limits, budget)
+        cells += int(np.prod(shape.size))
+        if cells > limits.max_cells:
+            raise fail(
+                f"{source}: shape {i}",
+                f"the shapes up to this one have {cells} grid cells; the limit is "
+                f"{limits.max_cells} (max_cells) for all shapes together",
+            )
+        shapes.append(shape)
     problems_elem = root.find("problems")
     problem_elems = [] if problems_elem is None else problems_elem.findall("problem")
-    problems = tuple(_problem(e, i, source, len(shapes)) for i, e in enumerate(problem_elems))
+    problems = tuple(
+        _problem(e, i, source, len(shapes), limits, budget) for i, e in enumerate(problem_elems)
+    )
     comment_elem = root.find("comment")
     comment = "" if comment_elem is None else (comment_elem.text or "")
-    return Puzzle(source, shapes, problems, comment)
+    return Puzzle(source, tuple(shapes), problems, comment)
 
 
-def read_xmpuzzle(path: PathLike) -> Puzzle:
+def read_xmpuzzle(
+    path: PathLike, *, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+) -> Puzzle:
     """Read a BurrTools ``.xmpuzzle`` file (see :func:`parse_xmpuzzle`).
 
     Parameters
     ----------
     path : str or os.PathLike
+    limits : Limits
+        See :func:`parse_xmpuzzle`; ``max_bytes`` bounds the file.
+    budget : Budget or None
+        See :func:`parse_xmpuzzle`.
 
     Returns
     -------
@@ -431,4 +665,4 @@ def read_xmpuzzle(path: PathLike) -> Puzzle:
     ...
     assemblyplan.errors.InputError: /nonexistent/p.xmpuzzle: no such file
     """
-    return parse_xmpuzzle(read_source(path), str(path))
+    return parse_xmpuzzle(read_source(path, limits), str(path), limits=limits, budget=budget)

@@ -39,18 +39,35 @@ __all__ = [
 ]
 
 
-def _multi(sep: Any) -> bool:
-    """Whether a node (Separation or info tuple) or a node below it has more than two states."""
-    if sep is None:
-        return False
-    states, left, removed = _parts(sep)
-    return states > 2 or _multi(left) or _multi(removed)
-
-
 def _parts(sep: Any) -> tuple[int, Any, Any]:
     if isinstance(sep, Separation):
         return int(sep.states.shape[0]), sep.left, sep.removed
     return int(sep[0]), sep[1], sep[2]
+
+
+def _preorder(root: Any) -> list[Any]:
+    """The nodes of a tree (Separation or info tuple) in prefix order: node, left, removed
+    (without recursion: a tree may have as many levels as the puzzle has pieces)."""
+    out = []
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        if node is None:
+            continue
+        out.append(node)
+        _, left, removed = _parts(node)
+        stack.extend((removed, left))
+    return out
+
+
+def _multi_nodes(root: Any) -> set[int]:
+    """``id`` of every node that has, or has below it, a node with more than two states."""
+    multi: set[int] = set()
+    for node in reversed(_preorder(root)):  # children before their parents
+        states, left, removed = _parts(node)
+        if states > 2 or any(c is not None and id(c) in multi for c in (left, removed)):
+            multi.add(id(node))
+    return multi
 
 
 def _as_tree(sep: Separation | Sequence[int]) -> Any:
@@ -65,12 +82,15 @@ def _as_tree(sep: Separation | Sequence[int]) -> Any:
     return tree
 
 
-def _level(node: Any) -> str:
-    states, left, removed = _parts(node)
-    out = [str(states - 1)]
-    for child in (left, removed):
-        if _multi(child):
-            out.append(_level(child))
+def _level(root: Any) -> str:
+    multi = _multi_nodes(root)
+    out = []
+    stack = [root]
+    while stack:  # prefix order: the node, then its left and removed subtrees if multi
+        node = stack.pop()
+        states, left, removed = _parts(node)
+        out.append(str(states - 1))
+        stack.extend(c for c in (removed, left) if c is not None and id(c) in multi)
     return ".".join(out)
 
 
@@ -128,16 +148,14 @@ def separation_info(sep: Separation) -> tuple[int, ...]:
     (3, 2, 0, 0, 0)
     """
     out: list[int] = []
-
-    def walk(node: Separation | None) -> None:
+    stack: list[Separation | None] = [sep]
+    while stack:
+        node = stack.pop()
         if node is None:
             out.append(0)
-            return
+            continue
         out.append(int(node.states.shape[0]))
-        walk(node.left)
-        walk(node.removed)
-
-    walk(sep)
+        stack.extend((node.removed, node.left))
     return tuple(out)
 
 
@@ -160,17 +178,23 @@ def separation_faults(sep: Separation, where: str = "separation") -> tuple[str, 
     ('separation: step 1 moves pieces [0, 1] by different vectors',)
     """
     faults: list[str] = []
-    _check(sep, where, None, faults)
+    todo: list[tuple[Separation, str, IntArray | None]] = [(sep, where, None)]
+    while todo:  # prefix order, removed before left (no recursion: trees may be deep)
+        node, label, start = todo.pop()
+        todo.extend(reversed(_check(node, label, start, faults)))
     return tuple(faults)
 
 
-def _check(sep: Separation, where: str, start: IntArray | None, faults: list[str]) -> None:
+def _check(
+    sep: Separation, where: str, start: IntArray | None, faults: list[str]
+) -> list[tuple[Separation, str, IntArray | None]]:
+    """Check one node; the subtrees to check next, with where their pieces start."""
     states = sep.states
     pieces = list(sep.pieces)
     s = states.shape[0]
     if s < 2:
         faults.append(f"{where}: has {s} state; a separation needs at least 2")
-        return
+        return []
     freed = np.any(np.abs(states) > FREED, axis=2)  # (s, n)
     for k in range(s - 1):
         if freed[k].any():
@@ -201,6 +225,7 @@ def _check(sep: Separation, where: str, start: IntArray | None, faults: list[str
         shift = states[0] - start
         if len(shift) and np.any(shift != shift[0]):
             faults.append(f"{where}: does not start where its parent had these pieces")
+    nxt: list[tuple[Separation, str, IntArray | None]] = []
     for kind, child, side in (("removed", sep.removed, True), ("left", sep.left, False)):
         if child is None:
             continue
@@ -210,4 +235,5 @@ def _check(sep: Separation, where: str, start: IntArray | None, faults: list[str
             faults.append(f"{label}: lists {sorted(child.pieces)}; expected {sorted(expected)}")
             continue
         rows = [pieces.index(p) for p in child.pieces]
-        _check(child, label, states[-2][rows], faults)
+        nxt.append((child, label, states[-2][rows]))
+    return nxt
