@@ -742,3 +742,15 @@ def test_combined_exit_code_of_several_plans():
     assert combined_exit(["partial", "disassemblable"]) == 5
     assert combined_exit(["partial", "interlocked"]) == 1
     assert combined_exit(["interlocked", "unknown", "partial"]) == 3
+
+
+def test_limit_flags_raise_or_lower_the_load_time_limits(tmp_path, capsys):
+    """--max-parts (and the other limit flags) set the load-time limits of docs/formats.md: a
+    file beyond them is refused with one line naming the limit; a raised limit lets it in."""
+    stack = _write(tmp_path, "stack.json", STACK)
+    assert main(["plan", stack, "--quiet", "--max-parts", "2"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "the limit is 2 (max_parts)" in err[0]
+    assert main(["plan", stack, "--quiet", "--max-parts", "3"]) == 0
+    assert main(["plan", stack, "--quiet", "--max-vertices", "0"]) == 2
+    assert "--max-vertices must be a positive whole number" in capsys.readouterr().err

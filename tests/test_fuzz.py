@@ -1057,3 +1057,33 @@ def test_small_parts_far_out_are_planned(folder):
 def test_memory_stayed_bounded():
     """The whole module (run in file order) grew the memory by less than 1 GB."""
     assert _memory_growth() < MEMORY
+
+
+def test_a_deep_plan_is_verified_without_recursion_errors(folder):
+    """A plan file 1500 levels deep (within the depth limit) is verified: it fails (each
+    child repeats its parent), with exit 1, not an internal error."""
+    from assemblyplan.cli.common import dumps_json
+
+    doc = {
+        "format": 1,
+        "name": "ab",
+        "dimension": 2,
+        "parts": [
+            {"name": "A", "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]]},
+            {"name": "B", "polygon": [[1, 0], [2, 0], [2, 1], [1, 1]]},
+        ],
+    }
+    node: dict[str, Any] = {}
+    root = node
+    for _ in range(1500):
+        node.update(
+            parts=["A", "B"], path=[{"A": [0, 0], "B": [0, 0]}], escape={"A": [0, 0], "B": [1, 0]}
+        )
+        node["children"] = [{}]
+        node = node["children"][0]
+    node.update(parts=["A", "B"], path=[{"A": [0, 0], "B": [0, 0]}])
+    plan = {"verdict": "disassemblable", "verified": True, "tree": root, "stuck": []}
+    asm_path = _file(folder, ".json", dumps(doc))
+    plan_path = _file(folder, ".json", dumps_json(plan))
+    code = main(["verify", str(asm_path), str(plan_path)])
+    assert code == 1

@@ -42,13 +42,15 @@ from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 __all__ = ["load", "plan", "run", "single_part_plan", "verify"]
 
 
-def load(path: str, *, budget: Budget | None = None) -> Assembly:
+def load(path: str, *, budget: Budget | None = None, limits: Any = None) -> Assembly:
     """Read an assembly file (``.json``, ``.svg`` or ``.xmpuzzle``); see
     :func:`assemblyplan.io.load`. With a ``budget``, reading draws on it
-    (:class:`~assemblyplan.budget.Exhausted` propagates)."""
+    (:class:`~assemblyplan.budget.Exhausted` propagates); ``limits``: the
+    :class:`~assemblyplan.limits.Limits` (default ones when ``None``)."""
     from assemblyplan.io import load as _load
+    from assemblyplan.limits import DEFAULT_LIMITS
 
-    return _load(path, budget=budget)
+    return _load(path, budget=budget, limits=DEFAULT_LIMITS if limits is None else limits)
 
 
 def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> Any:

@@ -25,7 +25,9 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+import sys
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any
@@ -35,7 +37,7 @@ from assemblyplan.errors import InputError
 if TYPE_CHECKING:
     from assemblyplan.limits import Limits
 
-__all__ = ["VERDICTS", "Plan", "PlanNode", "Stats", "Verdict"]
+__all__ = ["VERDICTS", "Plan", "PlanNode", "Stats", "Verdict", "recursion_room", "tree_depth"]
 
 Vector = tuple[float, ...]
 
@@ -455,3 +457,37 @@ class Plan:
             certificate,
             assembly,
         )
+
+
+def tree_depth(node: PlanNode | None) -> int:
+    """Levels of a plan tree (0 for ``None``), counted without recursion.
+
+    >>> leaf = PlanNode(("A",), ({"A": (0.0,)},))
+    >>> tree_depth(PlanNode(("A",), ({"A": (0.0,)},), None, (leaf, leaf))), tree_depth(None)
+    (2, 0)
+    """
+    deepest = 0
+    stack = [] if node is None else [(node, 1)]
+    while stack:
+        cur, level = stack.pop()
+        deepest = max(deepest, level)
+        kids = getattr(cur, "children", ())
+        if isinstance(kids, tuple | list):
+            stack.extend((c, level + 1) for c in kids)
+    return deepest
+
+
+@contextmanager
+def recursion_room(node: PlanNode | None, frames_per_level: int = 8) -> Iterator[None]:
+    """Room in python's recursion limit for a walk that recurses once per level of a plan
+    tree (the verifier's, the pictures'); the limit is restored after. Plan files are at most
+    ``max_plan_depth`` levels deep (:mod:`assemblyplan.limits`), and python's own frames do not
+    use the C stack, so the raised limit is safe."""
+    need = frames_per_level * tree_depth(node) + 1000
+    old = sys.getrecursionlimit()
+    if need > old:
+        sys.setrecursionlimit(need)
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(old)

@@ -9,6 +9,7 @@ from typing import Any
 from assemblyplan.cli.common import (
     EXIT_OK,
     add_force,
+    add_limit_flags,
     add_puzzle_args,
     load_assembly,
     load_plan,
@@ -28,6 +29,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "-o", "--output", required=True, metavar="OUT", help="out.gif, out.mp4 or out.png"
     )
     add_force(an)
+    add_limit_flags(an)
     an.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
     an.add_argument("--seconds", type=float, default=4.0, help="length of the animation")
     an.set_defaults(func=run)

@@ -173,7 +173,7 @@ class Output:
 
     def write_json(self, data: Any) -> None:
         """Write ``data`` as indented JSON (atomically, see the class)."""
-        self.write_text(json.dumps(data, indent=2) + "\n")
+        self.write_text(dumps_json(data) + "\n")
 
     def temporary(self, suffix: str = ".tmp") -> Path:
         """A new empty temporary file beside the output (after :meth:`check`), for
@@ -279,16 +279,64 @@ def check_puzzle_flags(args: argparse.Namespace) -> None:
             raise UsageError(f"{flag} applies to BurrTools .xmpuzzle files only")
 
 
+LIMIT_FLAGS = {
+    "max_parts": "--max-parts",
+    "max_vertices": "--max-vertices",
+    "max_cells": "--max-cells",
+    "max_bytes": "--max-bytes",
+}
+"""The load-time limits a real file could need more of (:mod:`assemblyplan.limits`), and
+their flags."""
+
+
+def add_limit_flags(parser: Any) -> None:
+    """``--max-parts``, ``--max-vertices``, ``--max-cells``, ``--max-bytes``."""
+    from assemblyplan.limits import DEFAULT_LIMITS
+
+    group = parser.add_argument_group("input limits (docs/formats.md)")
+    what = {
+        "max_parts": "parts of an assembly",
+        "max_vertices": "vertices of one polygon or 3D piece",
+        "max_cells": "grid cells of a BurrTools shape, and of all of them",
+        "max_bytes": "bytes of a file (and of a gzip file inflated)",
+    }
+    for field, flag in LIMIT_FLAGS.items():
+        group.add_argument(
+            flag,
+            type=int,
+            metavar="N",
+            help=f"most {what[field]} read (default {getattr(DEFAULT_LIMITS, field):,})",
+        )
+
+
+def limits_from(args: argparse.Namespace) -> Any:
+    """The :class:`~assemblyplan.limits.Limits` of the command: the defaults, with the limit
+    flags given (:class:`UsageError` for a value that is not a positive whole number)."""
+    from dataclasses import replace
+
+    from assemblyplan.limits import DEFAULT_LIMITS
+
+    given = {f: getattr(args, f) for f in LIMIT_FLAGS if getattr(args, f, None) is not None}
+    try:
+        return replace(DEFAULT_LIMITS, **given)
+    except ValueError:
+        bad = next(f for f, v in given.items() if v < 1)
+        raise UsageError(
+            f"{LIMIT_FLAGS[bad]} must be a positive whole number; got {given[bad]}"
+        ) from None
+
+
 def load_assembly(args: argparse.Namespace) -> Any:
     """The assembly of ``args.file``; for a puzzle, of ``--problem`` / ``--solution``."""
     check_puzzle_flags(args)
+    limits = limits_from(args)
     if is_puzzle(args.file):
         from assemblyplan.io import load_xmpuzzle
 
-        return load_xmpuzzle(args.file, args.problem or 0, args.solution or 0)
+        return load_xmpuzzle(args.file, args.problem or 0, args.solution or 0, limits=limits)
     from assemblyplan.api import load
 
-    return load(args.file)
+    return load(args.file, limits=limits)
 
 
 def load_plan(path: str) -> Any:
@@ -510,3 +558,41 @@ class RemovedFlag(argparse.Action):
         self, parser: Any, namespace: Any, values: Any, option_string: str | None = None
     ) -> None:
         raise UsageError(f"{option_string} was removed: {self.instead}")
+
+
+def _nesting(data: Any) -> int:
+    """How deep lists and dicts nest in ``data`` (counted without recursion)."""
+    deepest, stack = 0, [(data, 1)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, dict):
+            item = list(item.values())
+        if isinstance(item, list | tuple):
+            deepest = max(deepest, depth)
+            stack.extend((x, depth + 1) for x in item)
+    return deepest
+
+
+def dumps_json(data: Any) -> str:
+    """``json.dumps(data, indent=2)`` for data of any depth the limits allow: the encoder
+    recurses once per level, so for a deep plan tree (2 levels per node) python's recursion
+    limit is raised for the call, and restored.
+
+    Examples
+    --------
+    >>> deep: dict[str, Any] = {}
+    >>> node = deep
+    >>> for _ in range(3000):
+    ...     node["children"] = [{}]
+    ...     node = node["children"][0]
+    >>> len(dumps_json(deep)) > 3000
+    True
+    """
+    need = 3 * _nesting(data) + 1000
+    old = sys.getrecursionlimit()
+    if need > old:
+        sys.setrecursionlimit(need)
+    try:
+        return json.dumps(data, indent=2)
+    finally:
+        sys.setrecursionlimit(old)

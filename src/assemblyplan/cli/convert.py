@@ -21,8 +21,10 @@ from assemblyplan.cli.common import (
     Output,
     UsageError,
     add_force,
+    add_limit_flags,
     discard,
     is_puzzle,
+    limits_from,
     plural,
     refuse_overwrite,
 )
@@ -40,6 +42,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     cv.add_argument("file", help="BurrTools puzzle (.xmpuzzle)")
     cv.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write")
     add_force(cv)
+    add_limit_flags(cv)
     cv.set_defaults(func=run)
     return cv
 
@@ -66,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise UsageError(f"cannot write into {out}: not a folder")
-    puzzle = read_xmpuzzle(args.file)
+    puzzle = read_xmpuzzle(args.file, limits=limits_from(args))
     stem = Path(args.file).name[: -len(".xmpuzzle")]
     # 1. every assembly, in memory: the first fault stops the command before any file
     built = []

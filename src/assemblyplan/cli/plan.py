@@ -17,7 +17,6 @@ Examples
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -28,13 +27,16 @@ from assemblyplan.cli.common import (
     RemovedFlag,
     UsageError,
     add_force,
+    add_limit_flags,
     add_planner_flags,
     add_puzzle_args,
     budget_cells,
     check_planner_flags,
     check_puzzle_flags,
+    dumps_json,
     given_options,
     is_puzzle,
+    limits_from,
     output,
     plural,
     progress_bar,
@@ -68,6 +70,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     pl.add_argument("--json", action="store_true", help="print the plan as JSON")
     pl.add_argument("-o", "--output", metavar="PLAN", help="write the plan to this JSON file")
     add_force(pl)
+    add_limit_flags(pl)
     pl.add_argument(
         "--time-limit",
         metavar="S",
@@ -156,7 +159,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         try:
-            asm = load(args.file, budget=budget)  # loading is inside --time-limit too
+            # loading is inside --time-limit too
+            asm = load(args.file, budget=budget, limits=limits_from(args))
         except Exhausted as exc:
             return _unknown_while_loading(args, exc, budget, plan_out)
         result = plan(asm, args.method, budget=budget, **options)
@@ -167,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
     if plan_out is not None:
         plan_out.write_json(data)
     if args.json:
-        print(json.dumps(data, indent=2))
+        print(dumps_json(data))
     else:
         print(summary(asm, result))
         if args.output:
@@ -190,7 +194,8 @@ def _run_puzzle(
         raise UsageError("puzzles are planned with --method translational, dnodes or moves")
     try:
         try:
-            puzzle = read_xmpuzzle(args.file, budget=budget)  # inside --time-limit too
+            # inside --time-limit too
+            puzzle = read_xmpuzzle(args.file, budget=budget, limits=limits_from(args))
         except Exhausted as exc:
             return _unknown_while_loading(args, exc, budget, plan_out)
         problem = args.problem or 0
@@ -226,7 +231,7 @@ def _run_puzzle(
         else:
             print("assemblyplan: nothing to export (no plan in voxel moves)", file=sys.stderr)
     if args.json:
-        print(json.dumps(data, indent=2))
+        print(dumps_json(data))
     else:
         if args.output:
             print(f"wrote {args.output}")
@@ -253,7 +258,7 @@ def _unknown_while_loading(
     if plan_out is not None:
         plan_out.write_json(data)
     if args.json:
-        print(json.dumps(data, indent=2))
+        print(dumps_json(data))
     else:
         print(
             f"{args.file}: unknown (undecided): reason {exc.reason.value} while reading the "

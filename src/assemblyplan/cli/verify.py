@@ -16,6 +16,7 @@ from typing import Any
 from assemblyplan.cli.common import (
     EXIT_INTERLOCKED,
     EXIT_OK,
+    add_limit_flags,
     add_puzzle_args,
     load_assembly,
     load_plan,
@@ -36,6 +37,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     ve.add_argument("file", help="assembly file")
     ve.add_argument("plan", help="plan file (JSON) written by 'assemblyplan plan -o'")
     add_puzzle_args(ve)
+    add_limit_flags(ve)
     ve.set_defaults(func=run)
     return ve
 

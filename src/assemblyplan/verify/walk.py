@@ -72,7 +72,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.plan import Plan
+from assemblyplan.plan import Plan, recursion_room
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 from assemblyplan.verify.claims import check_claims, verdict_failures
@@ -602,7 +602,8 @@ def _walk(
     if problems:  # bad pieces: nothing is swept
         return problems, 0, [], None
     run = _Run(assembly, geo, stuck, VerifyTolerance.of(tol))
-    clear = _node(run, tree, None, None)
+    with recursion_room(tree):  # the walk recurses once per level of the tree
+        clear = _node(run, tree, None, None)
     return run.failures, run.steps, run.clear, clear
 
 

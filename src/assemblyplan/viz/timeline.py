@@ -23,7 +23,7 @@ still "end" hold in which nothing is faded.
 Examples
 --------
 >>> from assemblyplan.problem import make_assembly, planar_part
->>> from assemblyplan.plan import Plan, PlanNode
+>>> from assemblyplan.plan import Plan, PlanNode, recursion_room
 >>> from assemblyplan.viz.timeline import build_segments
 >>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
 ...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.errors import InputError
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.plan import Plan, PlanNode, recursion_room
 from assemblyplan.problem import Assembly
 
 __all__ = [
@@ -451,7 +451,8 @@ def make_timeline(
     >>> [f.label for f in tl.key_frames()]
     ['step 1/1: separate A | B', 'step 1/1: separate A | B', 'step 1/1: separate A | B', 'end']
     """
-    segments = build_segments(assembly, plan)
+    with recursion_room(plan.tree):  # the segments are built once per level of the tree
+        segments = build_segments(assembly, plan)
     total = max(round(fps * seconds), 2)
     hold = max(1, round(0.1 * total))
     counts = allocate_frames([s.length for s in segments], total - 2 * hold, minimum)
