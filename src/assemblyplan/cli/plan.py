@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from assemblyplan import planners
@@ -167,16 +167,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         if bar is not None:
             bar.close()
-    data = result.to_dict()
-    if plan_out is not None:
-        plan_out.write_json(data)
-    if args.json:
-        print(dumps_json(data))
-    else:
-        print(summary(asm, result))
-        if args.output:
-            print(f"wrote {args.output}")
-    return int(result.verdict.exit_code)
+    return _emit(args, result, plan_out, lambda: summary(asm, result))
 
 
 def _run_puzzle(
@@ -254,16 +245,24 @@ def _unknown_while_loading(
         extra={"method": args.method, "undecided_while": "loading"},
         reason=exc.reason.value,
     )
+    text = (
+        f"{args.file}: unknown (undecided): reason {exc.reason.value} while reading the "
+        f"file; {seconds:.3f} s"
+    )
+    return _emit(args, result, plan_out, lambda: text)
+
+
+def _emit(
+    args: argparse.Namespace, result: Any, plan_out: Output | None, text: Callable[[], str]
+) -> int:
+    """Write the plan (``-o``), print it as JSON or as the text ``text()``; its exit code."""
     data = result.to_dict()
     if plan_out is not None:
         plan_out.write_json(data)
     if args.json:
         print(dumps_json(data))
     else:
-        print(
-            f"{args.file}: unknown (undecided): reason {exc.reason.value} while reading the "
-            f"file; {seconds:.3f} s"
-        )
+        print(text())
         if plan_out is not None:
             print(f"wrote {plan_out}")
     return int(result.verdict.exit_code)

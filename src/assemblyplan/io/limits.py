@@ -17,19 +17,10 @@ The helpers here do the reading under the limits: :func:`read_capped` (a file, n
 
 Examples
 --------
->>> from dataclasses import replace
->>> from assemblyplan.io.limits import DEFAULT_LIMITS, Limits, check_count
->>> DEFAULT_LIMITS.max_parts, DEFAULT_LIMITS.max_coordinate
-(5000, 1000000000000.0)
->>> small = replace(DEFAULT_LIMITS, max_parts=2)
->>> check_count(3, small, "max_parts", "f.json", "parts")
-Traceback (most recent call last):
-...
-assemblyplan.errors.InputError: f.json: 3 parts; the limit is 2 (max_parts)
->>> Limits(max_digits=0)
-Traceback (most recent call last):
-...
-ValueError: Limits.max_digits must be a positive whole number; got 0
+>>> from assemblyplan import limits
+>>> from assemblyplan.io import limits as io_limits
+>>> io_limits.Limits is limits.Limits, io_limits.DEFAULT_LIMITS.max_cells
+(True, 10000000)
 """
 
 from __future__ import annotations
