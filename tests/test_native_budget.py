@@ -4,8 +4,6 @@ HiGHS solves bounded by a time limit, and the one-shot planner and cell oracle a
 
 from __future__ import annotations
 
-import _thread
-import threading
 import time
 from pathlib import Path
 
@@ -73,22 +71,30 @@ def test_a_large_polygon_stops_within_the_time_limit():
     assert time.perf_counter() - t0 < 1.5
 
 
-def test_ctrl_c_stops_the_decomposition_of_a_large_polygon():
-    import signal
+class _CtrlC(Budget):
+    """A budget whose check raises KeyboardInterrupt once ``after`` seconds have passed: Ctrl-C
+    as the decomposition sees it (python raises it at the next bytecode of the main thread;
+    the decomposition must reach one, between its slices of native work, within a second). A
+    real signal (``_thread.interrupt_main``) is not used: a run started in the background
+    ignores SIGINT, and the test would depend on how it was started."""
 
-    poly = make_polygon(comb(10_000))
-    # Ctrl-C as python sees it (an earlier test of the run may have left another handler)
-    old = signal.signal(signal.SIGINT, signal.default_int_handler)
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    __slots__ = ("after",)
+
+    def __init__(self, after: float) -> None:
+        super().__init__()
+        self.after = after
+
+    def check(self) -> None:
+        if self.elapsed() > self.after:
+            raise KeyboardInterrupt
+        super().check()
+
+
+def test_ctrl_c_stops_the_decomposition_of_a_large_polygon():
+    poly = make_polygon(comb(10_000))  # 40,002 vertices: several seconds of work
     t0 = time.perf_counter()
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            convex_pieces(poly)
-            time.sleep(5)  # finished before the timer: let it interrupt the sleep
-    finally:
-        timer.cancel()
-        signal.signal(signal.SIGINT, old)
+    with pytest.raises(KeyboardInterrupt):
+        convex_pieces(poly, budget=_CtrlC(0.3))
     assert time.perf_counter() - t0 < 1.5
 
 
