@@ -15,7 +15,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.planners.floorgraph import SNAP, _merged, _merged_near
+from assemblyplan.planners.floorgraph import merged_coordinates, merged_near
+from assemblyplan.tolerance import DEFAULT_TOLERANCE
+
+SNAP = DEFAULT_TOLERANCE.length
 
 FloatArray = NDArray[np.float64]
 
@@ -31,14 +34,14 @@ def grid_free_boxes(lo: FloatArray, hi: FloatArray) -> list[tuple[FloatArray, Fl
     ``(c_t, c_t+1)``. A closed box starts and ends on points (or the unbounded ends).
     """
     m, D = lo.shape
-    coords = [_merged(np.concatenate([lo[:, a], hi[:, a]])) for a in range(D)]
+    coords = [merged_coordinates(np.concatenate([lo[:, a], hi[:, a]]), SNAP) for a in range(D)]
     sizes = [2 * len(c) + 1 for c in coords]
     ranges = []
     for a, n in enumerate(sizes):
         # a maximal box stops below where an obstacle ends and above where one begins (or at
         # infinity): only those coordinates can bound it
-        ends_here = np.isin(coords[a], _merged_near(hi[:, a], coords[a]))
-        starts_here = np.isin(coords[a], _merged_near(lo[:, a], coords[a]))
+        ends_here = np.isin(coords[a], merged_near(hi[:, a], coords[a], SNAP))
+        starts_here = np.isin(coords[a], merged_near(lo[:, a], coords[a], SNAP))
         firsts = [0, *(2 * int(t) + 1 for t in np.flatnonzero(ends_here))]
         lasts = [*(2 * int(t) + 1 for t in np.flatnonzero(starts_here)), n - 1]
         ranges.append(

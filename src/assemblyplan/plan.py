@@ -37,7 +37,16 @@ from assemblyplan.errors import InputError
 if TYPE_CHECKING:
     from assemblyplan.limits import Limits
 
-__all__ = ["VERDICTS", "Plan", "PlanNode", "Stats", "Verdict", "recursion_room", "tree_depth"]
+__all__ = [
+    "VERDICTS",
+    "Plan",
+    "PlanNode",
+    "Stats",
+    "Verdict",
+    "recursion_limit",
+    "recursion_room",
+    "tree_depth",
+]
 
 Vector = tuple[float, ...]
 
@@ -478,12 +487,12 @@ def tree_depth(node: PlanNode | None) -> int:
 
 
 @contextmanager
-def recursion_room(node: PlanNode | None, frames_per_level: int = 8) -> Iterator[None]:
-    """Room in python's recursion limit for a walk that recurses once per level of a plan
-    tree (the verifier's, the pictures'); the limit is restored after. Plan files are at most
-    ``max_plan_depth`` levels deep (:mod:`assemblyplan.limits`), and python's own frames do not
-    use the C stack, so the raised limit is safe."""
-    need = frames_per_level * tree_depth(node) + 1000
+def recursion_limit(frames: int) -> Iterator[None]:
+    """Python's recursion limit at least ``frames`` (plus a margin) inside the block, restored
+    after: for walks that recurse once per level of data whose depth the limits bound
+    (:mod:`assemblyplan.limits`). Python's own frames do not use the C stack, so a raised
+    limit is safe for them."""
+    need = frames + 1000
     old = sys.getrecursionlimit()
     if need > old:
         sys.setrecursionlimit(need)
@@ -491,3 +500,9 @@ def recursion_room(node: PlanNode | None, frames_per_level: int = 8) -> Iterator
         yield
     finally:
         sys.setrecursionlimit(old)
+
+
+def recursion_room(node: PlanNode | None, frames_per_level: int = 8) -> Any:
+    """:func:`recursion_limit` for a walk that recurses once per level of a plan tree (the
+    verifier's, the pictures')."""
+    return recursion_limit(frames_per_level * tree_depth(node))

@@ -588,11 +588,7 @@ def dumps_json(data: Any) -> str:
     >>> len(dumps_json(deep)) > 3000
     True
     """
-    need = 3 * _nesting(data) + 1000
-    old = sys.getrecursionlimit()
-    if need > old:
-        sys.setrecursionlimit(need)
-    try:
+    from assemblyplan.plan import recursion_limit
+
+    with recursion_limit(3 * _nesting(data)):
         return json.dumps(data, indent=2)
-    finally:
-        sys.setrecursionlimit(old)

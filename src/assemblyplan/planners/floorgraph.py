@@ -61,8 +61,6 @@ __all__ = ["free_boxes", "pair_cover", "search_pairs"]
 
 FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
-SNAP = DEFAULT_TOLERANCE.length
-"""The default snap of :func:`free_boxes` (``Tolerance.length``), for tests/grid_free_boxes.py."""
 CLOSURE_CACHE_BYTES = 256 * 2**20
 """Memory for the closures a search keeps before it forgets them (7 kB each for 17 parts)."""
 MAX_CELLS = 20_000
@@ -91,8 +89,8 @@ def free_boxes(
     snap = tol.length
     snapped = []
     for a in range(D):
-        coords = _merged(np.concatenate([lo[:, a], hi[:, a]]), snap)
-        snapped.append((_merged_near(lo[:, a], coords, snap), _merged_near(hi[:, a], coords, snap)))
+        coords = merged_coordinates(np.concatenate([lo[:, a], hi[:, a]]), snap)
+        snapped.append((merged_near(lo[:, a], coords, snap), merged_near(hi[:, a], coords, snap)))
     olo = np.stack([c[0] for c in snapped], axis=1)
     ohi = np.stack([c[1] for c in snapped], axis=1)
     cl = np.full((1, D), -np.inf)  # the cells so far, as lower and upper corners
@@ -174,13 +172,13 @@ def _free_boxes_of(
     )
 
 
-def _merged_near(values: FloatArray, coords: FloatArray, snap: float = SNAP) -> FloatArray:
+def merged_near(values: FloatArray, coords: FloatArray, snap: float) -> FloatArray:
     """The entries of ``coords`` that some value is within ``snap`` of."""
     idx = np.clip(np.searchsorted(coords, values - snap), 0, len(coords) - 1)
     return coords[idx]
 
 
-def _merged(values: FloatArray, snap: float = SNAP) -> FloatArray:
+def merged_coordinates(values: FloatArray, snap: float) -> FloatArray:
     """Sorted distinct coordinates, those closer than ``snap`` taken as one."""
     v = np.sort(values)
     keep = np.concatenate([[True], np.diff(v) > snap])
