@@ -55,6 +55,23 @@ def test_feasibility_with_equalities_and_zero_rows():
     assert check_farkas(A, np.array([1.0, 2.0]), None, None, *res.farkas)
 
 
+@pytest.mark.parametrize("far", [0.0, 1e4, 1e6])
+def test_a_thin_gap_is_empty_whatever_rows_lie_far_away(far):
+    """``x >= 0`` and ``x <= -1e-6`` (an obstacle reached by less than the interior margin) is
+    proved empty; a row of a part far away (``y >= far``) neither hides the gap nor admits a
+    point in it (issue 12: the slacks are per row, not relative to the largest right-hand
+    side)."""
+    A = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]])
+    b = np.array([0.0, 1e-6, far])
+    res = feasible_point(A, b)
+    assert res.status is LPStatus.INFEASIBLE
+    assert check_farkas(A, b, None, None, *res.farkas)
+    assert not check_point(A, b, None, None, np.array([-5e-7, far]))
+    assert check_point(A[[0, 2]], b[[0, 2]], None, None, np.array([-5e-8, far]))  # in the slack
+    assert not check_farkas(A, b, None, None, np.array([1.0, 1.0, 0.0]) * 1e-3, None,
+                            Tolerance(feasibility=1e-5))  # fmt: skip
+
+
 class UnknownBackend(HighsBackend):
     """A back end whose every LP ends in HiGHS' "Unknown"."""
 

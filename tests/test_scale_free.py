@@ -436,3 +436,14 @@ def test_translation_scale_and_far_parts_change_no_result(
     expected = moved(p).verdict
     assert replanned.verdict == expected, (replanned.verdict, expected, replanned.reason)
     assert replanned.verified
+
+
+def test_a_far_part_leaves_the_translational_verdict_of_fig8():
+    """The regression of issue 12: a part 10^6 away made the D-node search's "meets the
+    interior" LPs undecidable (their emptiness was measured against the far part's right-hand
+    sides), so fig8-four-hands turned ``unknown``."""
+    doc = json.loads((EXAMPLES / "fig8-four-hands.json").read_text())
+    asm = loads_json(json.dumps(_with_far_part(doc)), source="fig8-four-hands (far)")
+    p = make_plan(asm, "translational")
+    assert p.verdict is Verdict.DISASSEMBLABLE, (p.verdict, p.reason)
+    assert p.verified

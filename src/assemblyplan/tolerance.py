@@ -44,9 +44,11 @@ class Tolerance:
         row-normalised system counts as zero when ``s <= rank * s_max``.
     feasibility : float
         Largest violation accepted when a point or a direction is checked against unit-norm rows:
-        ``a_i . x >= b_i - feasibility * max(1, |b|_inf)`` for points,
-        ``a_i . u >= -feasibility`` for unit directions. A tenth of it is HiGHS' primal
-        feasibility tolerance.
+        ``a_i . x >= b_i - feasibility - roundoff * |b_i|`` for points (absolute in normalised
+        units plus the round-off of the row's own right-hand side, so rows elsewhere, such as
+        those of a part far away, loosen nothing), ``a_i . u >= -feasibility`` for unit
+        directions. A Farkas certificate must beat the same slacks summed over the rows it
+        combines. A tenth of it is HiGHS' primal feasibility tolerance.
     dual : float
         Largest residual accepted in a multiplier certificate, relative to the size of the
         multipliers: ``|A^T z + A_eq^T w|_inf <= dual * (|z|_1 + |w|_1)`` on unit rows. A tenth

@@ -67,6 +67,11 @@ def _nonzero_rows(A: FloatArray, tol: Tolerance) -> NDArray[np.bool_]:
     return np.sqrt(np.einsum("ij,ij->i", A, A)) > tol.zero_row
 
 
+def _slack(b: FloatArray, tol: Tolerance) -> FloatArray:
+    """The violation a point may show on rows with right-hand sides ``b`` (unit rows)."""
+    return tol.feasibility + tol.roundoff * np.abs(b)
+
+
 def check_point_unit(
     A: FloatArray,
     b: FloatArray,
@@ -75,12 +80,18 @@ def check_point_unit(
     x: FloatArray,
     tol: Tolerance = DEFAULT_TOLERANCE,
 ) -> bool:
-    """Check a point against unit rows: violations at most ``tol.feasibility * max(1, |b|)``."""
-    big = max(1.0, float(np.abs(b).max(initial=0.0)), float(np.abs(b_eq).max(initial=0.0)))
-    slack = tol.feasibility * big
+    """Check a point against unit rows: row ``i`` violated by at most ``slack(b_i)``.
+
+    ``slack(b_i) = tol.feasibility + tol.roundoff * |b_i|``: absolute in the system's units (the
+    planners' systems are normalised so that the largest part has size 1) plus the round-off
+    of that row's own right-hand side. Never relative to the largest right-hand side, so the
+    rows of a part far away loosen nothing.
+    """
     if not np.all(np.isfinite(x)):
         return False
-    return bool(np.all(A @ x >= b - slack) and np.all(np.abs(A_eq @ x - b_eq) <= slack))
+    slack = _slack(b, tol)
+    slack_eq = _slack(b_eq, tol)
+    return bool(np.all(A @ x >= b - slack) and np.all(np.abs(A_eq @ x - b_eq) <= slack_eq))
 
 
 def check_direction_unit(
@@ -107,9 +118,12 @@ def check_farkas_unit(
 ) -> bool:
     """Check Farkas multipliers against unit rows.
 
-    ``y >= 0``; ``|A^T y + A_eq^T w|_inf <= dual * S``; ``b.y + b_eq.w > feasibility * B * S``
-    with ``S = |y|_1 + |w|_1`` and ``B = max(1, |b|_inf, |b_eq|_inf)``: the aggregated
-    inequality ``0 >= b.y + b_eq.w`` is violated by more than the slack a point is allowed.
+    ``y >= 0``; ``|A^T y + A_eq^T w|_inf <= dual * S`` with ``S = |y|_1 + |w|_1``; and
+    ``b.y + b_eq.w > sum_i |y_i| slack(b_i)`` (the same over ``w``, ``slack`` as in
+    :func:`check_point_unit`): the
+    aggregated inequality ``0 >= b.y + b_eq.w`` is violated by more than the slacks that
+    :func:`check_point_unit` allows the rows it combines. Rows with no multiplier do not count,
+    so a large right-hand side elsewhere (a part far away) changes nothing.
     """
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(w))):
         return False
@@ -117,9 +131,9 @@ def check_farkas_unit(
     if s == 0.0 or np.any(y < -tol.positive * s):
         return False
     resid = A.T @ y + A_eq.T @ w
-    big = max(1.0, float(np.abs(b).max(initial=0.0)), float(np.abs(b_eq).max(initial=0.0)))
+    slack = float(np.abs(y) @ _slack(b, tol) + np.abs(w) @ _slack(b_eq, tol))
     gap = float(b @ y + b_eq @ w)
-    return bool(np.abs(resid).max(initial=0.0) <= tol.dual * s and gap > tol.feasibility * big * s)
+    return bool(np.abs(resid).max(initial=0.0) <= tol.dual * s and gap > slack)
 
 
 def full_column_rank(M: FloatArray, tol: Tolerance = DEFAULT_TOLERANCE) -> bool:
