@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from assemblyplan import LPStatus, Tolerance, UStatus, unboundedness_test
 from assemblyplan.lp.certificates import check_farkas, check_point
+from assemblyplan.lp.exact import check_exact_farkas, check_exact_point
 from assemblyplan.lp.feasibility import feasible_point
 from assemblyplan.lp.highs import HighsBackend, RawSolution
 from assemblyplan.lp.status import HIGHS_MODEL_STATUS, status_from_highs
@@ -97,11 +98,26 @@ class LyingBackend(HighsBackend):
 
 @pytest.mark.parametrize("backend_cls", [UnknownBackend, LyingBackend])
 def test_unknown_is_never_reported_as_infeasible(backend_cls):
+    """A solver that answers nothing, or lies, is not trusted: the float chain ends undecided
+    and the exact solve decides (here: nonempty, with an exact point)."""
     be = backend_cls()
     res = feasible_point([[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0], backend=be)
-    assert res.status is LPStatus.UNKNOWN
-    assert res.farkas is None and res.point is None
-    assert be.calls >= 2  # the better-conditioned formulations were tried
+    assert res.status is LPStatus.FEASIBLE and res.farkas is None
+    assert res.exact is not None and res.attempts[-1] == "exact:feasible"
+    assert check_exact_point([[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0], None, None, res.exact.point)
+    assert be.calls >= 2  # the better-conditioned formulations were tried first
+    res = feasible_point([[1.0], [-1.0]], [1.0, 0.0], backend=be)  # x >= 1 and x <= 0
+    assert res.status is LPStatus.INFEASIBLE and res.exact is not None
+    assert check_exact_farkas([[1.0], [-1.0]], [1.0, 0.0], None, None, *res.exact.farkas)
+
+
+def test_an_undecided_system_stays_unknown_when_the_exact_solve_cannot_run(monkeypatch):
+    import assemblyplan.lp.feasibility as feasibility
+
+    monkeypatch.setattr(feasibility, "MAX_EXACT_ENTRIES", 1)
+    res = feasible_point([[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0], backend=UnknownBackend())
+    assert res.status is LPStatus.UNKNOWN and res.point is None and res.farkas is None
+    assert res.attempts[-1] == "exact:too-large"
 
 
 @pytest.mark.parametrize("backend_cls", [UnknownBackend, LyingBackend])

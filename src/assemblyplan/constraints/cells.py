@@ -52,6 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget, Exhausted, Reason
+from assemblyplan.constraints.interior_memo import InteriorMemo, row_keys
 from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 from assemblyplan.lp.difference import (
     DifferenceSystem,
@@ -185,6 +186,8 @@ class LPCells:
         self.utests = 0
         self.utest_seconds = 0.0
         self.graph_calls = 0
+        self.memo = InteriorMemo(self.tol)
+        """Certificates of "meets the interior" answers, reused (an LP saved per hit)."""
 
     def rows(self, node: Collection[tuple[int, int]]) -> tuple[FloatArray, FloatArray]:
         obs = self.system.obstacles
@@ -201,24 +204,44 @@ class LPCells:
     def point(self, A: FloatArray, b: FloatArray) -> FloatArray | None:
         """A point of ``{A x >= b}``, ``None`` if empty; raises when undecided
         (:class:`UndecidedLP`, or :class:`~assemblyplan.budget.Exhausted` for the time)."""
+        return self._certified(A, b)[0]
+
+    def _certified(
+        self, A: FloatArray, b: FloatArray
+    ) -> tuple[FloatArray | None, FloatArray | None]:
+        """``(point, None)`` or, when empty, ``(None, y)`` with Farkas multipliers ``y`` of the
+        rows (``None`` when the answer came without them)."""
         if len(A) == 0:
-            return self.system.start.copy()
+            return self.system.start.copy(), None
         self.lp_calls += 1
         r = feasible_point(A, b, tol=self.tol, backend=self.backend, time_limit=self._time_left())
         if r.status is LPStatus.FEASIBLE:
             assert r.point is not None
-            return r.point
+            return r.point, None
         if r.status is LPStatus.INFEASIBLE:
-            return None
+            return None, None if r.farkas is None else r.farkas[0]
         if r.time_limited:
             raise Exhausted(Reason.TIME_LIMIT)
         raise UndecidedLP()
 
-    def meets_interior(self, A: FloatArray, b: FloatArray, ob: Obstacle) -> bool:
-        """Whether ``{A x >= b}`` reaches into the interior of ``ob`` by the margin."""
+    def meets_interior(
+        self, A: FloatArray, b: FloatArray, ob: Obstacle, keys: frozenset[bytes] | None = None
+    ) -> bool:
+        """Whether ``{A x >= b}`` reaches into the interior of ``ob`` by the margin (answered
+        from :attr:`memo` when an earlier certificate carries over; ``keys``: the cell's
+        :func:`~assemblyplan.constraints.interior_memo.row_keys`, when already made)."""
+        known = self.memo.lookup(ob.id, A, b, row_keys(A, b) if keys is None else keys)
+        if known is not None:
+            return known
         A2 = np.vstack([A, -ob.rows]) if len(A) else -ob.rows
         b2 = np.concatenate([b, -ob.rhs + self.tol.interior_margin])
-        return self.point(A2, b2) is not None
+        x, y = self._certified(A2, b2)
+        if x is not None:
+            self.memo.record_point(ob.id, x)
+            return True
+        if y is not None:
+            self.memo.record_empty(ob.id, A, b, y[: len(A)])
+        return False
 
     def first_met(
         self,
@@ -234,10 +257,11 @@ class LPCells:
         rows as a difference system, used by the graph answers)."""
         if budget is not None:
             self.budget = budget
+        keys = row_keys(A, b)
         for ob in obstacles:
             if budget is not None:
                 budget.check()
-            if self.meets_interior(A, b, ob):
+            if self.meets_interior(A, b, ob, keys):
                 return ob
         return None
 
@@ -292,19 +316,21 @@ class GraphCells(LPCells):
         self.blocks = np.arange(self.system.d) % self.system.dimension  # one block per axis
         self._table: _BoxTable | None = None
 
-    def point(self, A: FloatArray, b: FloatArray) -> FloatArray | None:
+    def _certified(
+        self, A: FloatArray, b: FloatArray
+    ) -> tuple[FloatArray | None, FloatArray | None]:
         if len(A) == 0:
-            return self.system.start.copy()
+            return self.system.start.copy(), None
         dsys = as_difference(A, b, self.blocks)
         if dsys is not None:
             self.graph_calls += 1
             r = difference_point(dsys, tol=self.tol)
             if r.status is LPStatus.FEASIBLE:
                 assert r.point is not None
-                return r.point
+                return r.point, None
             if r.status is LPStatus.INFEASIBLE:
-                return None
-        return super().point(A, b)
+                return None, None
+        return super()._certified(A, b)
 
     def first_met(
         self,

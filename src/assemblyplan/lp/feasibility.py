@@ -7,7 +7,10 @@ fail the status is ``UNKNOWN``, never ``INFEASIBLE``. The chain:
 1. dual simplex, presolve off (fastest on small LPs; HiGHS returns dual rays only then);
 2. interior point with presolve (answered in every case measured here where simplex did not);
 3. the Farkas LP ``{y >= 0, A^T y + A_eq^T w = 0, b.y + b_eq.w = 1}``, whose solution is itself
-   the certificate of emptiness.
+   the certificate of emptiness;
+4. (:func:`feasible_point`, when all of these leave the cell undecided) the exact rational solve
+   of :mod:`assemblyplan.lp.exact` on the caller's rows: cells empty or nonempty by less than
+   any tolerance, as at degenerate contacts, are decided for the numbers given.
 
 Examples
 --------
@@ -30,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.lp.certificates import check_farkas_unit, check_point_unit
+from assemblyplan.lp.exact import ExactResult, exact_feasibility
 from assemblyplan.lp.highs import HighsBackend, default_backend
 from assemblyplan.lp.status import LPStatus
 from assemblyplan.lp.system import LinearSystem, normalise
@@ -59,6 +63,10 @@ class FeasibilityResult:
     time_limited : bool
         ``UNKNOWN`` because an LP stopped on its time limit (the rest of the chain was not
         tried).
+    exact : ExactResult or None
+        The exact decision when the float chain left the cell undecided: its rational point or
+        multipliers are the certificate (``point`` and ``farkas`` are their roundings, which
+        need not pass the float checks when the cell is empty by less than a tolerance).
     """
 
     status: LPStatus
@@ -67,6 +75,7 @@ class FeasibilityResult:
     attempts: tuple[str, ...]
     lp_calls: int
     time_limited: bool = False
+    exact: ExactResult | None = None
 
 
 def _farkas_from_ray(
@@ -160,6 +169,38 @@ def solve_feasibility(
     return FeasibilityResult(LPStatus.UNKNOWN, None, None, tuple(attempts), be.calls - calls0)
 
 
+MAX_EXACT_ENTRIES = 2_000_000
+"""Largest tableau (``(d + 1) x (n + 2 m)`` entries) the exact solve is tried on."""
+
+
+def _exactly(
+    res: FeasibilityResult,
+    A: Any,
+    b: Any,
+    A_eq: Any,
+    b_eq: Any,
+    sys: LinearSystem,
+    be: HighsBackend,
+) -> FeasibilityResult:
+    """``res`` (undecided by the float chain) decided by :func:`exact_feasibility`."""
+    if (sys.d + 1) * (sys.n_in + 2 * sys.m_in) > MAX_EXACT_ENTRIES:
+        return FeasibilityResult(
+            res.status, None, None, (*res.attempts, "exact:too-large"), res.lp_calls
+        )
+    ex = exact_feasibility(A, b, A_eq, b_eq, deadline=be.deadline)
+    attempts = (*res.attempts, f"exact:{ex.status.value}")
+    if ex.time_limited:
+        be.time_limited += 1
+    if ex.point is not None:
+        x = np.array([float(v) for v in ex.point])
+        return FeasibilityResult(ex.status, x, None, attempts, res.lp_calls, exact=ex)
+    if ex.farkas is not None:
+        y = np.array([float(v) for v in ex.farkas[0]])
+        w = np.array([float(v) for v in ex.farkas[1]])
+        return FeasibilityResult(ex.status, None, (y, w), attempts, res.lp_calls, exact=ex)
+    return FeasibilityResult(ex.status, None, None, attempts, res.lp_calls, ex.time_limited, ex)
+
+
 def feasible_point(
     A: Any,
     b: Any = None,
@@ -202,7 +243,9 @@ def feasible_point(
     be = backend if backend is not None else default_backend()
     with be.limit(time_limit):
         res = solve_feasibility(sys, tol, be)
-    if res.farkas is None:
+        if res.status is LPStatus.UNKNOWN and not res.time_limited:
+            res = _exactly(res, A, b, A_eq, b_eq, sys, be)
+    if res.farkas is None or res.exact is not None:
         return res
     if sys.zero_violation is not None:
         y, w = np.zeros(sys.n_in), np.zeros(sys.m_in)
