@@ -61,6 +61,7 @@ from assemblyplan.lp.difference import (
     difference_point,
     recession_direction,
 )
+from assemblyplan.lp.exact import exact_cone
 from assemblyplan.lp.feasibility import feasible_point
 from assemblyplan.lp.highs import HighsBackend, default_backend
 from assemblyplan.lp.outcome import UStatus
@@ -279,6 +280,21 @@ class LPCells:
         if r.status is UStatus.UNBOUNDED:
             return r.direction
         if r.status is UStatus.BOUNDED:
+            return None
+        if r.time_limited:
+            raise Exhausted(Reason.TIME_LIMIT)
+        return self._exact_direction(A)
+
+    def _exact_direction(self, A: FloatArray) -> FloatArray | None:
+        """The cone ``{A u >= 0}`` decided exactly (:func:`~assemblyplan.lp.exact.exact_cone`)
+        when the LP test could not: a unit direction (rounded), ``None`` when bounded."""
+        b = self.budget
+        r = exact_cone(A) if b is None else exact_cone(A, deadline=b.deadline, clock=b.clock)
+        if r.direction is not None:
+            top = max(abs(v) for v in r.direction)
+            u = np.array([float(v / top) for v in r.direction])
+            return u / np.linalg.norm(u)
+        if r.status is LPStatus.INFEASIBLE:
             return None
         if r.time_limited:
             raise Exhausted(Reason.TIME_LIMIT)
