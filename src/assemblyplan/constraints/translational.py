@@ -156,8 +156,8 @@ class Obstacles(Sequence[Obstacle]):
         return ob
 
     def __iter__(self) -> Iterator[Obstacle]:
-        for t in range(len(self._items)):
-            yield self[t]
+        for t, ob in enumerate(self._items):
+            yield self[t] if ob is None else ob
 
     def pairs(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """The parts ``i`` and ``j`` of every obstacle, as two arrays (no obstacle is made)."""

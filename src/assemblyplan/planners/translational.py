@@ -244,15 +244,17 @@ def _anchor_point(anchor_rows: tuple[FloatArray, FloatArray]) -> FloatArray | No
 
 def _reduce(cells: CellOracle, node: Node, budget: Budget) -> Node:
     """Drop every active constraint whose removal keeps the cell clear of all inactive obstacles."""
-    system = cells.system
+    obstacles = cells.system.obstacles
     current = set(node)
+    active = {o for o, _ in current}
+    inactive = [ob for ob in obstacles if ob.id not in active]  # kept up to date below
     for item in sorted(node, key=lambda t: (-t[0], t[1])):
         trial = frozenset(current - {item})
         A, b = cells.rows(trial)
-        active = {o for o, _ in trial}
-        inactive = [ob for ob in system.obstacles if ob.id not in active]
-        if cells.first_met(A, b, inactive, budget=budget) is None:
+        freed = [] if any(o == item[0] for o, _ in trial) else [obstacles[item[0]]]
+        if cells.first_met(A, b, freed + inactive, budget=budget) is None:  # freed: likeliest
             current.discard(item)
+            inactive += freed
     return frozenset(current)
 
 
