@@ -138,7 +138,7 @@ def test_load_chooses_by_suffix(tmp_path):
     upper = write(tmp_path, "UP.JSON", doc())
     assert load(upper).names == ("A", "B")
     assert load_json(DATA / "frame.json").names == load_svg(DATA / "frame.svg").names
-    error(tmp_path / "x.stl", "unsupported file type '.stl'", "supported: .json, .svg")
+    error(tmp_path / "x.step", "unsupported file type '.step'", "supported: .json, .svg")
     error(tmp_path / "noext", "unsupported file type (no suffix)")
     error(tmp_path / "missing.json", "no such file")
     with pytest.raises(InputError, match=r"missing\.svg: no such file"):
@@ -615,11 +615,16 @@ def _box(name, x, y, z, s):
     return spatial_part(name, boxes=[[x, y, z, x + s, y + s, z + s]])
 
 
+HINT = '; allow a depth with --overlap EPS or the file\'s "overlap"'
+
+
 def test_identical_squares_overlap_even_beside_a_far_away_part():
     parts = [_square("A", 0, 0, 10), _square("B", 0, 0, 10), _square("far", 1e6, 0, 10)]
     with pytest.raises(InputError) as info:
         make_assembly("t", 2, parts)
-    assert str(info.value) == "t: parts overlap in the given placement: A and B (area 100)"
+    assert str(info.value) == (
+        "t: parts overlap in the given placement: A and B (area 100) 10 deep" + HINT
+    )
     text = json.dumps(
         doc(
             [
@@ -628,7 +633,7 @@ def test_identical_squares_overlap_even_beside_a_far_away_part():
             ]
         )
     )
-    with pytest.raises(InputError, match=r"^f\.json: .*A and B \(area 100\)$"):
+    with pytest.raises(InputError, match=r"^f\.json: .*A and B \(area 100\) 10 deep; allow"):
         loads_json(text, "f.json")
 
 
@@ -636,7 +641,9 @@ def test_identical_boxes_overlap_even_beside_a_far_away_part():
     parts = [_box("A", 0, 0, 0, 1), _box("B", 0, 0, 0, 1), _box("far", 1e6, 0, 0, 1)]
     with pytest.raises(InputError) as info:
         make_assembly("t", 3, parts)
-    assert str(info.value) == "t: parts overlap in the given placement: A and B (volume 1)"
+    assert str(info.value) == (
+        "t: parts overlap in the given placement: A and B (volume 1) 1 deep" + HINT
+    )
     pieces = [[[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]]
     tets = [spatial_part(n, convex_pieces=pieces) for n in "AB"] + [_box("far", 1e6, 0, 0, 1)]
     with pytest.raises(InputError, match=r"A and B \(volume 0.166667\)"):

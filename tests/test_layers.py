@@ -2,7 +2,8 @@
 
 ``lp`` knows nothing about parts; ``verify`` never imports the planners or the constraints;
 ``io`` and ``viz`` are leaves; only ``cli`` sees everything. Top-level helper modules
-(``errors``, ``tolerance``, ``budget``, ``limits``) may be imported by every layer. No two
+(``errors``, ``tolerance``, ``budget``, ``limits``, ``overlap``) may be imported by every
+layer. No two
 modules import each other (at module level), and none imports another's private names.
 """
 
@@ -12,7 +13,7 @@ import ast
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "assemblyplan"
-SHARED = {"errors", "tolerance", "budget", "limits", "__init__"}
+SHARED = {"errors", "tolerance", "budget", "limits", "overlap", "__init__"}
 # io, viz, verify and geometry are leaves or near-leaves; api and cli orchestrate everything.
 ALLOWED: dict[str, set[str]] = {
     "cli": {"*"},

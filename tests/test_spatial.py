@@ -390,8 +390,9 @@ def test_3d_assembly_overlaps_name_pairs_and_volumes():
     with pytest.raises(InputError) as info:
         make_assembly("three", 3, parts, source="f.json")
     assert str(info.value) == (
-        "f.json: parts overlap in the given placement: A and B (volume 1), "
-        "A and C (volume 0.125), B and C (volume 0.125)"
+        "f.json: parts overlap in the given placement: A and B (volume 1) 1 deep, "
+        "A and C (volume 0.125) 0.5 deep, B and C (volume 0.125) 1 deep; allow a depth "
+        'with --overlap EPS or the file\'s "overlap"'
     )
 
 

@@ -42,15 +42,69 @@ from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 __all__ = ["load", "plan", "run", "single_part_plan", "verify"]
 
 
-def load(path: str, *, budget: Budget | None = None, limits: Any = None) -> Assembly:
-    """Read an assembly file (``.json``, ``.svg`` or ``.xmpuzzle``); see
-    :func:`assemblyplan.io.load`. With a ``budget``, reading draws on it
-    (:class:`~assemblyplan.budget.Exhausted` propagates); ``limits``: the
-    :class:`~assemblyplan.limits.Limits` (default ones when ``None``)."""
+def load(
+    path: Any,
+    *,
+    base: str | None = None,
+    budget: Budget | None = None,
+    limits: Any = None,
+    overlap: float | None = None,
+) -> Assembly:
+    """Read an assembly: a file (``.json``, ``.svg``, ``.xmpuzzle``, or a mesh file ``.stl``,
+    ``.obj``, ``.ply``, ``.off`` as one part), a folder of mesh files (one part per file,
+    named by its stem, sorted by name), or a list of mesh files (one part each, in the order
+    given); see :func:`assemblyplan.io.load` and :mod:`assemblyplan.io.mesh`.
+
+    Parameters
+    ----------
+    path : str, os.PathLike or sequence of them
+        One path, or a list of mesh files.
+    base : str or None
+        The part held fixed instead of the file's base (default: the file's, else the first
+        part).
+    budget : Budget or None
+        Reading draws on it (:class:`~assemblyplan.budget.Exhausted` propagates).
+    limits : Limits or None
+        The :class:`~assemblyplan.limits.Limits` (default ones when ``None``).
+    overlap : float or None
+        The interpenetration depth allowed for every pair (paper §6, file units; a JSON
+        file's listed pairs keep theirs), for JSON and mesh input.
+
+    Raises
+    ------
+    InputError
+        Any fault of the input (naming the file, the part and the fault), or a ``base`` that
+        is not a part.
+
+    Examples
+    --------
+    >>> load([])
+    Traceback (most recent call last):
+    ...
+    assemblyplan.errors.InputError: no mesh files given
+    """
+    import os
+
     from assemblyplan.io import load as _load
+    from assemblyplan.io.mesh import load_mesh_files, load_mesh_folder
     from assemblyplan.limits import DEFAULT_LIMITS
 
-    return _load(path, budget=budget, limits=DEFAULT_LIMITS if limits is None else limits)
+    limits = DEFAULT_LIMITS if limits is None else limits
+    if isinstance(path, str | os.PathLike):
+        from pathlib import Path
+
+        if Path(path).is_dir():
+            return load_mesh_folder(path, base=base, limits=limits, budget=budget, overlap=overlap)
+        asm = _load(path, budget=budget, limits=limits, overlap=overlap)
+    else:
+        return load_mesh_files(list(path), base=base, limits=limits, budget=budget, overlap=overlap)
+    if base is None or base == asm.base:
+        return asm
+    if base not in asm.names:
+        where = asm.source or asm.name
+        names = ", ".join(asm.names)
+        raise InputError(f"{where}: the base {base!r} is not a part (parts: {names})")
+    return replace(asm, base=base)
 
 
 def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> Any:

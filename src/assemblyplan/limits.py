@@ -71,15 +71,20 @@ class Limits:
         Coordinates must be finite too. 1e12.
     max_parts : int
         Parts of an assembly: JSON ``parts``, SVG shapes, pieces of a ``.xmpuzzle`` problem
-        (checked against the copy counts before any copy is made). 5,000.
+        (checked against the copy counts before any copy is made), files of a folder or list
+        of meshes. 5,000.
     max_vertices : int
-        Vertices of one polygon ring (JSON polygon or hole, SVG polygon or subpath) and points
-        of one 3D convex piece. 1,000,000.
+        Vertices of one polygon ring (JSON polygon or hole, SVG polygon or subpath), points
+        of one 3D convex piece, and distinct vertices of one mesh file. 1,000,000.
     max_cells : int
         Grid cells ``x * y * z`` of one BurrTools shape, and of all shapes of a file together.
         10,000,000.
     max_plan_depth : int
         Levels of a plan tree (the root is level 1) read from a plan file or a dict. 2,000.
+    max_triangles : int
+        Triangles of one mesh file (STL, OBJ, PLY, OFF; polygons counted after they are split
+        into triangles; binary STL: its count, before it is parsed); a mesh's distinct
+        vertices are bounded by ``max_vertices``. 1,000,000.
     """
 
     max_bytes: int = 256 * 2**20
@@ -91,6 +96,7 @@ class Limits:
     max_vertices: int = 1_000_000
     max_cells: int = 10_000_000
     max_plan_depth: int = 2000
+    max_triangles: int = 1_000_000
 
     def __post_init__(self) -> None:
         for f in fields(self):

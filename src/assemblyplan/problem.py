@@ -23,7 +23,7 @@ Examples
 ...                          planar_part("B", [[1, 1], [3, 1], [3, 3], [1, 3]])])
 Traceback (most recent call last):
 ...
-assemblyplan.errors.InputError: bad: parts overlap in the given placement: A and B (area 1)
+assemblyplan.errors.InputError: bad: parts overlap ... A and B (area 1) 1 deep;...
 
 In space, boxes touching face to face are legal, overlapping ones are reported by volume:
 
@@ -36,7 +36,16 @@ In space, boxes touching face to face are legal, overlapping ones are reported b
 ...                          spatial_part("B", boxes=[[1, 1, 1, 3, 3, 3]])])
 Traceback (most recent call last):
 ...
-assemblyplan.errors.InputError: bad: parts overlap in the given placement: A and B (volume 1)
+assemblyplan.errors.InputError: bad: parts overlap ... A and B (volume 1) 1 deep;...
+
+An overlap parameter (paper §6) allows a pair to interpenetrate by a given depth:
+
+>>> from assemblyplan.overlap import Overlap
+>>> a = make_assembly("press fit", 3, [spatial_part("A", boxes=[[0, 0, 0, 1, 1, 1]]),
+...                                    spatial_part("B", boxes=[[0.99, 0, 0, 2, 1, 1]])],
+...                   overlap=Overlap(0.02))
+>>> a.overlap.eps("A", "B")
+0.02
 """
 
 from __future__ import annotations
@@ -53,13 +62,14 @@ from numpy.typing import NDArray
 from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.decompose import convex_pieces
-from assemblyplan.geometry.obstacles import as_box
+from assemblyplan.geometry.obstacles import as_box, obstacle_halfspaces
 from assemblyplan.geometry.polygon import PolygonWithHoles, make_polygon
 from assemblyplan.geometry.polytope import (
     box_polytope,
     intersection_volume,
     make_polytope,
 )
+from assemblyplan.overlap import NO_OVERLAP, Overlap
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["Assembly", "Part", "make_assembly", "planar_part", "spatial_part"]
@@ -80,12 +90,21 @@ class Part:
         Convex pieces (read-only). In 2D each is a ccw convex polygon without repeated vertices.
     polygons : tuple of PolygonWithHoles
         The planar outline the part was given as (empty in 3D).
+    owners : tuple of str
+        Per piece, the part it belongs to when this part holds several parts as one
+        (:meth:`Assembly.held_still`; their pairwise overlap allowances stay theirs); empty
+        for a part of its own.
     """
 
     name: str
     dimension: int
     pieces: tuple[FloatArray, ...]
     polygons: tuple[PolygonWithHoles, ...] = ()
+    owners: tuple[str, ...] = ()
+
+    def owner(self, piece: int) -> str:
+        """The part piece ``piece`` came from (this part, unless parts were held as one)."""
+        return self.owners[piece] if self.owners else self.name
 
     @property
     def bounds(self) -> FloatArray:
@@ -115,6 +134,8 @@ class Assembly:
         Sets of parts that may stay together (complete disassembly need not separate them).
     source : str
         Where the assembly came from (a file path, or "" when built in code).
+    overlap : Overlap
+        The interpenetration allowed per pair of parts (paper §6; none by default).
     """
 
     name: str
@@ -124,6 +145,12 @@ class Assembly:
     groups: tuple[tuple[str, ...], ...] = ()
     source: str = ""
     _index: dict[str, int] = field(default_factory=dict, repr=False)
+    overlap: Overlap = NO_OVERLAP
+
+    def eps(self, i: int, a: int, j: int, b: int) -> float:
+        """The depth piece ``a`` of part ``i`` may enter piece ``b`` of part ``j`` by (file
+        units, :class:`~assemblyplan.overlap.Overlap`)."""
+        return self.overlap.eps(self.parts[i].owner(a), self.parts[j].owner(b))
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -154,6 +181,7 @@ class Assembly:
             self.dimension,
             tuple(pc for n in held for pc in self.part(n).pieces),
             tuple(pg for n in held for pg in self.part(n).polygons),
+            tuple(self.part(n).owner(k) for n in held for k in range(len(self.part(n).pieces))),
         )
         sub = self.subassembly(names)
         parts = (fixed, *sub.parts)
@@ -174,7 +202,9 @@ class Assembly:
             if len(wanted.intersection(g)) > 1
         )
         index = {p.name: i for i, p in enumerate(parts)}
-        return Assembly(self.name, self.dimension, parts, base, groups, self.source, index)
+        return Assembly(
+            self.name, self.dimension, parts, base, groups, self.source, index, self.overlap
+        )
 
     @functools.cached_property
     def bounds(self) -> FloatArray:
@@ -493,6 +523,7 @@ def make_assembly(
     groups: Sequence[Sequence[str]] = (),
     source: str = "",
     *,
+    overlap: Overlap = NO_OVERLAP,
     tol: Tolerance = DEFAULT_TOLERANCE,
     budget: Budget | None = None,
 ) -> Assembly:
@@ -517,6 +548,10 @@ def make_assembly(
         sliver ``tol.contact * D`` deep over a contact no larger than the smaller part; each
         pair is measured with its own lower corner as the origin. Touching parts are legal at
         any scale and position; a far-away part changes nothing.
+    overlap : Overlap
+        Interpenetration allowed per pair (paper §6): a pair whose convex pieces enter each
+        other by at most its ``eps`` (penetration depth, plus the contact depth
+        ``tol.contact`` times the larger diameter) is accepted.
     budget : Budget or None
         Checked between parts and between the pairs compared (:class:`Exhausted` propagates).
 
@@ -552,15 +587,51 @@ def make_assembly(
         if missing:
             raise InputError(f"{where}: group {list(g)} names unknown parts {missing}")
         clean_groups.append(tuple(g))
-    asm = Assembly(name, dimension, tuple(parts), base_name, tuple(clean_groups), source, seen)
+    unknown = sorted(overlap.names() - set(seen))
+    if unknown:
+        raise InputError(f"{where}: the overlap names unknown parts {unknown}")
+    asm = Assembly(
+        name, dimension, tuple(parts), base_name, tuple(clean_groups), source, seen, overlap
+    )
     if dimension == 2:
         bad = _overlaps(parts, tol, budget)
-        if bad:
-            listed = ", ".join(f"{a} and {b} (area {area:.6g})" for a, b, area in bad)
-            raise InputError(f"{where}: parts overlap in the given placement: {listed}")
     else:
         bad = _overlaps_3d(parts, tol, where, budget)
-        if bad:
-            listed = ", ".join(f"{a} and {b} (volume {vol:.6g})" for a, b, vol in bad)
-            raise InputError(f"{where}: parts overlap in the given placement: {listed}")
+    measure = "area" if dimension == 2 else "volume"
+    listed = []
+    for a, b, amount in bad:
+        i, j = seen[a], seen[b]
+        depth = _depth(parts[i], parts[j], tol)
+        eps = overlap.eps(a, b)
+        if eps > 0 and depth <= eps + tol.contact * _diameter(parts[i], parts[j]):
+            continue  # within the pair's allowance
+        allowed = f" (allowed {eps:.6g})" if eps > 0 else ""
+        listed.append(f"{a} and {b} ({measure} {amount:.6g}) {depth:.6g} deep{allowed}")
+    if listed:
+        raise InputError(
+            f"{where}: parts overlap in the given placement: {', '.join(listed)}; "
+            f'allow a depth with --overlap EPS or the file\'s "overlap"'
+        )
     return asm
+
+
+def _diameter(p: Part, q: Part) -> float:
+    """The larger of the two parts' bounding-box diagonals."""
+    return max(float(np.linalg.norm(np.subtract(*x.bounds[::-1]))) for x in (p, q))
+
+
+def _depth(p: Part, q: Part, tol: Tolerance) -> float:
+    """The largest penetration depth of a convex piece of ``p`` into one of ``q`` (0 when
+    none enters another), measured in the pair's own frame: for convex pieces ``A``, ``B``
+    the depth is ``min_f c_f`` of the obstacle ``B (+) (-A) = {N y <= c}`` at ``y = 0``."""
+    origin = np.minimum(p.bounds[0], q.bounds[0])
+    deepest = 0.0
+    for A in p.pieces:
+        for B in q.pieces:
+            lo = np.maximum(A.min(axis=0), B.min(axis=0))
+            hi = np.minimum(A.max(axis=0), B.max(axis=0))
+            if np.any(hi <= lo):
+                continue
+            _, c = obstacle_halfspaces(A - origin, B - origin, tol=tol)
+            deepest = max(deepest, float(np.min(c)))
+    return deepest

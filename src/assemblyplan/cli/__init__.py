@@ -2,15 +2,17 @@
 
 Subcommands, one module each (``add_parser(subparsers)`` and ``run(args) -> int``):
 
-* ``assemblyplan plan FILE [--method translational|dnodes|moves|mhanded] [--json] [-o PLAN]
-  [--force]``
+* ``assemblyplan plan FILE|DIR|MESH... [--method translational|dnodes|moves|mhanded]
+  [--base NAME] [--json] [-o PLAN] [--force]``
   (:mod:`~assemblyplan.cli.plan`): plan a disassembly, verify it, print a summary or the plan;
-  for a BurrTools ``.xmpuzzle`` every stored assembly of a problem (``--problem N``,
+  a folder of mesh files or several mesh files are an assembly of one part per file; for a
+  BurrTools ``.xmpuzzle`` every stored assembly of a problem (``--problem N``,
   ``--solution K | --all``, ``--fewest``, ``--export OUT``).
 * ``assemblyplan verify FILE PLAN`` (:mod:`~assemblyplan.cli.verify`): re-check a plan file
   with the independent verifier.
 * ``assemblyplan convert PUZZLE.xmpuzzle -o DIR`` (:mod:`~assemblyplan.cli.convert`): the
-  stored assemblies as JSON files.
+  stored assemblies as JSON files; ``assemblyplan convert DIR|MESH... -o OUT.json [--inline]
+  [--base NAME]``: mesh files as one assembly file.
 * ``assemblyplan animate FILE PLAN -o out.gif|out.mp4|out.png``
   (:mod:`~assemblyplan.cli.animate`): pictures of a plan.
 * ``assemblyplan bench unbounded|mhanded|translational|burr|paper``

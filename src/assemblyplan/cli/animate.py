@@ -8,6 +8,7 @@ from typing import Any
 
 from assemblyplan.cli.common import (
     EXIT_OK,
+    add_base,
     add_force,
     add_limit_flags,
     add_puzzle_args,
@@ -22,7 +23,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     an: argparse.ArgumentParser = subparsers.add_parser(
         "animate", help="draw a plan: GIF or MP4 animation, PNG storyboard"
     )
-    an.add_argument("file", help="assembly file")
+    an.add_argument(
+        "file", help="assembly file, mesh file, or folder of mesh files (one part per file)"
+    )
+    add_base(an)
     an.add_argument("plan", help="plan file (JSON)")
     add_puzzle_args(an)
     an.add_argument(

@@ -283,6 +283,7 @@ LIMIT_FLAGS = {
     "max_parts": "--max-parts",
     "max_vertices": "--max-vertices",
     "max_cells": "--max-cells",
+    "max_triangles": "--max-triangles",
     "max_bytes": "--max-bytes",
 }
 """The load-time limits a real file could need more of (:mod:`assemblyplan.limits`), and
@@ -290,14 +291,16 @@ their flags."""
 
 
 def add_limit_flags(parser: Any) -> None:
-    """``--max-parts``, ``--max-vertices``, ``--max-cells``, ``--max-bytes``."""
+    """``--max-parts``, ``--max-vertices``, ``--max-cells``, ``--max-triangles``,
+    ``--max-bytes``."""
     from assemblyplan.limits import DEFAULT_LIMITS
 
     group = parser.add_argument_group("input limits (docs/formats.md)")
     what = {
         "max_parts": "parts of an assembly",
-        "max_vertices": "vertices of one polygon or 3D piece",
+        "max_vertices": "vertices of one polygon, 3D piece or mesh",
         "max_cells": "grid cells of a BurrTools shape, and of all of them",
+        "max_triangles": "triangles of one mesh file",
         "max_bytes": "bytes of a file (and of a gzip file inflated)",
     }
     for field, flag in LIMIT_FLAGS.items():
@@ -326,17 +329,104 @@ def limits_from(args: argparse.Namespace) -> Any:
         ) from None
 
 
+def add_inputs(parser: Any, what: str) -> None:
+    """The positional ``FILE ...`` (dest ``inputs``) and ``--base NAME``."""
+    parser.add_argument(
+        "inputs",
+        nargs="+",
+        metavar="FILE",
+        help=f"{what}; or a folder of mesh files (.stl, .obj, .ply, .off: one part per file, "
+        "named by its stem, sorted by name), or several mesh files (one part each, in the "
+        "order given)",
+    )
+    add_base(parser)
+
+
+def add_base(parser: Any) -> None:
+    """``--base NAME``: the part held fixed instead of the file's base; ``--overlap EPS``."""
+    parser.add_argument(
+        "--base",
+        metavar="NAME",
+        help="the part held fixed (default: the file's base, else the first part)",
+    )
+    parser.add_argument(
+        "--overlap",
+        metavar="EPS",
+        type=_overlap,
+        help="interpenetration depth allowed for every pair of parts (paper §6; file units; "
+        'pairs the file\'s "overlap" lists keep theirs); JSON and mesh input',
+    )
+
+
+def _overlap(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0; got {text}")
+    return value
+
+
+def resolve_inputs(args: argparse.Namespace) -> list[str]:
+    """Check ``args.inputs`` (one file or folder, or several mesh files) and set ``args.file``
+    to the one input (the first of several); the files that will be read, which no output may
+    replace.
+
+    Raises
+    ------
+    UsageError
+        Several inputs of which one is not a mesh file; ``--base`` with a puzzle.
+    InputError
+        A folder without mesh files, or with an entry named as a mesh that is no file.
+    """
+    from assemblyplan.io.mesh import MESH_SUFFIXES, is_mesh, mesh_files
+
+    inputs = [str(p) for p in args.inputs]
+    args.file = inputs[0]
+    if len(inputs) > 1:
+        for p in inputs:
+            if not is_mesh(p):
+                raise UsageError(
+                    f"several inputs are read as mesh files ({', '.join(MESH_SUFFIXES)}), one "
+                    f"part each; {p} is not one"
+                )
+        return inputs
+    if getattr(args, "base", None) is not None and is_puzzle(inputs[0]):
+        raise UsageError("--base does not apply to BurrTools .xmpuzzle files")
+    if Path(inputs[0]).is_dir():
+        return [str(p) for p in mesh_files(inputs[0])]
+    return inputs
+
+
+def load_inputs(args: argparse.Namespace, budget: Any = None) -> Any:
+    """The assembly of ``args.inputs`` (after :func:`resolve_inputs`), with ``--base``."""
+    from assemblyplan.api import load
+
+    target = args.inputs[0] if len(args.inputs) == 1 else list(args.inputs)
+    return load(
+        target, base=args.base, budget=budget, limits=limits_from(args), overlap=args.overlap
+    )
+
+
 def load_assembly(args: argparse.Namespace) -> Any:
-    """The assembly of ``args.file``; for a puzzle, of ``--problem`` / ``--solution``."""
+    """The assembly of ``args.file`` (a file or a folder of mesh files, with ``--base`` when
+    the command has it); for a puzzle, of ``--problem`` / ``--solution``."""
     check_puzzle_flags(args)
     limits = limits_from(args)
+    base = getattr(args, "base", None)
+    overlap = getattr(args, "overlap", None)
     if is_puzzle(args.file):
+        if base is not None:
+            raise UsageError("--base does not apply to BurrTools .xmpuzzle files")
+        if overlap is not None:
+            raise UsageError("--overlap does not apply to BurrTools .xmpuzzle files")
         from assemblyplan.io import load_xmpuzzle
 
         return load_xmpuzzle(args.file, args.problem or 0, args.solution or 0, limits=limits)
     from assemblyplan.api import load
 
-    return load(args.file, limits=limits)
+    return load(args.file, base=base, limits=limits, overlap=overlap)
 
 
 def load_plan(path: str) -> Any:

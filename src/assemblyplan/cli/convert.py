@@ -1,11 +1,20 @@
-"""``assemblyplan convert PUZZLE.xmpuzzle -o DIR``: every stored assembly of a BurrTools puzzle
-as an assembly JSON file ``STEM-pN-sK.json`` in ``DIR``.
+"""``assemblyplan convert``: other inputs as assembly JSON files (format 1).
 
-All or nothing: every assembly is built (and checked to be writable in format 1) before any
-file is written; when one fails, nothing is written and the error names the problem and the
-solution (``problem 1 solution 3: <fault>``). Then each file is written to a temporary file in
-``DIR`` and renamed into place; an existing file is replaced only with ``--force``, and never
-the input.
+``assemblyplan convert PUZZLE.xmpuzzle -o DIR``: every stored assembly of a BurrTools puzzle as
+an assembly JSON file ``STEM-pN-sK.json`` in ``DIR``. All or nothing: every assembly is built
+(and checked to be writable in format 1) before any file is written; when one fails, nothing is
+written and the error names the problem and the solution (``problem 1 solution 3: <fault>``).
+Then each file is written to a temporary file in ``DIR`` and renamed into place; an existing
+file is replaced only with ``--force``, and never the input.
+
+``assemblyplan convert DIR -o OUT.json`` (a folder of mesh files) or ``assemblyplan convert
+a.stl b.stl -o OUT.json``: the assembly of the meshes (one part per file, named by its stem;
+a folder's sorted by name, a list's in the order given; ``--base NAME``) as one assembly file.
+Its parts are ``{"name": N, "mesh": PATH}`` entries, the path relative to the folder of
+``OUT.json`` (so the file can move with its meshes), or with ``--inline`` the convex pieces the
+meshes were cut into (the file then stands alone). Every mesh is read and checked first; a bad
+one stops the command with nothing written. The output is never one of the meshes, and an
+existing file is replaced only with ``--force``.
 """
 
 from __future__ import annotations
@@ -21,12 +30,15 @@ from assemblyplan.cli.common import (
     Output,
     UsageError,
     add_force,
+    add_inputs,
     add_limit_flags,
     discard,
     is_puzzle,
     limits_from,
+    load_inputs,
     plural,
     refuse_overwrite,
+    resolve_inputs,
 )
 
 
@@ -34,13 +46,26 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """The ``convert`` subcommand."""
     cv: argparse.ArgumentParser = subparsers.add_parser(
         "convert",
-        help="write the stored assemblies of a BurrTools puzzle as assembly JSON files",
+        help="write a BurrTools puzzle's stored assemblies, or mesh files, as assembly JSON",
         description="Write every stored solution of every problem of a .xmpuzzle file as an "
         "assembly file (format 1) named STEM-pN-sK.json in DIR: all of them, or none when one "
-        "fails.",
+        "fails. Or write the assembly of a folder of mesh files, or of a list of them, as one "
+        "assembly file OUT.json whose parts name the mesh files (paths relative to OUT.json) "
+        "or, with --inline, hold their convex pieces.",
     )
-    cv.add_argument("file", help="BurrTools puzzle (.xmpuzzle)")
-    cv.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write")
+    add_inputs(cv, "BurrTools puzzle (.xmpuzzle), or one mesh file")
+    cv.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUT",
+        help="folder to write (puzzles), or the assembly file to write (meshes)",
+    )
+    cv.add_argument(
+        "--inline",
+        action="store_true",
+        help="meshes: write each part's convex pieces instead of the path of its mesh file",
+    )
     add_force(cv)
     add_limit_flags(cv)
     cv.set_defaults(func=run)
@@ -57,14 +82,55 @@ def _fault(exc: Exception, prefixes: tuple[str, ...]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Convert ``args.file`` into ``args.output``."""
+    """Convert ``args.inputs`` into ``args.output``."""
+    from assemblyplan.errors import InputError
+    from assemblyplan.io.mesh import is_mesh
+
+    read = resolve_inputs(args)
+    if len(args.inputs) > 1 or Path(args.file).is_dir() or is_mesh(args.file):
+        return _run_meshes(args, read)
+    if args.inline:
+        raise UsageError("--inline applies to mesh files (a folder or a list of them)")
+    if not is_puzzle(args.file):
+        raise InputError(
+            f"{args.file}: convert reads BurrTools .xmpuzzle files, folders of mesh files and "
+            "mesh files"
+        )
+    return _run_puzzle(args)
+
+
+def _run_meshes(args: argparse.Namespace, read: list[str]) -> int:
+    """Mesh files into one assembly file (module docstring)."""
+    from assemblyplan.errors import InputError
+    from assemblyplan.io import save_json
+
+    target = Output(args.output, inputs=read, force=args.force)
+    asm = load_inputs(args)  # every mesh read and checked before anything is written
+    meshes = None
+    if not args.inline:
+        folder = os.path.abspath(target.path.parent)
+        # the parts are in the order the files were read, each named by its file's stem
+        meshes = {
+            part.name: Path(os.path.relpath(os.path.abspath(path), folder)).as_posix()
+            for part, path in zip(asm.parts, read, strict=True)
+        }
+    with target.staged(".json") as tmp:
+        try:
+            save_json(asm, tmp, meshes)
+        except InputError as exc:  # names the temporary file
+            raise UsageError(str(exc).replace(str(tmp), str(target))) from None
+    how = "convex pieces inline" if args.inline else "parts name their mesh files"
+    print(f"wrote {target} ({plural(len(asm.parts), 'part')}; {how})")
+    return EXIT_OK
+
+
+def _run_puzzle(args: argparse.Namespace) -> int:
+    """Every stored assembly of a puzzle into a folder (module docstring)."""
     from assemblyplan.errors import InputError
     from assemblyplan.io import dump_json, save_json
     from assemblyplan.io.xmpuzzle import read_xmpuzzle, solution_assembly
     from assemblyplan.io.xmpuzzle.assembly import problem_label
 
-    if not is_puzzle(args.file):
-        raise InputError(f"{args.file}: convert reads BurrTools .xmpuzzle files")
     refuse_overwrite(args.output, args.file)
     out = Path(args.output)
     if out.exists() and not out.is_dir():

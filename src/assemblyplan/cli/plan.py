@@ -27,6 +27,7 @@ from assemblyplan.cli.common import (
     RemovedFlag,
     UsageError,
     add_force,
+    add_inputs,
     add_limit_flags,
     add_planner_flags,
     add_puzzle_args,
@@ -37,9 +38,11 @@ from assemblyplan.cli.common import (
     given_options,
     is_puzzle,
     limits_from,
+    load_inputs,
     output,
     plural,
     progress_bar,
+    resolve_inputs,
     same_file,
     time_limit,
 )
@@ -50,11 +53,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     pl: argparse.ArgumentParser = subparsers.add_parser(
         "plan",
         help="plan a disassembly of an assembly file and verify it",
-        description="Plan how to take an assembly apart (.json, .svg or a BurrTools "
-        ".xmpuzzle), check the plan with the independent verifier, and print a summary or "
-        "the plan. Exit code: 0 disassemblable, 1 interlocked, 5 partial, 3 unknown, 2 usage.",
+        description="Plan how to take an assembly apart (.json, .svg, a BurrTools "
+        ".xmpuzzle, a folder of mesh files or a list of them), check the plan with the "
+        "independent verifier, and print a summary or the plan. Exit code: 0 disassemblable, "
+        "1 interlocked, 5 partial, 3 unknown, 2 usage.",
     )
-    pl.add_argument("file", help="assembly file (.json, .svg, or a BurrTools .xmpuzzle)")
+    add_inputs(pl, "assembly file (.json, .svg, a BurrTools .xmpuzzle, or one mesh file)")
     pl.add_argument(
         "--method",
         default="translational",
@@ -132,6 +136,7 @@ def combined_exit(verdicts: Sequence[Any]) -> int:
 def _check(args: argparse.Namespace) -> tuple[dict[str, Any], Output | None, Output | None]:
     """Every misuse of ``plan`` as a :class:`UsageError` (before any work); the planner options
     given, the plan file (``-o``) and the exported puzzle (``--export``)."""
+    read = resolve_inputs(args)
     check_puzzle_flags(args)
     options = given_options(args)
     check_planner_flags(args.method, options)
@@ -139,7 +144,7 @@ def _check(args: argparse.Namespace) -> tuple[dict[str, Any], Output | None, Out
     budget_cells(args.budget_cells)
     if args.output and args.export and same_file(args.output, args.export):
         raise UsageError(f"-o and --export name the same file {args.output}")
-    return options, output(args.output, args, args.file), output(args.export, args, args.file)
+    return options, output(args.output, args, *read), output(args.export, args, *read)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -154,13 +159,13 @@ def run(args: argparse.Namespace) -> int:
     budget.progress = bar
     if is_puzzle(args.file):
         return _run_puzzle(args, options, budget, plan_out, export_out)
-    from assemblyplan.api import load, plan
+    from assemblyplan.api import plan
     from assemblyplan.budget import Exhausted
 
     try:
         try:
             # loading is inside --time-limit too
-            asm = load(args.file, budget=budget, limits=limits_from(args))
+            asm = load_inputs(args, budget)
         except Exhausted as exc:
             return _unknown_while_loading(args, exc, budget, plan_out)
         result = plan(asm, args.method, budget=budget, **options)

@@ -16,6 +16,7 @@ from typing import Any
 from assemblyplan.cli.common import (
     EXIT_INTERLOCKED,
     EXIT_OK,
+    add_base,
     add_limit_flags,
     add_puzzle_args,
     load_assembly,
@@ -34,7 +35,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "(by the plan's certificate, when it has one). Exit code 0 when the plan holds, 1 when "
         "it fails, 2 for bad input.",
     )
-    ve.add_argument("file", help="assembly file")
+    ve.add_argument(
+        "file", help="assembly file, mesh file, or folder of mesh files (one part per file)"
+    )
+    add_base(ve)
     ve.add_argument("plan", help="plan file (JSON) written by 'assemblyplan plan -o'")
     add_puzzle_args(ve)
     add_limit_flags(ve)

@@ -146,12 +146,18 @@ def compile_mhanded(
     Raises
     ------
     InputError
-        For a 3D assembly, or when two parts overlap (which validation should have caught).
+        For a 3D assembly, an assembly with an overlap allowance, or when two parts overlap
+        (which validation should have caught).
     """
     import shapely
 
     if assembly.dimension != 2:
         raise InputError(f"{assembly.source or assembly.name}: m-handed planning is planar only")
+    if assembly.overlap.nonzero:
+        raise InputError(
+            f"{assembly.source or assembly.name}: m-handed planning takes no overlap "
+            "allowance (paper §6); use the translational planner"
+        )
     k = len(assembly.parts)
     base = assembly.index(assembly.base)
     columns: dict[int, int] = {}

@@ -192,6 +192,9 @@ class TranslationalSystem:
         ``lo`` and ``hi`` corners, in the order of ``obstacles``.
     tol : Tolerance
         The thresholds every search on this system decides with.
+    overlap : bool
+        Whether the obstacles are shrunk by an overlap allowance (paper §6): the stops of the
+        group-move search are then off the parts' lattice, and it is not used.
     """
 
     names: tuple[str, ...]
@@ -205,6 +208,7 @@ class TranslationalSystem:
     scale: float
     boxes: tuple[FloatArray, FloatArray] | None = None
     tol: Tolerance = DEFAULT_TOLERANCE
+    overlap: bool = False
 
     def offsets(self, x: FloatArray) -> FloatArray:
         """``(k, D)`` offsets of all parts in the user's units at configuration ``x``."""
@@ -258,6 +262,10 @@ def compile_translational(
 ) -> TranslationalSystem:
     """Compile the obstacles of every pair of pieces of an assembly.
 
+    The assembly's overlap allowance (paper §6, :class:`~assemblyplan.overlap.Overlap`)
+    shrinks each obstacle by its pair of pieces' ``eps`` along every facet normal: its rows
+    become ``a.x >= b - eps``.
+
     Parameters
     ----------
     assembly : Assembly
@@ -294,6 +302,7 @@ def compile_translational(
         [None if bx is None else ((bx[0] - centre) / scale, (bx[1] - centre) / scale) for bx in p]
         for p in (part.boxes for part in assembly.parts)
     ]
+    overlap = assembly.overlap.nonzero
     obstacles = Obstacles()
     box_lo: list[FloatArray] = []
     box_hi: list[FloatArray] = []
@@ -316,6 +325,9 @@ def compile_translational(
                 bhi = np.array([bx[1] for bx in boxes[j]])  # type: ignore[index]
                 klo = blo[None, :, :] - ahi[:, None, :]
                 khi = bhi[None, :, :] - alo[:, None, :]
+                if overlap:  # paper §6: every facet moves in by the pair's eps
+                    eps = _eps(assembly, i, j, len(alo), len(blo), scale)[:, :, None]
+                    klo, khi = klo + eps, khi - eps
                 N, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
                 cf_all = np.empty((*klo.shape[:2], 2 * D))
                 cf_all[..., 0::2] = khi
@@ -329,9 +341,12 @@ def compile_translational(
                 box_hi.append(khi.reshape(-1, D))
                 continue
             all_boxes = False
+            eps_ab = _eps(assembly, i, j, len(pieces[i]), len(pieces[j]), scale)
             for a, A in enumerate(pieces[i]):
                 for b, B in enumerate(pieces[j]):
                     N, cf = obstacle_halfspaces(A, B, tol=tol)
+                    if eps_ab[a, b]:  # paper §6: a.x >= b - eps
+                        cf = cf - eps_ab[a, b]
                     rhs = np.array(cf, dtype=np.float64) + N @ shift
                     rhs.setflags(write=False)
                     rows = _pair_rows(N, i, j, columns, d, D)
@@ -350,8 +365,15 @@ def compile_translational(
         box_table = (lo_arr, hi_arr)
     start.setflags(write=False)
     return TranslationalSystem(
-        assembly.names, base, D, columns, d, obstacles, start, fixed, scale, box_table, tol
+        assembly.names, base, D, columns, d, obstacles, start, fixed, scale, box_table, tol, overlap
     )
+
+
+def _eps(assembly: Assembly, i: int, j: int, na: int, nb: int, scale: float) -> FloatArray:
+    """The overlap allowance of every pair of pieces of parts ``i`` and ``j`` (normalised)."""
+    if not assembly.overlap.nonzero:
+        return np.zeros((na, nb))
+    return np.array([[assembly.eps(i, a, j, b) / scale for b in range(nb)] for a in range(na)])
 
 
 def _pair_rows(

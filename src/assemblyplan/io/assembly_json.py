@@ -9,16 +9,21 @@ The document this module reads and writes::
 
     {"format": 1, "name": "cubes", "dimension": 3,
      "parts": [{"name": "A", "boxes": [[xmin, ymin, zmin, xmax, ymax, zmax], ...]},
-               {"name": "B", "convex_pieces": [[[x, y, z], ...], ...]}]}
+               {"name": "B", "convex_pieces": [[[x, y, z], ...], ...]},
+               {"name": "C", "mesh": "c.stl", "transform": [[1, 0, 0, 2], ..., [0, 0, 0, 1]]}]}
 
 A planar part (``"dimension": 2``) is a ``polygon`` with optional ``holes``; a spatial part
-(``"dimension": 3``) is either ``convex_pieces`` (a list of point sets, each piece the convex
-hull of its points) or ``boxes`` (axis-aligned, ``[xmin, ymin, zmin, xmax, ymax, zmax]`` each).
-``name`` (default: the file's stem), ``base`` (the part held fixed; default: the first part),
-``groups`` (parts that may stay together) and a part's ``holes`` are optional. The remaining
-fields of DESIGN.md §4 (``voxels``, ``mesh``, ``eps``, ``placement``) are refused with a message
-saying they are not supported yet, and so are ``convex_pieces`` and ``boxes`` in a 2D file; a
-``polygon`` in a 3D file is refused as a 2D field.
+(``"dimension": 3``) is ``convex_pieces`` (a list of point sets, each piece the convex hull of
+its points), ``boxes`` (axis-aligned, ``[xmin, ymin, zmin, xmax, ymax, zmax]`` each) or
+``mesh``: the path of a mesh file (STL, OBJ, PLY, OFF; relative to the assembly file's folder,
+or absolute), with an optional ``transform`` (4x4, row-major), read by
+:func:`assemblyplan.io.mesh.mesh_part`. ``name`` (default: the file's stem), ``base`` (the part
+held fixed; default: the first part), ``groups`` (parts that may stay together) and a part's
+``holes`` are optional. The remaining fields of DESIGN.md §4 (``voxels``, ``overlap``, ``eps``,
+``placement``) are refused with a message saying they are not supported yet, and so are
+``convex_pieces``, ``boxes`` and ``mesh`` in a 2D file; a ``polygon`` in a 3D file is refused
+as a 2D field. A document read from text (:func:`loads_json`) has no folder to resolve a
+relative mesh path in unless it is given one (``folder=``).
 
 Loading validates the whole document at the boundary (STYLE.md, practice 7): JSON syntax (with
 line and column), the format version, unknown or repeated keys (so typos are caught), types,
@@ -56,8 +61,9 @@ Examples
 from __future__ import annotations
 
 import json
+import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +78,7 @@ from assemblyplan.io.limits import (
     check_digits,
     read_capped,
 )
+from assemblyplan.overlap import Overlap
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part, spatial_part
 
 __all__ = [
@@ -88,18 +95,20 @@ __all__ = [
 FORMAT = 1
 """The version of the assembly file this module reads and writes."""
 
-TOP_KEYS = ("format", "name", "dimension", "base", "groups", "parts")
+TOP_KEYS = ("format", "name", "dimension", "base", "groups", "overlap", "parts")
 """Keys allowed at the top of a format-1 document."""
 
 PART_KEYS = ("name", "polygon", "holes")
 """Keys allowed in a part of a format-1 document with ``"dimension": 2`` (planar parts)."""
 
-PART_KEYS_3D = ("name", "convex_pieces", "boxes")
-"""Keys allowed in a part of a format-1 document with ``"dimension": 3`` (one geometry each)."""
+PART_KEYS_3D = ("name", "convex_pieces", "boxes", "mesh", "transform")
+"""Keys allowed in a part of a format-1 document with ``"dimension": 3`` (one geometry each;
+``transform`` only with ``mesh``)."""
 
 _LATER_TOP = ("eps", "placement")
-_LATER_PART = ("convex_pieces", "boxes", "voxels", "voxel_size", "mesh")
-_LATER_PART_3D = ("voxels", "voxel_size", "mesh")
+_LATER_PART = ("convex_pieces", "boxes", "voxels", "voxel_size", "mesh", "transform")
+_LATER_PART_3D = ("voxels", "voxel_size")
+_COMING: dict[str, str] = {}
 
 PathLike = str | os.PathLike[str]
 
@@ -233,6 +242,8 @@ def _check_keys(
     for key in obj:
         if misplaced and key in misplaced:
             raise ValueError(f"{prefix}{misplaced[key]}")
+        if key in later and key in _COMING:
+            raise ValueError(f"{prefix}{_COMING[key]}")
         if key in later:
             raise ValueError(
                 f"{prefix}{key!r} is not supported yet by this loader "
@@ -306,10 +317,11 @@ def _ring(raw: Any, what: str, limits: Limits = DEFAULT_LIMITS) -> list[list[flo
 _MISPLACED_2D = {
     key: f"{key!r} is not supported yet in 2D files (it is read for 3D parts, with "
     "\"dimension\": 3); give a planar part as a 'polygon'"
-    for key in ("convex_pieces", "boxes")
+    for key in ("convex_pieces", "boxes", "mesh", "transform")
 }
 _MISPLACED_3D = {
-    key: f"{key!r} is for 2D parts; a part of a 3D file is given by 'convex_pieces' or 'boxes'"
+    key: f"{key!r} is for 2D parts; a part of a 3D file is given by 'convex_pieces' or 'boxes' "
+    "(or a 'mesh' file)"
     for key in ("polygon", "holes")
 }
 
@@ -333,14 +345,65 @@ def _box(raw: Any, what: str, limits: Limits = DEFAULT_LIMITS) -> list[float]:
     return [_coordinate(c, what, limits) for c in raw]
 
 
+def _number(value: Any, what: str, limits: Limits) -> float:
+    """A finite JSON number (of a transform), or ``ValueError`` naming ``what``."""
+    if isinstance(value, _NonFinite):
+        raise ValueError(f"{what} is {value.literal}; it must be a finite number")
+    if isinstance(value, LongNumber):
+        check_digits(value.text, limits, what)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"{what} must be a number; got {_kind(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ValueError(f"{what} is too large to be finite: {_show(value)}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{what} is too large to be finite: {_show(value)}")
+    return x
+
+
+def _transform(raw: Any, label: str, limits: Limits) -> list[list[float]]:
+    """The JSON structure of a mesh part's ``transform``; its values are checked by
+    :func:`assemblyplan.io.mesh.check_transform`."""
+    if not isinstance(raw, list) or len(raw) != 4:
+        raise ValueError(
+            f"{label}: 'transform' must be 4 rows of 4 numbers (a 4x4 matrix, row-major); "
+            f"got {_show(raw)}"
+        )
+    rows = []
+    for i, row in enumerate(raw):
+        if not isinstance(row, list) or len(row) != 4:
+            raise ValueError(f"{label}: 'transform' row {i} must be 4 numbers; got {_show(row)}")
+        rows.append(
+            [
+                _number(x, f"{label}: 'transform' row {i} column {j}", limits)
+                for j, x in enumerate(row)
+            ]
+        )
+    return rows
+
+
 def _spatial_geometry(raw: _Object, label: str, limits: Limits) -> dict[str, Any]:
-    """The keyword arguments of ``spatial_part`` from a part of a 3D document."""
-    given = [key for key in ("convex_pieces", "boxes") if key in raw]
+    """The keyword arguments of ``spatial_part`` (or, for a ``mesh`` part, of
+    :func:`assemblyplan.io.mesh.mesh_part`: ``mesh`` and ``transform``) from a part of a 3D
+    document."""
+    given = [key for key in ("convex_pieces", "boxes", "mesh") if key in raw]
     if not given:
-        raise ValueError(f"{label}: 'convex_pieces' or 'boxes' is missing")
-    if len(given) == 2:
-        raise ValueError(f"{label}: give either 'convex_pieces' or 'boxes', not both")
+        raise ValueError(f"{label}: 'convex_pieces' or 'boxes' is missing (or give a 'mesh' file)")
+    if len(given) >= 2:
+        raise ValueError(f"{label}: give either {given[0]!r} or {given[1]!r}, not both")
     key = given[0]
+    if "transform" in raw and key != "mesh":
+        raise ValueError(f"{label}: 'transform' applies to 'mesh' parts only")
+    if key == "mesh":
+        path = raw["mesh"]
+        if not isinstance(path, str) or not path or "\x00" in path:
+            raise ValueError(
+                f"{label}: 'mesh' must be the path of a mesh file (a non-empty string); "
+                f"got {_kind(path)}"
+            )
+        transform = _transform(raw["transform"], label, limits) if "transform" in raw else None
+        return {"mesh": path, "transform": transform}
     entries = raw[key]
     if key == "convex_pieces":
         if not isinstance(entries, list) or not entries:
@@ -365,10 +428,11 @@ def _part(
     dimension: int = 2,
     limits: Limits = DEFAULT_LIMITS,
     budget: Budget | None = None,
+    folder: Path | None = None,
 ) -> Part:
     """Validate one entry of ``parts`` and build the part."""
     if not isinstance(raw, _Object):
-        needs = "'polygon'" if dimension == 2 else "'convex_pieces' or 'boxes'"
+        needs = "'polygon'" if dimension == 2 else "'convex_pieces' or 'boxes' (or 'mesh')"
         raise _fail(
             source,
             f"part at index {index} must be an object with 'name' and {needs}; got {_kind(raw)}",
@@ -386,6 +450,8 @@ def _part(
             geometry = _spatial_geometry(raw, label, limits)
         except ValueError as exc:
             raise _fail(source, str(exc)) from None
+        if "mesh" in geometry:
+            return _mesh_part(str(name), geometry, source, folder, limits, budget)
         try:
             return spatial_part(str(name), **geometry, budget=budget)
         except InputError as exc:  # "part 'B': piece 1: its points lie on one plane (...)"
@@ -417,6 +483,37 @@ def _part(
         raise _fail(source, str(exc)) from None
 
 
+def _mesh_part(
+    name: str,
+    geometry: dict[str, Any],
+    source: str,
+    folder: Path | None,
+    limits: Limits,
+    budget: Budget | None,
+) -> Part:
+    """The part of a ``mesh`` entry: its path resolved against the assembly file's folder."""
+    from assemblyplan.io.mesh import mesh_part
+
+    given = Path(geometry["mesh"])
+    label = f"part {name!r}"
+    if not given.is_absolute():
+        if folder is None:
+            raise _fail(
+                source,
+                f"{label}: the mesh path {str(given)!r} cannot be resolved: it is relative and "
+                "the document was not read from a file (load it with load_json, or give folder=)",
+            )
+        given = folder / given
+    return mesh_part(
+        given,
+        name,
+        transform=geometry["transform"],
+        where=f"{source}: {label}: {given}",
+        limits=limits,
+        budget=budget,
+    )
+
+
 def _groups(doc: _Object) -> list[list[str]]:
     raw = doc.get("groups", [])
     if not isinstance(raw, list):
@@ -439,10 +536,48 @@ def _groups(doc: _Object) -> list[list[str]]:
     return groups
 
 
+def _overlap(doc: _Object) -> Overlap:
+    """The top-level ``overlap`` (paper §6): a number, or ``{"default": EPS, "pairs": [[A, B,
+    EPS], ...]}``; lengths in the file's units."""
+    raw = doc.get("overlap", 0)
+    if isinstance(raw, bool):
+        raise ValueError('\'overlap\' must be a number or {"default": EPS, "pairs": [...]}')
+    if isinstance(raw, int | float):
+        return Overlap(float(raw))
+    if not isinstance(raw, _Object):
+        raise ValueError(
+            f'\'overlap\' must be a number or {{"default": EPS, "pairs": [...]}}; got {_kind(raw)}'
+        )
+    extra = sorted(set(raw) - {"default", "pairs"})
+    if extra:
+        raise ValueError(f"'overlap' has unknown keys {extra} (allowed: default, pairs)")
+    default = raw.get("default", 0)
+    if isinstance(default, bool) or not isinstance(default, int | float):
+        raise ValueError(f"'overlap' default must be a number; got {_kind(default)}")
+    pairs = raw.get("pairs", [])
+    if not isinstance(pairs, list):
+        raise ValueError(f"'overlap' pairs must be a list of [A, B, EPS]; got {_kind(pairs)}")
+    clean = []
+    for k, entry in enumerate(pairs):
+        ok = isinstance(entry, list) and len(entry) == 3
+        ok = ok and isinstance(entry[0], str) and isinstance(entry[1], str)
+        ok = ok and not isinstance(entry[2], bool) and isinstance(entry[2], int | float)
+        if not ok:
+            raise ValueError(f"'overlap' pair {k} must be [A, B, EPS]; got {_show(entry)}")
+        clean.append((entry[0], entry[1], float(entry[2])))
+    return Overlap(float(default), tuple(clean))
+
+
 def _assembly(
-    doc: Any, source: str, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+    doc: Any,
+    source: str,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+    folder: Path | None = None,
+    overlap_default: float | None = None,
 ) -> Assembly:
-    """Validate a decoded document and build the assembly."""
+    """Validate a decoded document and build the assembly (``overlap_default``: the overlap
+    of every pair the file does not list, instead of the file's default)."""
     if not isinstance(doc, _Object):
         raise _fail(source, f"the document must be a JSON object; got {_kind(doc)}")
     try:
@@ -461,6 +596,9 @@ def _assembly(
         if not isinstance(raw_parts, list) or not raw_parts:
             raise ValueError(f"'parts' must be a non-empty list of parts; got {_show(raw_parts)}")
         groups = _groups(doc)
+        overlap = _overlap(doc)
+        if overlap_default is not None:
+            overlap = Overlap(overlap_default, overlap.pairs)
     except ValueError as exc:
         raise _fail(source, str(exc)) from None
     check_count(len(raw_parts), limits, "max_parts", f"{source}: 'parts'", "parts")
@@ -468,8 +606,10 @@ def _assembly(
     for i, raw in enumerate(raw_parts):
         if budget is not None:
             budget.check()
-        parts.append(_part(raw, i, source, dimension, limits, budget))
-    return make_assembly(name, dimension, parts, base, groups, source=source, budget=budget)
+        parts.append(_part(raw, i, source, dimension, limits, budget, folder))
+    return make_assembly(
+        name, dimension, parts, base, groups, source=source, overlap=overlap, budget=budget
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -482,6 +622,8 @@ def loads_json(
     *,
     limits: Limits = DEFAULT_LIMITS,
     budget: Budget | None = None,
+    folder: PathLike | None = None,
+    overlap: float | None = None,
 ) -> Assembly:
     """Read an assembly from the text of a format-1 JSON assembly file.
 
@@ -497,6 +639,12 @@ def loads_json(
     budget : Budget or None
         Checked between parts (and inside them); :class:`~assemblyplan.budget.Exhausted`
         propagates.
+    folder : str or os.PathLike or None
+        The folder relative ``mesh`` paths are resolved in (:func:`load_json` gives the file's
+        folder); without it a relative mesh path is an error.
+    overlap : float or None
+        The interpenetration depth allowed for every pair the file's ``"overlap"`` does not
+        list (paper §6, file units), instead of the file's default (the ``--overlap`` flag).
 
     Returns
     -------
@@ -525,7 +673,7 @@ def loads_json(
     >>> loads_json(two.replace("[[1, 0], [2, 0]", "[[0.5, 0], [2, 0]"), source="t")
     Traceback (most recent call last):
     ...
-    assemblyplan.errors.InputError: t: parts overlap in the given placement: A and B (area 0.25)
+    assemblyplan.errors.InputError: t: parts overlap in the given placement: A and B (area 0.25) ...
     >>> loads_json(two.replace("[1, 1], [0, 1]]", "[1, NaN], [0, 1]]"), "t")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
@@ -536,10 +684,17 @@ def loads_json(
     >>> boxes = '''{"format": 1, "dimension": 3, "parts": [
     ...     {"name": "A", "boxes": [[0, 0, 0, 2, 2, 2]]},
     ...     {"name": "B", "boxes": [[1, 1, 1, 3, 3, 3]]}]}'''
-    >>> loads_json(boxes, "b")
+    >>> loads_json(boxes, "b")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    assemblyplan.errors.InputError: b: parts overlap in the given placement: A and B (volume 1)
+    assemblyplan.errors.InputError: b: parts overlap in the given placement: A and B (volume 1) ...
+
+    unless the file allows that depth (paper §6, ``"overlap"``: a number for every pair, or a
+    default and pairs):
+
+    >>> loads_json(boxes.replace('"parts"', '"overlap": {"pairs": [["A", "B", 1]]}, "parts"'),
+    ...            "b").overlap.eps("B", "A")
+    1.0
     >>> loads_json(boxes.replace("1, 1, 1, 3, 3, 3", "2, 0, 0, 3, 2, 0"), "b")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
@@ -552,11 +707,16 @@ def loads_json(
             f"{source}: the document is larger than the limit of {limits.max_bytes} bytes "
             "(max_bytes)"
         )
-    return _assembly(_decode(text, source, limits), source, limits, budget)
+    where = None if folder is None else Path(folder)
+    return _assembly(_decode(text, source, limits), source, limits, budget, where, overlap)
 
 
 def load_json(
-    path: PathLike, *, limits: Limits = DEFAULT_LIMITS, budget: Budget | None = None
+    path: PathLike,
+    *,
+    limits: Limits = DEFAULT_LIMITS,
+    budget: Budget | None = None,
+    overlap: float | None = None,
 ) -> Assembly:
     """Read a format-1 JSON assembly file (see :func:`loads_json`).
 
@@ -566,7 +726,7 @@ def load_json(
         The file, UTF-8 encoded.
     limits : Limits
         See :func:`loads_json`; ``max_bytes`` bounds the file.
-    budget : Budget or None
+    budget, overlap
         See :func:`loads_json`.
 
     Returns
@@ -586,10 +746,12 @@ def load_json(
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InputError(f"{source}: not UTF-8 text (byte {exc.start})") from None
-    return loads_json(text, source, limits=limits, budget=budget)
+    return loads_json(
+        text, source, limits=limits, budget=budget, folder=Path(path).parent, overlap=overlap
+    )
 
 
-def dump_json(assembly: Assembly) -> dict[str, Any]:
+def dump_json(assembly: Assembly, meshes: Mapping[str, str] | None = None) -> dict[str, Any]:
     """The format-1 document of an assembly, as plain python data.
 
     Parameters
@@ -597,11 +759,15 @@ def dump_json(assembly: Assembly) -> dict[str, Any]:
     assembly : Assembly
         Planar with each part given as one polygon (as every planar part read by this package
         is), or spatial.
+    meshes : mapping of str to str, optional
+        Spatial parts to write as ``{"name": ..., "mesh": path}`` instead of their convex
+        pieces (the path as it should appear in the file: relative to the file's folder).
 
     Returns
     -------
     dict
-        ``format``, ``name``, ``dimension``, ``base``, ``groups`` (when there are any) and
+        ``format``, ``name``, ``dimension``, ``base``, ``groups`` and ``overlap`` (when there
+        are any) and
         ``parts``. A planar part has ``name``, ``polygon`` and ``holes`` (when there are any),
         a spatial part ``name`` and ``convex_pieces`` (boxes too are written as their corners);
         the coordinates are the normalised ones of the assembly, so loading the result gives
@@ -626,6 +792,9 @@ def dump_json(assembly: Assembly) -> dict[str, Any]:
     parts: list[dict[str, Any]] = []
     for part in assembly.parts:
         if assembly.dimension == 3:
+            if meshes is not None and part.name in meshes:
+                parts.append({"name": part.name, "mesh": meshes[part.name]})
+                continue
             parts.append({"name": part.name, "convex_pieces": [p.tolist() for p in part.pieces]})
             continue
         if part.dimension != 2 or len(part.polygons) != 1:
@@ -646,6 +815,13 @@ def dump_json(assembly: Assembly) -> dict[str, Any]:
     }
     if assembly.groups:
         doc["groups"] = [list(g) for g in assembly.groups]
+    ov = assembly.overlap
+    if ov.nonzero:
+        doc["overlap"] = (
+            {"default": ov.default, "pairs": [list(p) for p in ov.pairs]}
+            if ov.pairs
+            else ov.default
+        )
     doc["parts"] = parts
     return doc
 
@@ -665,8 +841,9 @@ def _text(doc: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def save_json(assembly: Assembly, path: PathLike) -> None:
-    """Write ``assembly`` to ``path`` as a format-1 JSON assembly file (see :func:`dump_json`).
+def save_json(assembly: Assembly, path: PathLike, meshes: Mapping[str, str] | None = None) -> None:
+    """Write ``assembly`` to ``path`` as a format-1 JSON assembly file (see :func:`dump_json`;
+    ``meshes``: parts written as paths of mesh files).
 
     Coordinates are written with python's shortest round-trip float representation, so
     :func:`load_json` gives back the same polygons (3D: the same piece corners) exactly.
@@ -676,7 +853,7 @@ def save_json(assembly: Assembly, path: PathLike) -> None:
     InputError
         The assembly cannot be written in format 1, or the file cannot be written.
     """
-    text = _text(dump_json(assembly))
+    text = _text(dump_json(assembly, meshes))
     try:
         Path(path).write_text(text, encoding="utf-8")
     except OSError as exc:

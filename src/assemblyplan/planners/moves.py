@@ -139,8 +139,9 @@ def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
 
 
 def is_orthogonal(system: TranslationalSystem) -> bool:
-    """Whether every obstacle is an axis-aligned box (all constraints bound one difference)."""
-    return _as_boxes(system) is not None
+    """Whether every obstacle is an axis-aligned box (all constraints bound one difference)
+    of the parts' own lattice: not shrunk by an overlap allowance (paper §6)."""
+    return not system.overlap and _as_boxes(system) is not None
 
 
 def _positions(system: TranslationalSystem, x: FloatArray) -> FloatArray:

@@ -139,6 +139,6 @@ def solve_moves(problem: Problem, options: MovesOptions, budget: Budget) -> Outc
         where = problem.assembly.source or problem.assembly.name
         raise InputError(
             f"{where}: planner 'moves' needs an orthogonal assembly (unions of axis-aligned "
-            "boxes); use 'translational' or 'dnodes'"
+            "boxes) without an overlap allowance; use 'translational' or 'dnodes'"
         )
     return plan_split(problem, options.split("moves"), budget)

@@ -52,6 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.problem import Part
+from assemblyplan.verify.depth import deepest_along
 from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["PlanarGeometry", "part_triangles"]
@@ -171,6 +172,7 @@ class PlanarGeometry:
     shapes: Any  # (n,) shapely polygons of the triangles (in their part's frame)
     trees: tuple[Any, ...]  # (k,) shapely.STRtree over each part's triangles
     outlines: Any  # (k,) each part's polygons as one shapely geometry (in its frame)
+    pieces: tuple[tuple[FloatArray, ...], ...] = ()  # (k,) convex pieces (in their frame)
 
     @property
     def lo(self) -> FloatArray:
@@ -222,6 +224,7 @@ class PlanarGeometry:
                 shapely.STRtree(shapes[start[p] : start[p + 1]]) for p in range(len(parts))
             ),
             outlines=outlines,
+            pieces=tuple(tuple(pc - centre[k] for pc in p.pieces) for k, p in enumerate(parts)),
         )
 
     def _candidates(
@@ -343,21 +346,42 @@ class PlanarGeometry:
         return min(union + float(areas[~measured].sum()), float(areas.sum()))
 
     def collisions(
-        self, pi: IntArray, pj: IntArray, r0: FloatArray, r1: FloatArray, vt: VerifyTolerance
+        self,
+        pi: IntArray,
+        pj: IntArray,
+        r0: FloatArray,
+        r1: FloatArray,
+        vt: VerifyTolerance,
+        allowed: FloatArray | None = None,
     ) -> list[tuple[int, float]]:
         """The pairs ``p`` (with their overlap area) that collide when part ``pi[p]`` moves
         from ``r0[p]`` to ``r1[p]`` relative to part ``pj[p]``: overlap area above the pair's
         contact area ``vt.area(size_i, size_j)``, measured without double counting. Triangle
         pairs that touch up to the pair's round-off
         (:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.roundoff_bound`) count as
-        touching."""
+        touching. A pair with an overlap allowance (``allowed[p] > 0``, paper §6) is measured
+        by depth instead: it collides when a convex piece of one is ever deeper inside a piece
+        of the other than ``allowed[p]`` plus the contact depth
+        (:func:`~assemblyplan.verify.depth.deepest_along`; reported with that depth)."""
+        out: list[tuple[int, float]] = []
+        if allowed is not None and np.any(allowed > 0):
+            by_depth = allowed > 0
+            for p in np.flatnonzero(by_depth).tolist():
+                i, j = int(pi[p]), int(pj[p])
+                shift = self.centre[i] - self.centre[j]
+                depth = deepest_along(self.pieces[i], self.pieces[j], r0[p] + shift, r1[p] + shift)
+                deepest = float(vt.depth(self.size[pi[p]], self.size[pj[p]])) + float(allowed[p])
+                if depth > deepest:
+                    out.append((int(p), depth))
+            rest = np.flatnonzero(~by_depth)
+            found = self.collisions(pi[rest], pj[rest], r0[rest], r1[rest], vt)
+            return sorted(out + [(int(rest[q]), a) for q, a in found])
         shift = self.centre[pi] - self.centre[pj]
         magnitude = np.abs(np.concatenate([shift, r0, r1], axis=1)).max(axis=1, initial=0.0)
         si, sj = self.size[pi], self.size[pj]
         bound = vt.roundoff_bound(magnitude, si, sj)
         sums = self.swept_overlap(pi, pj, r0, r1, bound)
         limit = vt.area(si, sj)
-        out = []
         for p in np.flatnonzero(sums > limit).tolist():
             # the sum over triangle pairs may count an overlap twice: measure the union once
             area = self.exact_overlap(int(pi[p]), int(pj[p]), r0[p], r1[p], float(bound[p]))

@@ -52,6 +52,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.problem import Part
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.verify.depth import deepest_along
 from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["SpatialGeometry", "swept_depth"]
@@ -415,6 +416,7 @@ class SpatialGeometry:
     size: FloatArray  # (k,) diagonal of each part's bounding box
     llo: FloatArray  # (k, 3) bounding box of each part, relative to its centre
     lhi: FloatArray
+    solids: tuple[tuple[FloatArray, ...], ...] = ()  # (k,) each part's solid pieces, local
 
     @property
     def lo(self) -> FloatArray:
@@ -475,8 +477,11 @@ class SpatialGeometry:
         local = [pts - centre[o] for pts, o in zip(points, owner, strict=True)]
         pieces = _Pieces.build(local, hulls, vt)
         size = np.linalg.norm(hi - lo, axis=1)
+        solids = tuple(
+            tuple(pts for pts, o in zip(local, owner, strict=True) if o == p) for p in range(k)
+        )
         geo = SpatialGeometry(
-            pieces, start, centre, np.where(size > 0.0, size, 1.0), lo - centre, hi - centre
+            pieces, start, centre, np.where(size > 0.0, size, 1.0), lo - centre, hi - centre, solids
         )
         return geo, problems
 
@@ -550,11 +555,34 @@ class SpatialGeometry:
             np.maximum.at(out, pair, d)
 
     def collisions(
-        self, pi: IntArray, pj: IntArray, r0: FloatArray, r1: FloatArray, vt: VerifyTolerance
+        self,
+        pi: IntArray,
+        pj: IntArray,
+        r0: FloatArray,
+        r1: FloatArray,
+        vt: VerifyTolerance,
+        allowed: FloatArray | None = None,
     ) -> list[tuple[int, float]]:
         """The pairs ``p`` (with their penetration depth) that collide when part ``pi[p]``
         moves from ``r0[p]`` to ``r1[p]`` relative to part ``pj[p]``: some pair of pieces
-        penetrates by more than the pair's contact depth ``vt.depth(size_i, size_j)``."""
+        penetrates by more than the pair's contact depth ``vt.depth(size_i, size_j)``. A pair
+        with an overlap allowance ``allowed[p] > 0`` (paper §6) collides when a piece of one
+        is ever deeper inside a piece of the other than that plus the contact depth
+        (:func:`~assemblyplan.verify.depth.deepest_along`)."""
         limit = vt.depth(self.size[pi], self.size[pj])
+        if allowed is not None and np.any(allowed > 0):
+            # paper §6: the deepest instant counts, not the swept region
+            out = []
+            by_depth = allowed > 0
+            for p in np.flatnonzero(by_depth).tolist():
+                i, j = int(pi[p]), int(pj[p])
+                shift = self.centre[i] - self.centre[j]
+                y0, y1 = r0[p] + shift, r1[p] + shift
+                deepest = deepest_along(self.solids[i], self.solids[j], y0, y1)
+                if deepest > limit[p] + allowed[p]:
+                    out.append((int(p), deepest))
+            rest = np.flatnonzero(~by_depth)
+            found = self.collisions(pi[rest], pj[rest], r0[rest], r1[rest], vt)
+            return sorted(out + [(int(rest[q]), a) for q, a in found])
         depth = self.penetration(pi, pj, r0, r1, limit)
         return [(int(p), float(depth[p])) for p in np.flatnonzero(depth > limit).tolist()]

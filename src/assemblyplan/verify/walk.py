@@ -380,7 +380,12 @@ def _sweep(
             geo.llo[ia[risky]] + np.minimum(s0, s1) - pad < geo.lhi[ib[risky]], axis=1
         ) & np.all(geo.lhi[ia[risky]] + np.maximum(s0, s1) + pad > geo.llo[ib[risky]], axis=1)
         undecided = set(risky[near].tolist())
-    for p, amount in geo.collisions(ia, ib, r0, r1, vt):
+    allowed = None
+    overlap = run.assembly.overlap
+    if overlap.nonzero:  # paper §6: the pair's own allowance, in the file's units
+        names = run.assembly.names
+        allowed = np.array([overlap.eps(names[i], names[j]) for i, j in zip(ia, ib, strict=True)])
+    for p, amount in geo.collisions(ia, ib, r0, r1, vt, allowed):
         undecided.discard(p)
         run.failures.append(
             f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} {geo.measure} "
