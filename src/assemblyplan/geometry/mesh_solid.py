@@ -1056,8 +1056,9 @@ def mesh_pieces(
     ------
     ValueError
         One line: malformed arrays, a mesh that is not closed or encloses no volume (or is
-        inward), a winding number other than 0 and 1, or "the convex decomposition needs more
-        than N pieces".
+        inward), a winding number other than 0 and 1, "the convex decomposition needs more
+        than N pieces", or pieces whose volumes do not add up to the solid's (a self-check of
+        every decomposition).
 
     Examples
     --------
@@ -1096,15 +1097,38 @@ def mesh_pieces(
             f"the mesh encloses no volume: its volume is {volume:.6g} (are its faces oriented "
             "inward?)"
         )
+    pieces: tuple[FloatArray, ...] | None = None
     if is_orthogonal(V, F, tol=tol):
         eps = tol.length * size
         cells = math.prod(len(_grid(V[:, k], eps)[0]) - 1 for k in range(3))
         if cells <= MAX_GRID_CELLS:
             boxes = orthogonal_boxes(V, F, tol=tol, budget=budget, max_pieces=max_pieces)
-            return tuple(_read_only(box_polytope(lo, hi).vertices) for lo, hi in boxes)
-    if _is_convex(V[np.unique(F)], volume, tol):
-        return (_read_only(make_polytope(V[np.unique(F)], "the mesh", tol=tol).vertices),)
-    pieces = bsp_pieces(V, F, tol=tol, budget=budget, max_pieces=max_pieces)
+            pieces = tuple(_read_only(box_polytope(lo, hi).vertices) for lo, hi in boxes)
+    if pieces is None and _is_convex(V[np.unique(F)], volume, tol):
+        pieces = (_read_only(make_polytope(V[np.unique(F)], "the mesh", tol=tol).vertices),)
+    if pieces is None:
+        pieces = bsp_pieces(V, F, tol=tol, budget=budget, max_pieces=max_pieces)
     if len(pieces) > max_pieces:
         raise _too_many(max_pieces)
+    _check_volume(V, F, pieces, volume, size, tol)
     return pieces
+
+
+def _check_volume(
+    V: FloatArray,
+    F: IntArray,
+    pieces: Sequence[FloatArray],
+    volume: float,
+    size: float,
+    tol: Tolerance,
+) -> None:
+    """The pieces' volumes must add up to the solid's, up to slivers ``tol.length * size``
+    thick over its surface (the cells the partition drops); else the decomposition failed."""
+    total = sum(make_polytope(p, "a piece", tol=tol).volume for p in pieces)
+    e1, e2 = V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]
+    area = float(np.linalg.norm(np.cross(e1, e2), axis=1).sum() / 2)
+    if abs(total - volume) > tol.length * size * area:
+        raise ValueError(
+            f"the convex pieces found have volume {total:.9g}, the solid {volume:.9g}: the "
+            "decomposition failed (report this mesh)"
+        )
