@@ -20,7 +20,6 @@ import itertools
 import json
 import sys
 from collections.abc import Callable, Sequence
-from fractions import Fraction
 from pathlib import Path
 
 from shapely.geometry import Polygon
@@ -28,6 +27,8 @@ from shapely.geometry.polygon import orient
 from shapely.ops import unary_union
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from make_planar import exact_ring  # noqa: E402 (a sibling script: its exact ring writer)
 
 Num = int | float
 Point2 = tuple[Num, Num]
@@ -98,26 +99,8 @@ def convex_pieces(poly: Polygon) -> list[Piece2]:
                     break
     out = []
     for c in cells:
-        ring = _ring(list(orient(c.simplify(0), 1.0).exterior.coords))
+        ring = exact_ring(list(orient(c.simplify(0), 1.0).exterior.coords))
         out.append([(x, y) for x, y in ring])
-    return out
-
-
-def _number(v: float) -> int | float:
-    f = Fraction(v).limit_denominator(64)
-    if abs(float(f) - v) > 1e-12:
-        raise ValueError(f"coordinate {v!r} is not a simple fraction")
-    return int(f) if f.denominator == 1 else float(f)
-
-
-def _ring(coords: list[tuple[float, float]]) -> list[list[int | float]]:
-    pts = [(_number(x), _number(y)) for x, y in coords[:-1]]
-    out = []
-    n = len(pts)
-    for i in range(n):  # drop collinear vertices (exact on the simple fractions)
-        (ax, ay), (bx, by), (cx, cy) = pts[i - 1], pts[i], pts[(i + 1) % n]
-        if Fraction(bx - ax) * Fraction(cy - by) != Fraction(by - ay) * Fraction(cx - bx):
-            out.append([bx, by])
     return out
 
 
@@ -125,7 +108,7 @@ def planar_entry(name: str, pieces: Sequence[Piece2]) -> dict[str, object]:
     poly = orient(shape(pieces), 1.0)
     if poly.interiors:
         raise ValueError(f"{name}: the planar parts here have no holes")
-    return {"name": name, "polygon": _ring(list(poly.exterior.coords))}
+    return {"name": name, "polygon": exact_ring(list(poly.exterior.coords))}
 
 
 def _check_planar(name: str, parts: Parts2) -> None:

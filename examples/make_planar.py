@@ -60,15 +60,15 @@ def union(*shapes: Shape) -> Shape:
     return u
 
 
-def _number(v: float) -> int | float:
+def exact_number(v: float) -> int | float:
     f = Fraction(v).limit_denominator(64)
     if abs(float(f) - v) > 1e-12:
         raise ValueError(f"coordinate {v!r} is not a simple fraction")
     return int(f) if f.denominator == 1 else float(f)
 
 
-def _ring(coords: list[tuple[float, float]]) -> list[list[int | float]]:
-    pts = [(_number(x), _number(y)) for x, y in coords[:-1]]
+def exact_ring(coords: list[tuple[float, float]]) -> list[list[int | float]]:
+    pts = [(exact_number(x), exact_number(y)) for x, y in coords[:-1]]
     # drop collinear vertices (exact arithmetic on the simple fractions)
     out = []
     n = len(pts)
@@ -84,8 +84,8 @@ def _ring(coords: list[tuple[float, float]]) -> list[list[int | float]]:
 
 def part_entry(name: str, shape: Shape) -> dict[str, object]:
     shape = orient(shape.simplify(0), 1.0)
-    entry: dict[str, object] = {"name": name, "polygon": _ring(list(shape.exterior.coords))}
-    holes = [_ring(list(h.coords)) for h in shape.interiors]
+    entry: dict[str, object] = {"name": name, "polygon": exact_ring(list(shape.exterior.coords))}
+    holes = [exact_ring(list(h.coords)) for h in shape.interiors]
     if holes:
         entry["holes"] = holes
     return entry

@@ -24,12 +24,12 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["deepest_along"]
+__all__ = ["deepest_along", "with_allowance"]
 
 FloatArray = NDArray[np.float64]
 
@@ -84,3 +84,38 @@ def deepest_along(
             N, c = _facets(A, B)
             deepest = max(deepest, _envelope_max(c - N @ y0, -(N @ v)))
     return float(deepest)
+
+
+Collisions = list[tuple[int, float]]
+
+
+def with_allowance(
+    exact: Callable[[NDArray[np.intp]], Collisions],
+    pi: NDArray[np.intp],
+    pj: NDArray[np.intp],
+    r0: FloatArray,
+    r1: FloatArray,
+    centre: FloatArray,
+    pieces: Sequence[Sequence[FloatArray]],
+    limit: FloatArray,
+    allowed: FloatArray,
+) -> Collisions:
+    """The collisions of a step when some pairs have an overlap allowance (paper §6).
+
+    Pairs ``p`` with ``allowed[p] > 0`` collide when a piece of part ``pi[p]`` (moving from
+    offset ``r0[p]`` to ``r1[p]`` relative to part ``pj[p]``; parts placed by ``centre``,
+    ``pieces`` relative to it) is ever deeper inside a piece of ``pj[p]`` than
+    ``limit[p] + allowed[p]``: the deepest instant counts, not the swept region. The other
+    pairs are decided by ``exact(rows)`` (the kernel's own test on those rows, returning
+    their positions among ``rows``). Sorted by pair, with the depth or the kernel's measure.
+    """
+    out: Collisions = []
+    by_depth = allowed > 0
+    for p in np.flatnonzero(by_depth).tolist():
+        i, j = int(pi[p]), int(pj[p])
+        shift = centre[i] - centre[j]
+        deepest = deepest_along(pieces[i], pieces[j], r0[p] + shift, r1[p] + shift)
+        if deepest > limit[p] + allowed[p]:
+            out.append((int(p), deepest))
+    rest = np.flatnonzero(~by_depth)
+    return sorted(out + [(int(rest[q]), a) for q, a in exact(rest)])

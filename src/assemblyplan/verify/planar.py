@@ -52,7 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.problem import Part
-from assemblyplan.verify.depth import deepest_along
+from assemblyplan.verify.depth import with_allowance
 from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["PlanarGeometry", "part_triangles"]
@@ -363,19 +363,13 @@ class PlanarGeometry:
         by depth instead: it collides when a convex piece of one is ever deeper inside a piece
         of the other than ``allowed[p]`` plus the contact depth
         (:func:`~assemblyplan.verify.depth.deepest_along`; reported with that depth)."""
-        out: list[tuple[int, float]] = []
         if allowed is not None and np.any(allowed > 0):
-            by_depth = allowed > 0
-            for p in np.flatnonzero(by_depth).tolist():
-                i, j = int(pi[p]), int(pj[p])
-                shift = self.centre[i] - self.centre[j]
-                depth = deepest_along(self.pieces[i], self.pieces[j], r0[p] + shift, r1[p] + shift)
-                deepest = float(vt.depth(self.size[pi[p]], self.size[pj[p]])) + float(allowed[p])
-                if depth > deepest:
-                    out.append((int(p), depth))
-            rest = np.flatnonzero(~by_depth)
-            found = self.collisions(pi[rest], pj[rest], r0[rest], r1[rest], vt)
-            return sorted(out + [(int(rest[q]), a) for q, a in found])
+            return with_allowance(
+                lambda rows: self.collisions(pi[rows], pj[rows], r0[rows], r1[rows], vt),
+                pi, pj, r0, r1, self.centre, self.pieces,
+                vt.depth(self.size[pi], self.size[pj]), allowed,
+            )  # fmt: skip
+        out: list[tuple[int, float]] = []
         shift = self.centre[pi] - self.centre[pj]
         magnitude = np.abs(np.concatenate([shift, r0, r1], axis=1)).max(axis=1, initial=0.0)
         si, sj = self.size[pi], self.size[pj]

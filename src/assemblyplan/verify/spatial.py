@@ -52,7 +52,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.problem import Part
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
-from assemblyplan.verify.depth import deepest_along
+from assemblyplan.verify.depth import with_allowance
 from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["SpatialGeometry", "swept_depth"]
@@ -571,18 +571,9 @@ class SpatialGeometry:
         (:func:`~assemblyplan.verify.depth.deepest_along`)."""
         limit = vt.depth(self.size[pi], self.size[pj])
         if allowed is not None and np.any(allowed > 0):
-            # paper §6: the deepest instant counts, not the swept region
-            out = []
-            by_depth = allowed > 0
-            for p in np.flatnonzero(by_depth).tolist():
-                i, j = int(pi[p]), int(pj[p])
-                shift = self.centre[i] - self.centre[j]
-                y0, y1 = r0[p] + shift, r1[p] + shift
-                deepest = deepest_along(self.solids[i], self.solids[j], y0, y1)
-                if deepest > limit[p] + allowed[p]:
-                    out.append((int(p), deepest))
-            rest = np.flatnonzero(~by_depth)
-            found = self.collisions(pi[rest], pj[rest], r0[rest], r1[rest], vt)
-            return sorted(out + [(int(rest[q]), a) for q, a in found])
+            return with_allowance(
+                lambda rows: self.collisions(pi[rows], pj[rows], r0[rows], r1[rows], vt),
+                pi, pj, r0, r1, self.centre, self.solids, limit, allowed,
+            )  # fmt: skip
         depth = self.penetration(pi, pj, r0, r1, limit)
         return [(int(p), float(depth[p])) for p in np.flatnonzero(depth > limit).tolist()]
