@@ -200,3 +200,20 @@ def test_run_planning_small_and_format() -> None:
     assert "bounded" in text and "unbounded" in text
     json.loads(json.dumps(rows, allow_nan=False))
     assert run_planning(ks=(2,), quick=True, samples=None)[0]["cells"] == 50
+
+
+def test_bench_meshes_prints_its_table(tmp_path, capsys) -> None:
+    pytest.importorskip("trimesh")
+    from pathlib import Path
+
+    from assemblyplan.cli import main
+
+    example = Path(__file__).resolve().parents[1] / "examples/meshes/voxel-cage-4p-8m.json"
+    out = tmp_path / "meshes.json"
+    assert main(["bench", "meshes", str(example), "--time-limit", "30", "--json", str(out)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split()[:4] == ["example", "parts", "tris", "pieces"]
+    assert "load s" in lines[0] and "obst" in lines[0] and "first s" in lines[0]
+    assert lines[2].split()[:3] == ["voxel-cage-4p-8m", "4", "548"]
+    (row,) = json.loads(out.read_text())["meshes"]
+    assert row["verdict"] == row["expected"] == "disassemblable" and row["verified"]

@@ -15,7 +15,7 @@ Subcommands, one module each (``add_parser(subparsers)`` and ``run(args) -> int`
   [--base NAME]``: mesh files as one assembly file.
 * ``assemblyplan animate FILE PLAN -o out.gif|out.mp4|out.png``
   (:mod:`~assemblyplan.cli.animate`): pictures of a plan.
-* ``assemblyplan bench unbounded|mhanded|translational|burr|paper``
+* ``assemblyplan bench unbounded|mhanded|translational|burr|paper|meshes``
   (:mod:`~assemblyplan.cli.bench`): the paper's tables measured here.
 
 Shared helpers are in :mod:`~assemblyplan.cli.common`. Every file a command writes goes

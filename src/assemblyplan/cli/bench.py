@@ -2,8 +2,8 @@
 
 Each benchmark is a subcommand of ``bench`` that calls :mod:`assemblyplan.bench`:
 ``unbounded`` (Table 2, §5.1), ``mhanded`` (§5.2), ``translational`` (§4.3, §5.3), ``burr``
-(BurrTools puzzles) and ``paper`` (Tables 3-5, §5.3). Each prints its table and, with
-``--json FILE``, writes the measured numbers.
+(BurrTools puzzles), ``paper`` (Tables 3-5, §5.3) and ``meshes`` (mesh assemblies). Each
+prints its table and, with ``--json FILE``, writes the measured numbers.
 
 Examples
 --------
@@ -120,6 +120,25 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="comma-separated runs among auto, dnodes, depth-first, no-reduction",
     )
     tb.set_defaults(func=run_translational)
+    meb = bsub.add_parser(
+        "meshes",
+        help="mesh assemblies: triangles, convex pieces, loading and planning seconds",
+        description="Per mesh example: parts, triangles, convex pieces after decomposition, "
+        "seconds of loading (reading and decomposition), obstacles compiled, the verdict "
+        "against the expected one, seconds to the first separation and in all.",
+    )
+    meb.add_argument(
+        "paths",
+        nargs="*",
+        default=["examples/meshes"],
+        help="assembly files, folders of them, folders of mesh files (examples/meshes)",
+    )
+    meb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
+    add_force(meb)
+    meb.add_argument(
+        "--time-limit", default="60", metavar="S", help="seconds per example, loading included (60)"
+    )
+    meb.set_defaults(func=run_meshes)
     bb = bsub.add_parser(
         "burr",
         help="BurrTools puzzles: every stored assembly planned, moves against the stored ones",
@@ -247,6 +266,17 @@ def run_translational(args: argparse.Namespace) -> int:
     )
     missing = "no translational examples with expected answers"
     return _table(rows, format_translational(rows), "translational", target, missing)
+
+
+def run_meshes(args: argparse.Namespace) -> int:
+    """``bench meshes``: mesh assemblies loaded, decomposed and planned."""
+    from assemblyplan.bench.meshes import format_meshes
+    from assemblyplan.bench.meshes import run_meshes as measure
+
+    target = _json_output(args, args.paths)
+    seconds = _per_run(args.time_limit)
+    rows = measure(args.paths, time_limit=seconds, progress=progress_message)
+    return _table(rows, format_meshes(rows), "meshes", target, "no mesh examples found")
 
 
 def run_burr(args: argparse.Namespace) -> int:
