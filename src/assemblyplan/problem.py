@@ -412,15 +412,22 @@ def _check_solid(part: Part, tol: Tolerance, where: str) -> None:
 
 
 def _piece_overlap(
-    pa: FloatArray, pb: FloatArray, lo: FloatArray, tol: Tolerance, what: tuple[str, str]
+    pa: FloatArray,
+    pb: FloatArray,
+    lo: FloatArray,
+    tol: Tolerance,
+    what: tuple[str, str],
+    made: dict[str, Any],
 ) -> float:
-    """Overlap volume of two convex pieces, measured with ``lo`` as the origin."""
+    """Overlap volume of two convex pieces, measured with ``lo`` as the origin (``made``
+    keeps the polytopes built for one pair of parts: a piece meeting many is built once)."""
     try:
-        a = make_polytope(pa - lo, what[0], tol=tol)
-        b = make_polytope(pb - lo, what[1], tol=tol)
+        for key, pts in zip(what, (pa, pb), strict=True):
+            if key not in made:
+                made[key] = make_polytope(pts - lo, key, tol=tol)
     except ValueError as exc:
         raise InputError(str(exc)) from None
-    return intersection_volume(a, b, tol=tol)
+    return intersection_volume(made[what[0]], made[what[1]], tol=tol)
 
 
 _ALL_PAIRS = 4096  # piece pairs compared at once; more are swept along x
@@ -497,6 +504,7 @@ def _overlaps_3d(
         origin = np.minimum(part_boxes[i, 0], part_boxes[j, 0])
         boxes_i, boxes_j = parts[i].boxes, parts[j].boxes
         volume = 0.0
+        made: dict[str, Any] = {}
         for a, b in _box_pairs(bi, bj, budget):
             if budget is not None:
                 budget.check()
@@ -506,7 +514,8 @@ def _overlaps_3d(
                 continue
             what = (f"part {parts[i].name!r}: piece {a}", f"part {parts[j].name!r}: piece {b}")
             try:
-                volume += _piece_overlap(parts[i].pieces[a], parts[j].pieces[b], origin, tol, what)
+                pa, pb = parts[i].pieces[a], parts[j].pieces[b]
+                volume += _piece_overlap(pa, pb, origin, tol, what, made)
             except InputError as exc:
                 raise InputError(f"{where}: {exc}") from None
         d_max, d_min = max(diameters[i], diameters[j]), min(diameters[i], diameters[j])

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.geometry.minkowski import minkowski_difference
-from assemblyplan.geometry.polytope import ConvexPolytope, make_polytope
+from assemblyplan.geometry.polytope import ConvexPolytope, make_polytope, polytope_halfspaces
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
@@ -138,8 +138,12 @@ def obstacle_halfspaces(
     >>> N.tolist(), c.tolist()
     ([[0.0, -1.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]], [1.0, 2.0, 1.0, 0.0])
     """
-    K = obstacle_polytope(A, B, tol=tol)
-    return K.normals, K.offsets
+    a, b = _vertices(A, "A"), _vertices(B, "B")
+    if a.shape[1] != 3 or b.shape[1] != 3:
+        K = obstacle_polytope(A, B, tol=tol)
+        return K.normals, K.offsets
+    diffs = (b[None, :, :] - a[:, None, :]).reshape(-1, 3)
+    return polytope_halfspaces(diffs, "obstacle", tol=tol)  # the facets of obstacle_polytope
 
 
 def obstacle_vertices(

@@ -59,6 +59,7 @@ __all__ = [
     "intersection_volume",
     "make_polytope",
     "polygon_halfspaces",
+    "polytope_halfspaces",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -294,6 +295,13 @@ def _finish_3d(
 
 
 def _polyhedron(pts: FloatArray, what: str, rtol: float, diameter: float) -> ConvexPolytope:
+    return _finish_3d(*_polyhedron_facets(pts, what, rtol, diameter))
+
+
+def _polyhedron_facets(
+    pts: FloatArray, what: str, rtol: float, diameter: float
+) -> tuple[FloatArray, FloatArray, FloatArray, list[IntArray], float]:
+    """Corners, merged facets (normals, offsets, corner indices) and volume of a hull."""
     from scipy.spatial import ConvexHull, QhullError
 
     try:
@@ -305,20 +313,20 @@ def _polyhedron(pts: FloatArray, what: str, rtol: float, diameter: float) -> Con
     eq_c = -hull.equations[:, 3]
     # merge the triangles of one facet (and nearly coplanar neighbours) greedily
     label = np.empty(len(eq_n), dtype=np.intp)
-    rep_n: list[FloatArray] = []
-    rep_c: list[float] = []
+    rep_n = np.empty_like(eq_n)
+    rep_c = np.empty_like(eq_c)
+    nfacets = 0
     for i in range(len(eq_n)):
-        if rep_n:
-            dn = np.linalg.norm(np.asarray(rep_n) - eq_n[i], axis=1)
-            dc = np.abs(np.asarray(rep_c) - eq_c[i])
+        if nfacets:
+            dn = np.sqrt(((rep_n[:nfacets] - eq_n[i]) ** 2).sum(axis=1))
+            dc = np.abs(rep_c[:nfacets] - eq_c[i])
             hit = np.flatnonzero((dn <= rtol) & (dc <= rtol * diameter))
             if len(hit):
                 label[i] = hit[0]
                 continue
-        label[i] = len(rep_n)
-        rep_n.append(eq_n[i])
-        rep_c.append(float(eq_c[i]))
-    nfacets = len(rep_n)
+        label[i] = nfacets
+        rep_n[nfacets], rep_c[nfacets] = eq_n[i], eq_c[i]
+        nfacets += 1
     normals = np.zeros((nfacets, 3))
     np.add.at(normals, label, eq_n)
     normals /= np.linalg.norm(normals, axis=1)[:, None]
@@ -343,7 +351,7 @@ def _polyhedron(pts: FloatArray, what: str, rtol: float, diameter: float) -> Con
     volume = float(hull.volume)
     if not volume > rtol * diameter**3:
         raise ValueError(f"{what}: zero volume")
-    return _finish_3d(vertices, normals, offsets, members, volume)
+    return vertices, normals, offsets, members, volume
 
 
 def make_polytope(
@@ -420,6 +428,33 @@ def make_polytope(
     if pts.shape[1] == 2:
         return _polygon(convex_hull_2d(pts), what, rtol)
     return _polyhedron(pts, what, rtol, diameter)
+
+
+def polytope_halfspaces(
+    points: Any, what: str = "piece", *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> tuple[FloatArray, FloatArray]:
+    """The facets ``{x : N x <= c}`` of the hull of ``points``: exactly the ``normals`` and
+    ``offsets`` of :func:`make_polytope`, without ordering the corners of every face (what a
+    constraint needs; a hull of thousands of points spends most of its time there).
+
+    Examples
+    --------
+    >>> N, c = polytope_halfspaces([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    >>> P = make_polytope([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    >>> bool((N == P.normals).all() and (c == P.offsets).all())
+    True
+    """
+    rtol = tol.length
+    pts = _clean_points(points, what)
+    d = pts.shape[1]
+    boxy = len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d))
+    if d == 2 or boxy:
+        P = make_polytope(pts, what, tol=tol)
+        return P.normals, P.offsets
+    pts, diameter = _check_full_dimensional(pts, what, rtol)
+    _, normals, offsets, _, _ = _polyhedron_facets(pts, what, rtol, diameter)
+    order = np.lexsort(normals.T[::-1])
+    return _ro(normals[order]), _ro(offsets[order])
 
 
 def box_polytope(lo: Any, hi: Any, what: str = "box") -> ConvexPolytope:
