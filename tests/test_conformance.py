@@ -75,8 +75,6 @@ one-shot one; speed off the grid is issue 13's)."""
 def _applies(method: str, asm: Assembly) -> bool:
     if method in ("translational", "dnodes") and asm.name in SLOW:
         return False
-    if method == "mhanded":
-        return asm.dimension == 2
     if method == "moves":
         from assemblyplan.constraints.translational import compile_translational
 

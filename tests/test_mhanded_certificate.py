@@ -350,7 +350,9 @@ def test_malformed_entries_fail_with_a_message(
     assert check_bounded_cells(asm, group) == [expected]
 
 
-def test_a_spatial_assembly_has_no_bounded_cells():
+def test_a_spatial_leaf_without_multipliers_is_refused():
+    """Spatial assemblies have bounded-cell certificates too (paper §4.2.2); an empty leaf
+    proves nothing."""
     asm = make_assembly(
         "cubes",
         3,
@@ -360,9 +362,8 @@ def test_a_spatial_assembly_has_no_bounded_cells():
         ],
     )
     group = {"kind": "bounded_cells", "parts": ["A", "B"], "base": "A", "tree": {"leaf": {}}}
-    assert check_bounded_cells(asm, group) == [
-        "certificate: bounded_cells certificates are for planar assemblies"
-    ]
+    problems = check_bounded_cells(asm, group)
+    assert len(problems) == 1 and problems[0].startswith("leaf 0: 0 multipliers"), problems
 
 
 def test_the_check_does_not_depend_on_scale_or_placement():

@@ -1,6 +1,6 @@
 """The m-handed benchmark (paper §5.2): per example, pairs, cells with and without the heuristic.
 
-For every planar example whose expected-answer file names the m-handed method, the planner runs
+For every example (planar or spatial, §4.2.2) whose expected file names the m-handed method, it runs
 twice: as it runs by default (the projection heuristic of §4.2.1, then the pruned search) and as
 the paper's baseline without the heuristic, walking the disjunctive normal form cell by cell
 (``search="dnf"``). The baseline has a budget; when it runs out, its time for all ``2^s`` cells

@@ -1,19 +1,23 @@
-"""The constraint system (1) of m-handed planning (paper §4.2.1), compiled from an assembly.
+"""The constraint system (1) of m-handed planning (paper §4.2.1, §4.2.2), compiled from an assembly.
 
-Variables are the planar velocities ``v_i`` of every part but the base (fixed at 0), so
-``d = 2 (k - 1)``. Each pair ``(i, j)`` contributes its allowed relative velocities
-``v_i - v_j`` (:func:`assemblyplan.geometry.cones.pair_directions`) as a disjunction of convex
-cones, each embedded as rows ``a.(v_i - v_j) >= 0`` with four nonzeros (two at the base). A pair
-is
+Variables are the velocities ``v_i`` of every part but the base (fixed at 0), in the plane or
+in space, so ``d = D (k - 1)`` for dimension ``D``. Each pair ``(i, j)`` contributes its allowed
+relative velocities ``v_i - v_j`` (in the plane
+:func:`assemblyplan.geometry.cones.pair_directions`, in space
+:func:`assemblyplan.geometry.cones3d.spatial_directions`) as a disjunction of convex cones, each
+embedded as rows ``a.(v_i - v_j) >= 0`` (and, for a spatial cone of lower dimension, equality
+rows ``e.(v_i - v_j) = 0``) with ``2 D`` nonzeros (``D`` at the base). A pair is
 
 * ``free``: nothing forbidden (no rows),
-* ``convex``: one convex cone (a conjunction; the paper's nonseparated pairs),
-* ``disjunctive``: several cones (the paper's separated pairs, ``C1 OR C2``, and pairs whose
-  allowed directions fall apart into several arcs),
+* ``convex``: one convex cone (a conjunction; the paper's nonseparated pairs in the plane),
+* ``disjunctive``: several cones (the paper's separated pairs, ``C1 OR C2``, pairs whose
+  allowed directions fall apart into several arcs, and in space touching pairs whose allowed
+  set is not convex),
 * ``blocked``: only ``v_i = v_j`` (equality rows).
 
-Also compiled: one reference point per part inside the convex hull of the part (the hull's
-centroid), used for Dawson's direct construction when all pairs are separated.
+Also compiled: one reference point per part inside the convex hull of the part (in the plane
+the hull's centroid, in space the mean of the hull's vertices), used for Dawson's direct
+construction when all pairs are separated.
 
 Examples
 --------
@@ -37,7 +41,10 @@ from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import normalisation
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones import OverlapError, pair_directions
+from assemblyplan.geometry.cones3d import spatial_directions
 from assemblyplan.geometry.minkowski import convex_hull_2d
+from assemblyplan.geometry.obstacles import obstacle_polytope
+from assemblyplan.geometry.polytope import make_polytope
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -59,8 +66,9 @@ class PairConstraint:
         ``"free"``, ``"convex"``, ``"disjunctive"`` or ``"blocked"``.
     separated : bool
         The parts' convex hulls are disjoint (the paper's separated pair).
-    rel_cones : tuple of (r, 2) float arrays
-        Allowed relative velocities ``v_i - v_j`` as convex cones ``{w : R w >= 0}``.
+    rel_cones : tuple of (r, D) float arrays
+        Allowed relative velocities ``v_i - v_j`` as convex cones ``{w : R w >= 0}`` (a spatial
+        cone's equality rows ``e`` appear as the two rows ``e`` and ``-e``).
     alternatives : tuple of (rows, eq_rows)
         The same cones embedded in the full space: ``rows x >= 0`` and ``eq_rows x = 0``, one
         entry per cone (for ``blocked``: one entry with the equality rows of ``v_i = v_j``).
@@ -85,17 +93,19 @@ class MHandedSystem:
     base : int
         Index of the fixed part.
     columns : dict of int to int
-        First column of each non-base part's velocity (``x[c], x[c + 1]``).
+        First column of each non-base part's velocity (``x[c], ..., x[c + D - 1]``).
     d : int
-        Number of variables, ``2 (k - 1)``.
+        Number of variables, ``D (k - 1)``.
     pairs : tuple of PairConstraint
-    reference : (k, 2) float array
+    reference : (k, D) float array
         A point inside each part's convex hull (its centroid).
     scale : float
         User units per normalised unit: the size of the largest part (the diagonal of its own
         bounding box; :func:`~assemblyplan.constraints.translational.normalisation`).
     tol : Tolerance
         The thresholds the planner decides with.
+    dimension : int
+        ``D``: 2 for planar parts, 3 for spatial ones.
     """
 
     names: tuple[str, ...]
@@ -106,33 +116,36 @@ class MHandedSystem:
     reference: FloatArray
     scale: float
     tol: Tolerance = DEFAULT_TOLERANCE
+    dimension: int = 2
 
     def relative_map(self, i: int, j: int) -> FloatArray:
-        """The ``(2, d)`` matrix ``L`` with ``L x = v_i - v_j``."""
-        L = np.zeros((2, self.d))
+        """The ``(D, d)`` matrix ``L`` with ``L x = v_i - v_j``."""
+        D = self.dimension
+        L = np.zeros((D, self.d))
         if i in self.columns:
-            L[:, self.columns[i] : self.columns[i] + 2] += np.eye(2)
+            L[:, self.columns[i] : self.columns[i] + D] += np.eye(D)
         if j in self.columns:
-            L[:, self.columns[j] : self.columns[j] + 2] -= np.eye(2)
+            L[:, self.columns[j] : self.columns[j] + D] -= np.eye(D)
         return L
 
     def velocities(self, x: FloatArray) -> FloatArray:
-        """``(k, 2)`` velocities of all parts (the base's is 0) from a point ``x``."""
-        v = np.zeros((len(self.names), 2))
+        """``(k, D)`` velocities of all parts (the base's is 0) from a point ``x``."""
+        D = self.dimension
+        v = np.zeros((len(self.names), D))
         for part, c in self.columns.items():
-            v[part] = x[c : c + 2]
+            v[part] = x[c : c + D]
         return v
 
 
 def compile_mhanded(
     assembly: Assembly, tol: Tolerance = DEFAULT_TOLERANCE, budget: Budget | None = None
 ) -> MHandedSystem:
-    """Compile the pairwise direction constraints of a planar assembly.
+    """Compile the pairwise direction constraints of a planar or spatial assembly.
 
     Parameters
     ----------
     assembly : Assembly
-        A planar assembly (validated: no overlaps).
+        A planar or spatial assembly (validated: no overlaps).
     tol : Tolerance
         Kept on the system.
     budget : Budget or None
@@ -146,18 +159,18 @@ def compile_mhanded(
     Raises
     ------
     InputError
-        For a 3D assembly, an assembly with an overlap allowance, or when two parts overlap
-        (which validation should have caught).
+        For an assembly with an overlap allowance, or when two parts overlap (which validation
+        should have caught).
     """
-    import shapely
-
-    if assembly.dimension != 2:
-        raise InputError(f"{assembly.source or assembly.name}: m-handed planning is planar only")
     if assembly.overlap.nonzero:
         raise InputError(
             f"{assembly.source or assembly.name}: m-handed planning takes no overlap "
             "allowance (paper §6); use the translational planner"
         )
+    if assembly.dimension == 3:
+        return _compile_spatial(assembly, tol, budget)
+    import shapely
+
     k = len(assembly.parts)
     base = assembly.index(assembly.base)
     columns: dict[int, int] = {}
@@ -202,3 +215,51 @@ def compile_mhanded(
                 eq.setflags(write=False)
             pairs.append(PairConstraint(i, j, kind, separated, pd.cones, alts))
     return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size, tol)
+
+
+def _compile_spatial(assembly: Assembly, tol: Tolerance, budget: Budget | None) -> MHandedSystem:
+    """:func:`compile_mhanded` for spatial parts (paper §4.2.2)."""
+    k = len(assembly.parts)
+    base = assembly.index(assembly.base)
+    columns: dict[int, int] = {}
+    for idx in range(k):
+        if idx != base:
+            columns[idx] = 3 * len(columns)
+    d = 3 * (k - 1)
+    centre, size = normalisation(assembly)
+    pieces = [[(p - centre) / size for p in part.pieces] for part in assembly.parts]
+    hulls = [make_polytope(np.vstack(ps), "hull", tol=tol).vertices for ps in pieces]
+    reference = np.array([h.mean(axis=0) * size + centre for h in hulls], dtype=np.float64)
+    sys0 = MHandedSystem(assembly.names, base, columns, d, (), reference, size, tol, 3)
+    pairs = []
+    for i in range(k):
+        for j in range(i + 1, k):
+            if budget is not None:
+                budget.check()
+            separated = bool(
+                float((-obstacle_polytope(hulls[i], hulls[j], tol=tol).offsets).max()) > tol.length
+            )
+            try:
+                sd = spatial_directions(pieces[i], pieces[j], separated=separated, tol=tol)
+            except OverlapError:
+                where = assembly.source or assembly.name
+                raise InputError(
+                    f"{where}: parts {assembly.names[i]!r} and {assembly.names[j]!r} overlap"
+                ) from None
+            L = sys0.relative_map(i, j)
+            alts: tuple[Alternative, ...]
+            if sd.free:
+                kind, alts = "free", ()
+            elif sd.blocked:
+                kind, alts = "blocked", ((np.zeros((0, d)), L.copy()),)
+            else:
+                kind = "convex" if len(sd.cones) == 1 else "disjunctive"
+                alts = tuple((A @ L, E @ L) for A, E in sd.cones)
+            for rows, eq in alts:
+                rows.setflags(write=False)
+                eq.setflags(write=False)
+            rel = sd.inequality_rows()
+            for r in rel:
+                r.setflags(write=False)
+            pairs.append(PairConstraint(i, j, kind, separated, rel, alts))
+    return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size, tol, 3)

@@ -1,4 +1,4 @@
-"""m-handed one-shot disassembly of planar parts (paper §4.2, §5.2).
+"""m-handed one-shot disassembly of planar and spatial parts (paper §4.2, §4.2.2, §5.2).
 
 Every part but the base gets a constant velocity; the motion separates the assembly when every
 pair's relative velocity lies in the pair's allowed cone (a ray that never enters the open
@@ -122,7 +122,7 @@ class MHandedResult:
     verdict : str
         ``"disassemblable"``, ``"interlocked"`` (proved: the search was exhaustive) or
         ``"unknown"`` (a budget ran out, or an LP could not be decided).
-    velocities : (k, 2) float array or None
+    velocities : (k, D) float array or None
         One velocity per part (the base's is 0), fastest part at unit speed.
     groups : list of list of str
         Parts of equal velocity; the base's group first.
@@ -514,12 +514,12 @@ def _finish(
     members = velocity_groups(v, system.base, system.tol)
     snapped = v.copy()
     for g, idxs in enumerate(members):
-        rep = np.zeros(2) if g == 0 else v[idxs[0]]
+        rep = np.zeros(system.dimension) if g == 0 else v[idxs[0]]
         for idx in idxs:
             snapped[idx] = rep
     flat = np.zeros(system.d)
     for part, c in system.columns.items():
-        flat[c : c + 2] = snapped[part]
+        flat[c : c + system.dimension] = snapped[part]
     if all(_satisfies(system, p, flat, system.tol.length) for p in system.pairs):
         v = snapped
     else:  # snapping broke a constraint: keep the exact velocities, every part its own group
@@ -811,8 +811,8 @@ def to_node(system: MHandedSystem, result: MHandedResult) -> PlanNode:
     Without a motion the node has no escape (its parts are stuck).
     """
     names = system.names
-    zero = dict.fromkeys(names, (0.0, 0.0))
+    zero = dict.fromkeys(names, (0.0,) * system.dimension)
     if result.verdict != "disassemblable" or result.velocities is None:
         return PlanNode(tuple(names), (zero,))
-    vel = {n: (float(v[0]), float(v[1])) for n, v in zip(names, result.velocities, strict=True)}
+    vel = {n: tuple(float(x) for x in v) for n, v in zip(names, result.velocities, strict=True)}
     return PlanNode(tuple(names), (zero,), vel)

@@ -4,14 +4,15 @@ The m-handed planner (``assemblyplan.planners.mhanded``) answers ``interlocked``
 over the pairs' allowed relative velocities ends, on every branch, in a cell that holds no
 direction but 0. It hands the search tree over as a certificate; this module rebuilds every
 pair's allowed velocities from the parts' pieces in the assembly file with the geometry layer
-alone (:func:`assemblyplan.geometry.cones.pair_directions`; no planner, no compiled
-constraints) and walks the tree:
+alone (in the plane :func:`assemblyplan.geometry.cones.pair_directions`, in space
+:func:`assemblyplan.geometry.cones3d.spatial_directions`; no planner, no compiled constraints)
+and walks the tree:
 
-* the variables are the planar velocities of the certificate's parts but its ``base`` (two per
-  part, in the order of ``parts``); a pair ``(i, j)`` (``i`` listed before ``j``) allows the
-  relative velocities ``v_i - v_j`` of a union of convex cones ``{w : R w >= 0}`` (its
-  *alternatives*); a pair allowing only ``v_i = v_j`` has the one alternative of the two
-  equalities, a pair allowing everything has none;
+* the variables are the velocities of the certificate's parts but its ``base`` (``D`` = 2 or 3
+  per part, in the order of ``parts``); a pair ``(i, j)`` (``i`` listed before ``j``) allows the
+  relative velocities ``v_i - v_j`` of a union of convex cones ``{w : R w >= 0}`` (in space
+  ``{w : R w >= 0, Q w = 0}``; its *alternatives*); a pair allowing only ``v_i = v_j`` has the
+  one alternative of the ``D`` equalities, a pair allowing everything has none;
 * the root's cell is the conjunction of every pair with exactly one alternative, in pair order
   (``(0, 1), (0, 2), ..., (1, 2), ...``); child ``k`` of a branch on a pair with several
   alternatives adds that pair's alternative ``k`` to its parent's cell, and a branch must have
@@ -57,6 +58,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.geometry.cones import OverlapError, pair_directions
+from assemblyplan.geometry.cones3d import spatial_directions
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -100,36 +102,43 @@ def _pairs(
     lo, hi = bounds[:, 0].min(axis=0), bounds[:, 1].max(axis=0)
     centre, size = (lo + hi) / 2, float(np.linalg.norm(hi - lo)) or 1.0
     pieces = [[(pc - centre) / size for pc in p.pieces] for p in parts]
+    D = assembly.dimension
     columns: dict[int, int] = {}
     for idx in range(len(names)):
         if idx != base:
-            columns[idx] = 2 * len(columns)
-    d = 2 * len(columns)
+            columns[idx] = D * len(columns)
+    d = D * len(columns)
 
     def embed(i: int, j: int, rel: FloatArray) -> FloatArray:
         """Rows ``r.(v_i - v_j)`` over the variables, for the rows ``r`` of ``rel``."""
         out = np.zeros((len(rel), d))
         if i in columns:
-            out[:, columns[i] : columns[i] + 2] += rel
+            out[:, columns[i] : columns[i] + D] += rel
         if j in columns:
-            out[:, columns[j] : columns[j] + 2] -= rel
-        return _unit(out)
+            out[:, columns[j] : columns[j] + D] -= rel
+        return _unit(out) if len(out) else out
 
     none = np.zeros((0, d))
     out = []
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
+            alts: tuple[Block, ...]
             try:
-                pd = pair_directions(pieces[i], pieces[j], tol=tol)
+                if D == 2:
+                    pd = pair_directions(pieces[i], pieces[j], tol=tol)
+                    free, blocked = pd.free, pd.blocked
+                    cones = [(np.asarray(c, dtype=np.float64), np.zeros((0, 2))) for c in pd.cones]
+                else:
+                    sd = spatial_directions(pieces[i], pieces[j], tol=tol)
+                    free, blocked, cones = sd.free, sd.blocked, list(sd.cones)
             except OverlapError:
                 return f"parts {names[i]} and {names[j]} overlap"
-            alts: tuple[Block, ...]
-            if pd.free:
+            if free:
                 alts = ()
-            elif pd.blocked:
-                alts = ((none, embed(i, j, np.eye(2))),)
+            elif blocked:
+                alts = ((none, embed(i, j, np.eye(D))),)
             else:
-                alts = tuple((embed(i, j, np.asarray(c, dtype=np.float64)), none) for c in pd.cones)
+                alts = tuple((embed(i, j, A), embed(i, j, E)) for A, E in cones)
             out.append(_Pair(i, j, alts))
     return out
 
@@ -192,7 +201,8 @@ def check_bounded_cells(
     Parameters
     ----------
     assembly : Assembly
-        The planar assembly the plan belongs to; the entry's parts are among its parts.
+        The planar or spatial assembly the plan belongs to; the entry's parts are among its
+        parts.
     group : mapping
         ``{"kind": "bounded_cells", "parts": [names], "base": name, "tree": NODE}`` with ``NODE``
         either ``{"leaf": {"multipliers": [...], "eq_multipliers": [...]}}`` or
@@ -228,10 +238,8 @@ def check_bounded_cells(
     base_name = group.get("base")
     if base_name not in names:
         return _fail(f"certificate: base {base_name!r} is not one of its parts")
-    if assembly.dimension != 2:
-        return _fail("certificate: bounded_cells certificates are for planar assemblies")
     base = names.index(base_name)
-    d = 2 * (len(names) - 1)
+    d = assembly.dimension * (len(names) - 1)
     pairs = _pairs(assembly, names, base, tol)
     if isinstance(pairs, str):
         return _fail(pairs)

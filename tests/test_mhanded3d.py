@@ -1,0 +1,257 @@
+"""m-handed planning of polyhedra (paper §4.2.2): the spatial direction sets against a
+per-direction brute force, extruded planar examples, separated convex polyhedra, certificates."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from assemblyplan.api import load, plan
+from assemblyplan.constraints.mhanded import compile_mhanded
+from assemblyplan.errors import InputError
+from assemblyplan.geometry.cones3d import allowed_cones, spatial_directions
+from assemblyplan.geometry.obstacles import obstacle_halfspaces
+from assemblyplan.planners.mhanded import plan_mhanded
+from assemblyplan.problem import make_assembly, spatial_part
+from assemblyplan.verify import verify
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def box(x0, y0, z0, x1, y1, z1):
+    return np.array(
+        [[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)], dtype=np.float64
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# brute force: does the ray of v enter the interior of an obstacle? (exact, per direction)
+
+
+def ray_enters(N: np.ndarray, c: np.ndarray, v: np.ndarray, margin: float = 1e-9) -> bool:
+    """Whether ``{t v : t > 0}`` meets ``{y : N y < c}`` on an interval longer than ``margin``."""
+    lo, hi = 0.0, np.inf
+    for n, off in zip(N, c, strict=True):
+        a = float(n @ v)
+        if abs(a) <= 1e-15:
+            if off <= margin:
+                return False
+        elif a > 0:
+            hi = min(hi, off / a)
+        else:
+            lo = max(lo, off / a)
+    return hi - lo > margin
+
+
+def allowed_by_brute_force(pieces_i, pieces_j, v) -> bool:
+    return not any(ray_enters(*obstacle_halfspaces(A, B), v) for A in pieces_i for B in pieces_j)
+
+
+def sample_directions(rng, cones, n=300):
+    """Random unit directions, directions inside each cone (on its subspace) and directions
+    just off each lower-dimensional cone."""
+    dirs = list(rng.normal(size=(n, 3)))
+    for A, E in cones:
+        basis = np.eye(3)
+        if len(E):
+            _, s, vt = np.linalg.svd(E)
+            basis = vt[int((s > 1e-9).sum()) :]
+        found = 0
+        for _ in range(2000):
+            v = rng.normal(size=len(basis)) @ basis
+            if np.all(A @ v >= 0):
+                dirs.append(v)
+                if len(E):
+                    dirs.append(v + 1e-3 * np.linalg.norm(v) * E[0])
+                found += 1
+                if found == 20:
+                    break
+    return [d / np.linalg.norm(d) for d in dirs]
+
+
+def check_against_brute_force(pieces_i, pieces_j, seed=0):
+    sd = spatial_directions(pieces_i, pieces_j)
+    rng = np.random.default_rng(seed)
+    for v in sample_directions(rng, sd.cones):
+        assert sd.contains(v, 1e-9) == allowed_by_brute_force(pieces_i, pieces_j, v), v
+    return sd
+
+
+FLOOR = [box(-2, -2, -1, 3, 3, 0)]
+CUBE = [box(0, 0, 0, 1, 1, 1)]
+
+
+def test_cube_on_a_floor_may_move_in_the_upper_half_space():
+    sd = check_against_brute_force(CUBE, FLOOR)
+    assert sd.convex and len(sd.cones) == 1
+    A, E = sd.cones[0]
+    assert np.allclose(A, [[0, 0, 1]]) and len(E) == 0
+
+
+def test_cube_between_plates_keeps_the_plane():
+    sd = check_against_brute_force(CUBE, [*FLOOR, box(-2, -2, 1, 3, 3, 2)])
+    assert sd.convex and len(sd.cones[0][1]) == 1
+
+
+def test_peg_in_a_hole_moves_along_its_axis_only():
+    plate = [box(-2, -2, 0, 0, 3, 1), box(1, -2, 0, 3, 3, 1), box(0, -2, 0, 1, 0, 1),
+             box(0, 1, 0, 1, 3, 1)]  # fmt: skip
+    peg = [box(0, 0, -1, 1, 1, 2)]
+    sd = check_against_brute_force(peg, plate)
+    assert sd.convex and len(sd.cones) == 1
+    A, E = sd.cones[0]
+    assert len(A) == 0 and np.linalg.matrix_rank(E) == 2
+
+
+def test_cube_in_a_closed_box_is_blocked():
+    shell = [box(0, 0, 0, 4, 4, 1), box(0, 0, 3, 4, 4, 4), box(0, 0, 1, 1, 4, 3),
+             box(3, 0, 1, 4, 4, 3), box(1, 0, 1, 3, 1, 3), box(1, 3, 1, 3, 4, 3)]  # fmt: skip
+    sd = spatial_directions([box(1, 1, 1, 3, 3, 3)], shell)
+    assert sd.blocked and not sd.free
+
+
+def test_two_pegs_in_two_pockets_allow_two_rays():
+    asm = load(str(EXAMPLES / "mhanded3d-two-pegs.json"))
+    holder, staple = asm.part("holder").pieces, asm.part("staple").pieces
+    sd = check_against_brute_force(staple, holder)
+    assert not sd.convex and len(sd.cones) == 2
+    assert sd.contains([1, 0, 0]) and sd.contains([0, 0, 1]) and not sd.contains([1, 0, 1])
+
+
+def test_opposite_pyramids_touching_at_the_apex():
+    asm = load(str(EXAMPLES / "mhanded3d-six-pyramids.json"))
+    sd = check_against_brute_force(asm.part("+x").pieces, asm.part("-x").pieces)
+    assert not sd.convex
+
+
+@settings(max_examples=15)
+@given(st.integers(0, 10**6), st.sampled_from(["boxes", "tetrahedra"]))
+def test_random_pairs_agree_with_brute_force(seed, kind):
+    rng = np.random.default_rng(seed)
+    pieces = []
+    for _ in range(4):
+        if kind == "boxes":  # integer boxes, often touching along faces, edges, corners
+            lo = rng.integers(0, 4, size=3)
+            hi = lo + rng.integers(1, 3, size=3)
+            pieces.append(box(*lo, *hi))
+        else:
+            pieces.append(rng.integers(0, 6, size=(4, 3)).astype(np.float64))
+    from assemblyplan.geometry.polytope import intersection_volume, make_polytope
+
+    try:
+        polys = [make_polytope(p) for p in pieces]
+    except ValueError:
+        return  # a flat tetrahedron
+    pieces = [p.vertices for p in polys]
+    pi, pj = pieces[:2], pieces[2:]
+    if any(intersection_volume(a, b) > 1e-9 for a in polys[:2] for b in polys[2:]):
+        return  # the two parts overlap
+    check_against_brute_force(pi, pj, seed)
+
+
+def test_allowed_cones_of_simple_cone_sets():
+    x, y, z = np.eye(3)[:, None, :]
+    assert allowed_cones([]) is None
+    assert len(allowed_cones([x, y])) == 1  # a quarter space
+    assert len(allowed_cones([np.vstack([x, y, z])])) > 1  # all but an open octant
+    assert allowed_cones([x, -x, y, -y, z, -z]) == ()
+
+
+# ---------------------------------------------------------------------------------------------
+# planning
+
+
+def extrude(name: str, height: float = 2.0):
+    """A planar example's convex pieces as prisms between two plates of the base."""
+    asm = load(str(EXAMPLES / f"{name}.json"))
+    (x0, y0), (x1, y1) = asm.bounds
+    parts = []
+    for part in asm.parts:
+        solid = [np.vstack([np.c_[p, np.zeros(len(p))], np.c_[p, np.full(len(p), height)]])
+                 for p in part.pieces]  # fmt: skip
+        if part.name == asm.base:
+            solid += [box(x0, y0, -1, x1, y1, 0), box(x0, y0, height, x1, y1, height + 1)]
+        parts.append(spatial_part(part.name, convex_pieces=solid))
+    return asm, make_assembly(f"{name}-extruded", 3, parts, base=asm.base)
+
+
+@pytest.mark.parametrize("name", ["stack-3", "fig3-no-separated", "fig8-four-hands"])
+def test_extruded_planar_examples_keep_their_answers(name):
+    flat, solid = extrude(name)
+    p2 = plan(flat, "mhanded", min_hands=True)
+    p3 = plan(solid, "mhanded", min_hands=True)
+    assert p3.verdict == p2.verdict
+    if p3.verdict == "disassemblable":
+        assert p3.verified is True
+        assert p3.extra["min_hands"] == p2.extra["min_hands"]
+        assert p3.extra["min_hands_proved"] == p2.extra["min_hands_proved"]
+
+
+def separated_polyhedra(seed: int, n: int):
+    """Random convex polyhedra, one inside each of ``n`` cells of a grid: pairwise separated."""
+    rng = np.random.default_rng(seed)
+    cells = rng.permutation(27)[:n]
+    parts = []
+    for k, c in enumerate(cells):
+        corner = np.array([c % 3, (c // 3) % 3, c // 9], dtype=np.float64) * 2
+        pts = corner + 0.1 + 1.8 * rng.random((8, 3))
+        parts.append(spatial_part(f"P{k}", convex_pieces=[pts]))
+    return make_assembly(f"separated-{seed}", 3, parts)
+
+
+@settings(max_examples=10)
+@given(st.integers(0, 10**6), st.integers(2, 8))
+def test_separated_convex_polyhedra_always_come_apart(seed, n):
+    asm = separated_polyhedra(seed, n)
+    system = compile_mhanded(asm)
+    assert system.d == 3 * (n - 1)
+    assert all(pair.separated for pair in system.pairs)
+    r = plan_mhanded(system)
+    assert r.verdict == "disassemblable" and r.stats["decided_by"] == "dawson"
+    p = plan(asm, "mhanded")
+    assert p.verdict == "disassemblable" and p.verified is True
+
+
+def test_touching_tetrahedra_of_a_cube_come_apart():
+    # the cube [0, 2]^3 cut into six tetrahedra around its main diagonal (Kuhn)
+    parts = []
+    for k, perm in enumerate([(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]):
+        pts = [np.zeros(3)]
+        p = np.zeros(3)
+        for axis in perm:
+            p = p.copy()
+            p[axis] = 2.0
+            pts.append(p)
+        parts.append(spatial_part(f"T{k}", convex_pieces=[np.array(pts)]))
+    p = plan(make_assembly("kuhn", 3, parts), "mhanded")
+    assert p.verdict == "disassemblable" and p.verified is True
+
+
+def test_a_cube_in_a_closed_box_is_interlocked_with_a_checked_certificate():
+    shell = spatial_part("shell", boxes=[[0, 0, 0, 4, 4, 1], [0, 0, 3, 4, 4, 4],
+                                          [0, 0, 1, 1, 4, 3], [3, 0, 1, 4, 4, 3],
+                                          [1, 0, 1, 3, 1, 3], [1, 3, 1, 3, 4, 3]])  # fmt: skip
+    asm = make_assembly("closed", 3, [shell, spatial_part("cube", boxes=[[1, 1, 1, 3, 3, 3]])])
+    p = plan(asm, "mhanded")
+    assert p.verdict == "interlocked" and p.certificate is not None
+    assert verify(asm, p).certified is True
+
+
+def test_overlap_allowance_is_still_refused():
+    asm = separated_polyhedra(1, 2)
+    from dataclasses import replace
+
+    from assemblyplan.overlap import Overlap
+
+    try:
+        loose = replace(asm, overlap=Overlap(default=0.1))
+    except TypeError:
+        pytest.skip("no overlap allowance on this assembly type")
+    if not loose.overlap.nonzero:
+        pytest.skip("no overlap allowance")
+    with pytest.raises(InputError, match="overlap allowance"):
+        compile_mhanded(loose)
