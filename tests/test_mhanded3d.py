@@ -255,3 +255,15 @@ def test_overlap_allowance_is_still_refused():
         pytest.skip("no overlap allowance")
     with pytest.raises(InputError, match="overlap allowance"):
         compile_mhanded(loose)
+
+
+def test_the_budget_bounds_the_direction_sets():
+    """A pair whose direction set takes long to merge stops on the command's deadline."""
+    from assemblyplan.budget import Budget, Exhausted
+    from assemblyplan.geometry.cones3d import spatial_directions
+
+    ticks = iter(range(10**9))
+    budget = Budget(5.0, clock=lambda: float(next(ticks)))  # one "second" per check
+    cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    with pytest.raises(Exhausted):
+        spatial_directions([cube] * 3, [cube + np.array([1.0, 0.0, 0.0])] * 3, budget=budget)

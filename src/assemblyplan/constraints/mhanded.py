@@ -240,7 +240,9 @@ def _compile_spatial(assembly: Assembly, tol: Tolerance, budget: Budget | None) 
                 float((-obstacle_polytope(hulls[i], hulls[j], tol=tol).offsets).max()) > tol.length
             )
             try:
-                sd = spatial_directions(pieces[i], pieces[j], separated=separated, tol=tol)
+                sd = spatial_directions(
+                    pieces[i], pieces[j], separated=separated, tol=tol, budget=budget
+                )
             except OverlapError:
                 where = assembly.source or assembly.name
                 raise InputError(

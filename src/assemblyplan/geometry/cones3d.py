@@ -70,6 +70,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.budget import Budget
 from assemblyplan.geometry.cones import OverlapError
 from assemblyplan.geometry.obstacles import obstacle_polytope
 from assemblyplan.geometry.polytope import make_polytope
@@ -363,15 +364,26 @@ def _faces_on(
     return sig, dim, np.vstack([rays, mid]), around
 
 
+class _Faces:
+    """Sign vectors of faces, kept as float matrices for :meth:`inside` (asked thousands of
+    times of one set of faces while cones are merged)."""
+
+    def __init__(self, sig: NDArray[np.int8]) -> None:
+        self.s = sig.astype(np.float64)
+        self.a = np.abs(self.s)
+
+    def inside(self, tau: NDArray[np.int8]) -> NDArray[np.bool_]:
+        """Which faces lie in the closed cone of the sign constraints ``tau`` (``+1``/``-1``:
+        that side or on the plane, ``0``: on the plane, ``FREE``: anything)."""
+        t1 = np.where(np.abs(tau) == 1, tau, 0).astype(np.float64)
+        eq = (tau == 0).astype(np.float64)
+        wrong = (self.a @ (np.abs(t1) + 2 * eq) - self.s @ t1) / 2
+        return np.asarray(wrong == 0)
+
+
 def _inside(sig: NDArray[np.int8], tau: NDArray[np.int8]) -> NDArray[np.bool_]:
-    """Which faces (sign vectors ``sig``) lie in the closed cone of the sign constraints ``tau``
-    (``+1``/``-1``: that side or on the plane, ``0``: on the plane, ``FREE``: anything)."""
-    t1 = np.where(np.abs(tau) == 1, tau, 0).astype(np.float64)
-    eq = (tau == 0).astype(np.float64)
-    s = sig.astype(np.float64)
-    a = np.abs(s)
-    wrong = (a @ np.abs(t1) - s @ t1) / 2 + a @ eq
-    return np.asarray(wrong == 0)
+    """:meth:`_Faces.inside` for faces used once."""
+    return _Faces(sig).inside(tau)
 
 
 def _join(t1: NDArray[np.int8], t2: NDArray[np.int8]) -> NDArray[np.int8]:
@@ -412,7 +424,9 @@ def _cone_rows(
 
 
 def allowed_cones(
-    forbidden: Sequence[FloatArray], tol: Tolerance = DEFAULT_TOLERANCE
+    forbidden: Sequence[FloatArray],
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    budget: Budget | None = None,
 ) -> tuple[Cone, ...] | None:
     """The complement of a union of open cones ``{v : M v < 0}`` as a union of closed cones.
 
@@ -423,6 +437,8 @@ def allowed_cones(
     tol : Tolerance
         ``tol.angle``: normals closer than it are one plane; a ray within it of a plane is on
         the plane.
+    budget : Budget or None
+        Checked at every step of the merge (:class:`~assemblyplan.budget.Exhausted`).
 
     Returns
     -------
@@ -490,8 +506,12 @@ def allowed_cones(
         maximal.append(f)
     maximal.sort(key=lambda f: -int(dim[f]))
 
+    bad_faces = _Faces(bad_sig)
+
     def valid(tau: NDArray[np.int8]) -> bool:
-        return not bool(_inside(bad_sig, tau).any()) if len(bad_sig) else True
+        if budget is not None:
+            budget.check()
+        return not bool(bad_faces.inside(tau).any()) if len(bad_sig) else True
 
     whole = sig[maximal[0]].copy()
     for f in maximal[1:]:
@@ -501,6 +521,7 @@ def allowed_cones(
     good_sig = sig[good]
     covered = np.zeros(len(maximal), dtype=bool)
     msig = sig[maximal]
+    m_faces = _Faces(msig)
     result: list[NDArray[np.int8]] = []
     while not covered.all():
         seed = int(np.flatnonzero(~covered)[0])
@@ -511,10 +532,11 @@ def allowed_cones(
             cand = _join(tau, msig[k])
             if (cand != tau).any() and valid(cand):
                 tau = cand
-        covered |= _inside(msig, tau)
+        covered |= m_faces.inside(tau)
         result.append(tau)
     # drop cones inside another one (largest first)
-    masks = [_inside(good_sig, t) for t in result]
+    g_faces = _Faces(good_sig)
+    masks = [g_faces.inside(t) for t in result]
     order = sorted(range(len(result)), key=lambda k: -int(masks[k].sum()))
     kept_idx: list[int] = []
     for k in order:
@@ -530,6 +552,7 @@ def spatial_directions(
     *,
     separated: bool = False,
     tol: Tolerance = DEFAULT_TOLERANCE,
+    budget: Budget | None = None,
 ) -> SpatialDirections:
     """Allowed relative velocities of part ``i`` (pieces ``pieces_i``) against part ``j``.
 
@@ -542,6 +565,8 @@ def spatial_directions(
         Recorded in the result (computed by the caller from the convex hulls).
     tol : Tolerance
         See :func:`forbidden_cone` and :func:`allowed_cones`.
+    budget : Budget or None
+        Checked for every pair of pieces and every step of the merge.
 
     Returns
     -------
@@ -552,10 +577,16 @@ def spatial_directions(
     OverlapError
         When two pieces overlap.
     """
-    forbidden = tuple(forbidden_cone(A, B, tol) for A in pieces_i for B in pieces_j)
+    forbidden_list = []
+    for A in pieces_i:
+        for B in pieces_j:
+            if budget is not None:
+                budget.check()
+            forbidden_list.append(forbidden_cone(A, B, tol))
+    forbidden = tuple(forbidden_list)
     for M in forbidden:
         M.setflags(write=False)
-    cones = allowed_cones(forbidden, tol)
+    cones = allowed_cones(forbidden, tol, budget)
     if cones is None:
         return SpatialDirections((), True, separated, forbidden)
     for A, E in cones:
