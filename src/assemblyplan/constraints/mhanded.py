@@ -197,24 +197,42 @@ def compile_mhanded(
             try:
                 pd = pair_directions(pieces[i], pieces[j], separated=separated, tol=tol)
             except OverlapError:
-                where = assembly.source or assembly.name
-                raise InputError(
-                    f"{where}: parts {assembly.names[i]!r} and {assembly.names[j]!r} overlap"
-                ) from None
-            L = sys0.relative_map(i, j)
-            alts: tuple[Alternative, ...]
-            if pd.free:
-                kind, alts = "free", ()
-            elif pd.blocked:
-                kind, alts = "blocked", ((np.zeros((0, d)), L.copy()),)
-            else:
-                kind = "convex" if len(pd.cones) == 1 else "disjunctive"
-                alts = tuple((c @ L, np.zeros((0, d))) for c in pd.cones)
-            for rows, eq in alts:
-                rows.setflags(write=False)
-                eq.setflags(write=False)
-            pairs.append(PairConstraint(i, j, kind, separated, pd.cones, alts))
+                raise _overlap_error(assembly, i, j) from None
+            cones = tuple((c, np.zeros((0, 2))) for c in pd.cones)
+            pairs.append(_pair(sys0, i, j, separated, pd.free, pd.blocked, cones, pd.cones))
     return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size, tol)
+
+
+def _overlap_error(assembly: Assembly, i: int, j: int) -> InputError:
+    where = assembly.source or assembly.name
+    return InputError(f"{where}: parts {assembly.names[i]!r} and {assembly.names[j]!r} overlap")
+
+
+def _pair(
+    sys0: MHandedSystem,
+    i: int,
+    j: int,
+    separated: bool,
+    free: bool,
+    blocked: bool,
+    cones: tuple[Alternative, ...],
+    rel: tuple[FloatArray, ...],
+) -> PairConstraint:
+    """The pair's constraint from its allowed relative velocities: ``cones`` as ``(A, E)`` on
+    ``v_i - v_j``, embedded in the compound space (read-only rows)."""
+    L = sys0.relative_map(i, j)
+    alts: tuple[Alternative, ...]
+    if free:
+        kind, alts = "free", ()
+    elif blocked:
+        kind, alts = "blocked", ((np.zeros((0, sys0.d)), L.copy()),)
+    else:
+        kind = "convex" if len(cones) == 1 else "disjunctive"
+        alts = tuple((A @ L, E @ L) for A, E in cones)
+    for rows, eq in alts:
+        rows.setflags(write=False)
+        eq.setflags(write=False)
+    return PairConstraint(i, j, kind, separated, rel, alts)
 
 
 def _compile_spatial(assembly: Assembly, tol: Tolerance, budget: Budget | None) -> MHandedSystem:
@@ -244,24 +262,9 @@ def _compile_spatial(assembly: Assembly, tol: Tolerance, budget: Budget | None) 
                     pieces[i], pieces[j], separated=separated, tol=tol, budget=budget
                 )
             except OverlapError:
-                where = assembly.source or assembly.name
-                raise InputError(
-                    f"{where}: parts {assembly.names[i]!r} and {assembly.names[j]!r} overlap"
-                ) from None
-            L = sys0.relative_map(i, j)
-            alts: tuple[Alternative, ...]
-            if sd.free:
-                kind, alts = "free", ()
-            elif sd.blocked:
-                kind, alts = "blocked", ((np.zeros((0, d)), L.copy()),)
-            else:
-                kind = "convex" if len(sd.cones) == 1 else "disjunctive"
-                alts = tuple((A @ L, E @ L) for A, E in sd.cones)
-            for rows, eq in alts:
-                rows.setflags(write=False)
-                eq.setflags(write=False)
+                raise _overlap_error(assembly, i, j) from None
             rel = sd.inequality_rows()
             for r in rel:
                 r.setflags(write=False)
-            pairs.append(PairConstraint(i, j, kind, separated, rel, alts))
+            pairs.append(_pair(sys0, i, j, separated, sd.free, sd.blocked, sd.cones, rel))
     return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size, tol, 3)
