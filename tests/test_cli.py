@@ -502,13 +502,15 @@ def _puzzle(tmp_path, text=PAIR, name="pair.xmpuzzle"):
     return str(path)
 
 
-def test_convert_writes_nothing_when_a_solution_fails(tmp_path, capsys):
+def test_convert_writes_a_solution_with_the_pieces_it_places(tmp_path, capsys):
+    """A stored assembly that leaves a piece out (optional pieces, issue 16) is converted with
+    the pieces it places, and the ones left out are named."""
     puzzle = _puzzle(tmp_path)
     out = tmp_path / "json"
-    assert main(["convert", puzzle, "-o", str(out)]) == 2
-    line = _one_line_error(capsys, f"{puzzle}: problem 0 solution 1: piece 1 ('S1-2') is not")
-    assert "(nothing written)" in line and line.count("solution 1") == 1
-    assert not out.exists()
+    assert main(["convert", puzzle, "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "not placed: S1-2" in text, text
+    assert "pair-p0-s1.json" in _listing(out)
 
 
 def test_convert_needs_force_for_any_existing_file(tmp_path, capsys):

@@ -15,6 +15,13 @@ rewrites it as a BurrTools separation tree, which gives the numbers BurrTools us
   ``within_stored``: whether our first separation needs no more moves than the stored one
   (BurrTools' first separation is a fewest-moves one, so equality is the expected answer).
 
+A problem with a piece range (``min`` < ``max``) or optional pieces lists more pieces than a
+solution places: each stored assembly is planned with the pieces it places, and the others are
+named in ``PuzzleResult.unplaced`` and in the plan's ``extra["unplaced"]``. A stored assembly
+that cannot be built (no ``<assembly>``, overlapping pieces, ...) is a
+:class:`~assemblyplan.errors.InputError` of :func:`plan_solution`; :func:`try_plan_solution`
+returns it as a :class:`PuzzleFault` instead, so that batches go on with the rest.
+
 With ``fewest=True`` the plain breadth-first move search is also run on the whole assembly (no
 backtracking over separations) to report the fewest moves to the first separation, which the
 complete plan may exceed when its first choice of separation left a group stuck.
@@ -52,12 +59,20 @@ from assemblyplan.io.xmpuzzle import (
     level_string,
     separation_from_plan,
     solution_assembly,
+    unplaced_pieces,
 )
 from assemblyplan.plan import Plan
 from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.problem import Assembly
 
-__all__ = ["PuzzleResult", "plan_puzzle", "plan_solution", "select_solutions"]
+__all__ = [
+    "PuzzleFault",
+    "PuzzleResult",
+    "plan_puzzle",
+    "plan_solution",
+    "select_solutions",
+    "try_plan_solution",
+]
 
 
 @dataclass(frozen=True)
@@ -84,6 +99,8 @@ class PuzzleResult:
         With ``fewest``: the fewest moves to the first separation (breadth-first move search).
     seconds : float
         Building the assembly, planning and verifying.
+    unplaced : tuple of str
+        The pieces the stored solution leaves unplaced (by part name), not in ``assembly``.
     """
 
     problem: int
@@ -97,6 +114,7 @@ class PuzzleResult:
     stored_level: str | None
     fewest_moves: int | None
     seconds: float
+    unplaced: tuple[str, ...] = ()
 
     @property
     def within_stored(self) -> bool | None:
@@ -117,6 +135,52 @@ class PuzzleResult:
             "within_stored": self.within_stored,
             "fewest_moves": self.fewest_moves,
         }
+
+
+@dataclass(frozen=True)
+class PuzzleFault:
+    """A stored assembly that could not be planned.
+
+    Attributes
+    ----------
+    problem, solution : int
+        Indices from 0, in file order.
+    error : str
+        The fault, starting with the file, the problem and the solution.
+    stored_moves, stored_level : int or str or None
+        The numbers of the disassembly stored in the file, when there is one (a solution
+        without ``<assembly>`` may still store its ``<separationInfo>``).
+    """
+
+    problem: int
+    solution: int
+    error: str
+    stored_moves: int | None = None
+    stored_level: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict: ``problem``, ``solution``, ``error`` and the stored numbers."""
+        return {
+            "problem": self.problem,
+            "solution": self.solution,
+            "error": self.error,
+            "stored_moves": self.stored_moves,
+            "stored_level": self.stored_level,
+        }
+
+
+def _stored_numbers(puzzle: Puzzle, problem: int, solution: int) -> tuple[int | None, str | None]:
+    """BurrTools moves and level of the disassembly stored with a solution (or ``None``)."""
+    if not 0 <= problem < len(puzzle.problems):
+        return None, None
+    sols = puzzle.problems[problem].solutions
+    if not 0 <= solution < len(sols):
+        return None, None
+    stored = sols[solution]
+    tree: Any = stored.separation or stored.separation_info or None
+    if tree is None:
+        return None, None
+    return first_separation_moves(tree), level_string(tree)
 
 
 def select_solutions(puzzle: Puzzle, problem: int = 0, solution: int | None = None) -> list[int]:
@@ -167,15 +231,13 @@ def plan_solution(
             budget = Budget(time_limit, budget_cells, progress=progress)
         except ValueError as exc:
             raise InputError(str(exc)) from None
-    asm = solution_assembly(puzzle, problem, solution, budget=budget)
+    asm = solution_assembly(puzzle, problem, solution, skip_unplaced=True, budget=budget)
+    unplaced = unplaced_pieces(puzzle, problem, solution)
     # a piece peeled off the others held still may take more moves than BurrTools' fewest
     if method != "mhanded":
         options.setdefault("peeling", False)
     result = plan_assembly(asm, method, budget=budget, **options)
-    stored = puzzle.problems[problem].solutions[solution]
-    stored_tree: Any = stored.separation or stored.separation_info or None
-    stored_moves = None if stored_tree is None else first_separation_moves(stored_tree)
-    stored_level = None if stored_tree is None else level_string(stored_tree)
+    stored_moves, stored_level = _stored_numbers(puzzle, problem, solution)
     sep = None
     if result.verdict == "disassemblable" and result.tree is not None:
         try:
@@ -201,9 +263,37 @@ def plan_solution(
         stored_level,
         fewest_moves,
         time.perf_counter() - t0,
+        unplaced,
     )
-    plan = replace(result, extra={**result.extra, "burrtools": out.summary()})
-    return replace(out, plan=plan)
+    extra = {**result.extra, "burrtools": out.summary(), "unplaced": list(unplaced)}
+    return replace(out, plan=replace(result, extra=extra))
+
+
+def try_plan_solution(
+    puzzle: Puzzle, problem: int = 0, solution: int = 0, **options: Any
+) -> PuzzleResult | PuzzleFault:
+    """:func:`plan_solution`, with a stored assembly that cannot be built or planned (an
+    :class:`~assemblyplan.errors.InputError`) returned as a :class:`PuzzleFault`.
+
+    Examples
+    --------
+    >>> from assemblyplan.io.xmpuzzle import parse_xmpuzzle
+    >>> p = parse_xmpuzzle('<puzzle><shapes><voxel x="1" y="1" z="1">#</voxel></shapes>'
+    ...     '<problems><problem><shapes><shape id="0" count="2"/></shapes><solutions>'
+    ...     '<solution><separationInfo>2 0 0</separationInfo></solution></solutions>'
+    ...     '</problem></problems></puzzle>', "info.xmpuzzle")
+    >>> fault = try_plan_solution(p)
+    >>> print(fault.error)  # doctest: +NORMALIZE_WHITESPACE
+    info.xmpuzzle: problem 0: solution 0: stores no <assembly>, only <separationInfo>, the
+    disassembly's state counts: the pieces' placements are unknown
+    >>> fault.stored_level
+    '1'
+    """
+    try:
+        return plan_solution(puzzle, problem, solution, **options)
+    except InputError as exc:
+        moves, level = _stored_numbers(puzzle, problem, solution)
+        return PuzzleFault(problem, solution, str(exc), moves, level)
 
 
 def plan_puzzle(

@@ -281,13 +281,14 @@ def run_meshes(args: argparse.Namespace) -> int:
 
 def run_burr(args: argparse.Namespace) -> int:
     """``bench burr``: BurrTools puzzles against their stored disassemblies."""
-    from assemblyplan.bench.burr import format_burr
+    from assemblyplan.bench.burr import burr_exit, format_burr
     from assemblyplan.bench.burr import run_burr as measure
 
     target = _json_output(args, args.paths)
     seconds = _per_run(args.time_limit)
     rows = measure(args.paths, time_limit=seconds, progress=progress_message)
-    return _table(rows, format_burr(rows), "burr", target, "no .xmpuzzle files found")
+    code = _table(rows, format_burr(rows), "burr", target, "no .xmpuzzle files found")
+    return code if code != EXIT_OK else burr_exit(rows)  # 2: a file or an assembly failed
 
 
 def run_paper(args: argparse.Namespace) -> int:

@@ -1,11 +1,13 @@
 """``assemblyplan convert``: other inputs as assembly JSON files (format 1).
 
 ``assemblyplan convert PUZZLE.xmpuzzle -o DIR``: every stored assembly of a BurrTools puzzle as
-an assembly JSON file ``STEM-pN-sK.json`` in ``DIR``. All or nothing: every assembly is built
-(and checked to be writable in format 1) before any file is written; when one fails, nothing is
-written and the error names the problem and the solution (``problem 1 solution 3: <fault>``).
-Then each file is written to a temporary file in ``DIR`` and renamed into place; an existing
-file is replaced only with ``--force``, and never the input.
+an assembly JSON file ``STEM-pN-sK.json`` in ``DIR``, with the pieces it places (a problem with
+a piece range or optional pieces lists more; the ones left out are named on its line). Every
+assembly is built (and checked to be writable in format 1) before any file is written; one that
+cannot be built is a line ``not converted: <file>: problem 1 solution 3: <fault>`` and the
+others are still written, the exit code then being 2. Each file is written to a temporary file
+in ``DIR`` and renamed into place, all of them or none (an existing file is replaced only with
+``--force``, and never the input).
 
 ``assemblyplan convert DIR -o OUT.json`` (a folder of mesh files) or ``assemblyplan convert
 a.stl b.stl -o OUT.json``: the assembly of the meshes (one part per file, named by its stem;
@@ -21,12 +23,14 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from contextlib import suppress
 from pathlib import Path
 from typing import Any
 
 from assemblyplan.cli.common import (
     EXIT_OK,
+    EXIT_USAGE,
     Output,
     UsageError,
     add_force,
@@ -48,8 +52,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "convert",
         help="write a BurrTools puzzle's stored assemblies, or mesh files, as assembly JSON",
         description="Write every stored solution of every problem of a .xmpuzzle file as an "
-        "assembly file (format 1) named STEM-pN-sK.json in DIR: all of them, or none when one "
-        "fails. Or write the assembly of a folder of mesh files, or of a list of them, as one "
+        "assembly file (format 1) named STEM-pN-sK.json in DIR, with the pieces it places; a "
+        "solution that cannot be built is reported on a line of its own, the others are still "
+        "written, and the exit code is then 2. Or write the assembly of a folder of mesh "
+        "files, or of a list of them, as one "
         "assembly file OUT.json whose parts name the mesh files (paths relative to OUT.json) "
         "or, with --inline, hold their convex pieces.",
     )
@@ -128,7 +134,7 @@ def _run_puzzle(args: argparse.Namespace) -> int:
     """Every stored assembly of a puzzle into a folder (module docstring)."""
     from assemblyplan.errors import InputError
     from assemblyplan.io import dump_json, save_json
-    from assemblyplan.io.xmpuzzle import read_xmpuzzle, solution_assembly
+    from assemblyplan.io.xmpuzzle import read_xmpuzzle, solution_assembly, unplaced_pieces
     from assemblyplan.io.xmpuzzle.assembly import problem_label
 
     refuse_overwrite(args.output, args.file)
@@ -137,22 +143,29 @@ def _run_puzzle(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot write into {out}: not a folder")
     puzzle = read_xmpuzzle(args.file, limits=limits_from(args))
     stem = Path(args.file).name[: -len(".xmpuzzle")]
-    # 1. every assembly, in memory: the first fault stops the command before any file
+    # 1. every assembly, in memory, before any file; one that fails is reported, not written
     built = []
+    left_out: list[tuple[str, ...]] = []
+    faults: list[str] = []
     for prob in puzzle.problems:
         for sol in prob.solutions:
             where = f"{problem_label(puzzle, prob)}: solution {sol.index}"
             try:
-                asm = solution_assembly(puzzle, prob.index, sol.index)
+                asm = solution_assembly(puzzle, prob.index, sol.index, skip_unplaced=True)
                 dump_json(asm)  # representable in format 1
             except InputError as exc:
                 fault = _fault(exc, (where, str(puzzle.source), str(args.file)))
-                raise InputError(
-                    f"{args.file}: problem {prob.index} solution {sol.index}: {fault} "
-                    "(nothing written)"
-                ) from None
+                faults.append(f"{args.file}: problem {prob.index} solution {sol.index}: {fault}")
+                continue
             built.append((out / f"{stem}-p{prob.index}-s{sol.index}.json", asm))
+            left_out.append(unplaced_pieces(puzzle, prob.index, sol.index))
+    for fault in faults:
+        print(f"not converted: {fault}")
     if not built:
+        if faults:
+            raise InputError(
+                f"{args.file}: no stored solution could be converted (nothing written)"
+            )
         raise InputError(f"{args.file}: no stored solutions to convert")
     made = not out.exists()
     try:
@@ -168,8 +181,16 @@ def _run_puzzle(args: argparse.Namespace) -> int:
             with suppress(OSError):
                 out.rmdir()
         raise
-    for target, (_, asm) in zip(targets, built, strict=True):
-        print(f"wrote {target} ({plural(len(asm.parts), 'part')})")
+    for target, (_, asm), unplaced in zip(targets, built, left_out, strict=True):
+        note = f"; not placed: {', '.join(unplaced)}" if unplaced else ""
+        print(f"wrote {target} ({plural(len(asm.parts), 'part')}{note})")
+    if faults:
+        print(
+            f"assemblyplan: {len(faults)} of {len(faults) + len(built)} stored assemblies not "
+            "converted; exit code 2",
+            file=sys.stderr,
+        )
+        return EXIT_USAGE
     return EXIT_OK
 
 

@@ -4,7 +4,13 @@
 planner flag sets one option of that planner (:data:`~assemblyplan.cli.common.PLANNER_FLAGS`),
 and a flag the planner does not have is a usage error. The exit code is the verdict's
 (:attr:`assemblyplan.plan.Verdict.exit_code`): 0 disassemblable, 1 interlocked, 5 partial,
-3 unknown. A BurrTools puzzle (``.xmpuzzle``) plans every stored assembly of a problem.
+3 unknown. A BurrTools puzzle (``.xmpuzzle``) plans every stored assembly of a problem, each
+with the pieces it places (the ones it leaves out are named: a line ``not placed: ...`` and
+``extra["unplaced"]``). Planning every stored assembly (no ``--solution``, or ``--all``), one
+that cannot be built is a line ``not planned: <file>: problem P: solution K: <fault>`` (in
+JSON an entry ``{"problem", "solution", "error", ...}``) and the others are still planned; the
+exit code is then 2 (:func:`puzzle_exit`). A fault of the one ``--solution K`` chosen is an
+error, exit 2, as for any input.
 
 Examples
 --------
@@ -12,6 +18,8 @@ Examples
 1
 >>> combined_exit(["interlocked", "unknown"]), combined_exit(["partial"]), combined_exit([])
 (3, 5, 0)
+>>> puzzle_exit(["disassemblable"], 0), puzzle_exit(["disassemblable"], 1)
+(0, 2)
 """
 
 from __future__ import annotations
@@ -56,7 +64,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description="Plan how to take an assembly apart (.json, .svg, a BurrTools "
         ".xmpuzzle, a folder of mesh files or a list of them), check the plan with the "
         "independent verifier, and print a summary or the plan. Exit code: 0 disassemblable, "
-        "1 interlocked, 5 partial, 3 unknown, 2 usage.",
+        "1 interlocked, 5 partial, 3 unknown, 2 usage or bad input (also when a stored "
+        "assembly of a puzzle could not be planned; the others still are).",
     )
     add_inputs(pl, "assembly file (.json, .svg, a BurrTools .xmpuzzle, or one mesh file)")
     pl.add_argument(
@@ -133,6 +142,14 @@ def combined_exit(verdicts: Sequence[Any]) -> int:
     return Verdict.DISASSEMBLABLE.exit_code
 
 
+def puzzle_exit(verdicts: Sequence[Any], faults: int) -> int:
+    """The exit code of a puzzle's plans: 2 (bad input) when ``faults`` stored assemblies
+    could not be planned, else :func:`combined_exit` of the verdicts."""
+    from assemblyplan.cli.common import EXIT_USAGE
+
+    return EXIT_USAGE if faults else combined_exit(verdicts)
+
+
 def _check(args: argparse.Namespace) -> tuple[dict[str, Any], Output | None, Output | None]:
     """Every misuse of ``plan`` as a :class:`UsageError` (before any work); the planner options
     given, the plan file (``-o``) and the exported puzzle (``--export``)."""
@@ -184,7 +201,7 @@ def _run_puzzle(
 ) -> int:
     from assemblyplan.budget import Exhausted
     from assemblyplan.io.xmpuzzle import read_xmpuzzle, write_xmpuzzle
-    from assemblyplan.puzzles import plan_solution, select_solutions
+    from assemblyplan.puzzles import PuzzleFault, plan_solution, select_solutions, try_plan_solution
 
     if args.method == "mhanded":
         raise UsageError("puzzles are planned with --method translational, dnodes or moves")
@@ -195,21 +212,32 @@ def _run_puzzle(
         except Exhausted as exc:
             return _unknown_while_loading(args, exc, budget, plan_out)
         problem = args.problem or 0
-        chosen = select_solutions(puzzle, problem, None if args.all else args.solution)
-        results = []
+        one = None if args.all else args.solution
+        chosen = select_solutions(puzzle, problem, one)
+        # every stored assembly: one that cannot be built is reported, the rest still planned
+        attempt = plan_solution if one is not None else try_plan_solution
+        entries: list[Any] = []
         for k in chosen:
-            r = plan_solution(
+            r = attempt(
                 puzzle, problem, k, fewest=args.fewest, method=args.method, budget=budget, **options
             )
-            results.append(r)
-            if not args.json:
-                print(summary(r.assembly, r.plan))
-                print(_burr_line(r))
+            entries.append(r)
+            if args.json:
+                continue
+            if isinstance(r, PuzzleFault):
+                print(f"not planned: {r.error}")
+                continue
+            print(summary(r.assembly, r.plan))
+            if r.unplaced:
+                print(f"  not placed: {', '.join(r.unplaced)}")
+            print(_burr_line(r))
     finally:
         if budget.progress is not None:
             budget.progress.close()
-    data: Any = [r.plan.to_dict() for r in results]
-    if len(results) == 1:
+    results = [r for r in entries if not isinstance(r, PuzzleFault)]
+    faults = [r for r in entries if isinstance(r, PuzzleFault)]
+    data: Any = [r.to_dict() if isinstance(r, PuzzleFault) else r.plan.to_dict() for r in entries]
+    if len(entries) == 1:
         data = data[0]
     if plan_out is not None:
         plan_out.write_json(data)
@@ -233,7 +261,14 @@ def _run_puzzle(
             print(f"wrote {args.output}")
         if exported:
             print(f"wrote {args.export}")
-    return combined_exit([r.plan.verdict for r in results])
+    if faults:
+        tried = plural(len(entries), "stored assembly", "stored assemblies")
+        which = ", ".join(str(f.solution) for f in faults)
+        print(
+            f"assemblyplan: {len(faults)} of {tried} not planned (solution {which}); exit code 2",
+            file=sys.stderr,
+        )
+    return puzzle_exit([r.plan.verdict for r in results], len(faults))
 
 
 def _unknown_while_loading(

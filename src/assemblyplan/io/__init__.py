@@ -66,9 +66,11 @@ def load_xmpuzzle(
     limits: Limits = DEFAULT_LIMITS,
     budget: Budget | None = None,
 ) -> Assembly:
-    """The assembly of one stored solution of a BurrTools puzzle file (indices from 0)."""
+    """The assembly of one stored solution of a BurrTools puzzle file (indices from 0): the
+    pieces it places (optional pieces or a piece range may leave some out, as the planner
+    plans it)."""
     puzzle = read_xmpuzzle(path, limits=limits, budget=budget)
-    return solution_assembly(puzzle, problem, solution, budget=budget)
+    return solution_assembly(puzzle, problem, solution, budget=budget, skip_unplaced=True)
 
 
 def _load_mesh(path: PathLike, **options: Any) -> Assembly:

@@ -38,6 +38,10 @@ Conventions chosen here:
   ``S<id + 1>`` (BurrTools shows shape 0 as "S1"); a shape with one copy in the problem gives its
   name to the part, otherwise copies are ``<name>-1``, ``<name>-2``, ...
 - An old-style unplaced piece (orientation 255) reads as unplaced, like the newer ``x``.
+- A piece range ``min``..``max`` gives ``max`` pieces, and a solution may leave some unplaced
+  (:func:`unplaced_pieces`; ``solution_assembly(..., skip_unplaced=True)`` leaves them out). A
+  solution without ``<assembly>`` (only ``<separationInfo>``) is read but cannot be assembled:
+  neither tree says where the pieces are.
 - Nested ``<group group count/>`` entries give the first ``count`` copies of the shape to the
   first group, the next ones to the next group; the remaining copies are in group 0 (none).
 - :func:`level_string` joins the numbers with ``.`` exactly as BurrTools' ``movesText`` does:
@@ -89,6 +93,7 @@ from assemblyplan.io.xmpuzzle.assembly import (
     placed_cells,
     puzzle_assemblies,
     solution_assembly,
+    unplaced_pieces,
     voxel_boxes,
 )
 from assemblyplan.io.xmpuzzle.model import (
@@ -140,6 +145,7 @@ __all__ = [
     "separation_info",
     "separation_xml",
     "solution_assembly",
+    "unplaced_pieces",
     "voxel_boxes",
     "write_xmpuzzle",
 ]

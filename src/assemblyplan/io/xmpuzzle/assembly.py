@@ -53,6 +53,7 @@ __all__ = [
     "placed_cells",
     "puzzle_assemblies",
     "solution_assembly",
+    "unplaced_pieces",
     "voxel_boxes",
 ]
 
@@ -195,6 +196,42 @@ def piece_names(puzzle: Puzzle, problem: int = 0) -> tuple[str, ...]:
     return tuple(n if seen[n] == 1 else f"{n} (piece {i})" for i, n in enumerate(names))
 
 
+def no_assembly_reason(sol: Solution) -> str:
+    """Why a solution without ``<assembly>`` cannot be assembled (the fault's message).
+
+    A ``<separationInfo>`` holds only state counts, and the states of a ``<separation>`` give
+    positions but no orientations, so neither says where the pieces are.
+    """
+    if sol.separation is not None:
+        kept = ", only a <separation>, whose states give positions but no orientations"
+    elif sol.separation_info is not None:
+        kept = ", only <separationInfo>, the disassembly's state counts"
+    else:
+        kept = ""
+    return f"stores no <assembly>{kept}: the pieces' placements are unknown"
+
+
+def unplaced_pieces(puzzle: Puzzle, problem: int = 0, solution: int = 0) -> tuple[str, ...]:
+    """The :func:`piece_names` of the pieces a stored solution leaves unplaced, in piece order.
+
+    A problem with a piece range (``min`` < ``max``) or optional pieces lists more pieces than
+    a solution uses; :func:`solution_assembly` with ``skip_unplaced=True`` leaves these out.
+
+    Examples
+    --------
+    >>> from assemblyplan.io.xmpuzzle import parse_xmpuzzle
+    >>> p = parse_xmpuzzle('<puzzle><shapes><voxel x="1" y="1" z="1">#</voxel></shapes>'
+    ...     '<problems><problem><shapes><shape id="0" min="1" max="3"/></shapes><solutions>'
+    ...     '<solution><assembly>x 0 0 0 0 x</assembly></solution></solutions></problem>'
+    ...     '</problems></puzzle>')
+    >>> unplaced_pieces(p)
+    ('S1-1', 'S1-3')
+    """
+    _, sol = get_solution(puzzle, problem, solution)
+    names = piece_names(puzzle, problem)
+    return tuple(names[i] for i, p in enumerate(sol.placements) if p is None)
+
+
 def part_positions(
     puzzle: Puzzle, problem: int = 0, solution: int = 0
 ) -> dict[str, tuple[int, int, int]]:
@@ -252,8 +289,10 @@ def solution_assembly(
     Raises
     ------
     InputError
-        No such problem or solution, an unplaced piece (unless ``skip_unplaced``), a piece
-        whose shape is empty, or pieces that overlap.
+        No such problem or solution, a solution without ``<assembly>``
+        (:attr:`~assemblyplan.io.xmpuzzle.model.Solution.has_assembly`), an unplaced piece
+        (unless ``skip_unplaced``; :func:`unplaced_pieces` names them), a piece whose shape
+        is empty, or pieces that overlap.
 
     Examples
     --------
@@ -276,6 +315,8 @@ not placed (pass skip_unplaced=True to leave it out)
     """
     prob, sol = get_solution(puzzle, problem, solution)
     where = f"{problem_label(puzzle, prob)}: solution {solution}"
+    if not sol.has_assembly:
+        raise fail(where, no_assembly_reason(sol))
     names = piece_names(puzzle, problem)
     parts = []
     groups: dict[int, list[str]] = {}
@@ -301,14 +342,20 @@ not placed (pass skip_unplaced=True to leave it out)
     if not parts:
         raise fail(where, "no piece is placed")
     stem = default_name(puzzle.source)
-    return make_assembly(
-        f"{stem} problem {problem} solution {solution}",
-        3,
-        parts,
-        groups=[g for g in groups.values() if len(g) > 1],
-        source=puzzle.source,
-        budget=budget,
-    )
+    try:
+        return make_assembly(
+            f"{stem} problem {problem} solution {solution}",
+            3,
+            parts,
+            groups=[g for g in groups.values() if len(g) > 1],
+            source=puzzle.source,
+            budget=budget,
+        )
+    except InputError as exc:  # e.g. overlapping pieces: name the problem and the solution
+        message = str(exc)
+        if message.startswith(f"{puzzle.source}: "):
+            message = message[len(puzzle.source) + 2 :]
+        raise fail(where, message) from None
 
 
 def puzzle_assemblies(

@@ -238,12 +238,17 @@ class Solution:
     separation_info : tuple of int or None
         ``<separationInfo>``: the tree's state counts in prefix order (node, left, removed;
         0 for none).
+    has_assembly : bool
+        Whether the solution stores an ``<assembly>``. A solution without one (BurrTools may
+        keep only the ``<separationInfo>`` of a disassembly) has every placement ``None``: the
+        pieces' positions and orientations are unknown, so it cannot be assembled.
     """
 
     index: int
     placements: tuple[Placement | None, ...]
     separation: Separation | None = None
     separation_info: tuple[int, ...] | None = None
+    has_assembly: bool = True
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,11 @@ Conventions chosen here:
 
 - An old-style unplaced piece (orientation 255, :data:`UNPLACED_OLD`) reads as unplaced, like
   the newer ``x``.
+- A piece range ``min``..``max`` gives ``max`` pieces; a solution leaves the ones it does not
+  use unplaced.
+- A ``<solution>`` without ``<assembly>`` (BurrTools may keep only its ``<separationInfo>``)
+  is read with every piece unplaced and ``Solution.has_assembly`` false; it is refused when it
+  is assembled, not when the file is read.
 - Nested ``<group group count/>`` entries give the first ``count`` copies of the shape to the
   first group, the next ones to the next group; the remaining copies are in group 0 (none).
 
@@ -529,16 +534,17 @@ def _problem(
             budget.check()
         here = f"{where}: solution {k}"
         assembly = sol.find("assembly")
-        if assembly is None:
-            raise fail(here, "<assembly> is missing")
-        placements = _placements(assembly.text, here, len(pieces), limits)
+        if assembly is None:  # e.g. only <separationInfo>: kept, but not assemblable
+            placements: tuple[Placement | None, ...] = (None,) * len(pieces)
+        else:
+            placements = _placements(assembly.text, here, len(pieces), limits)
         sep_elem = sol.find("separation")
         sep = (
             None
             if sep_elem is None
             else _separation(sep_elem, f"{here}: separation", len(pieces), limits, budget)
         )
-        if sep is not None:
+        if sep is not None and assembly is not None:
             placed = {i for i, p in enumerate(placements) if p is not None}
             if set(sep.pieces) != placed:
                 raise fail(
@@ -547,7 +553,7 @@ def _problem(
                 )
         info_elem = sol.find("separationInfo")
         info = None if info_elem is None else _separation_info(info_elem.text, here, limits)
-        solutions.append(Solution(k, placements, sep, info))
+        solutions.append(Solution(k, placements, sep, info, assembly is not None))
     return Problem(index, name, pieces, result, tuple(solutions))
 
 
