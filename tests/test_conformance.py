@@ -105,6 +105,8 @@ def test_status_semantics_and_every_plan_verified(method: str, name: str) -> Non
     assert (p.verdict is Verdict.UNKNOWN) == (p.reason is not None)
     assert p.assembly is not None and p.assembly["fingerprint"] == before
     assert p.extra["method"] == method
+    if len(asm.parts) > 1:  # the constraints were compiled, and that time is reported
+        assert p.stats.seconds.get("compile", 0.0) > 0.0, p.stats.seconds
     if p.tree is not None:
         assert p.verified
         again = Plan.from_dict(json.loads(json.dumps(p.to_dict())))

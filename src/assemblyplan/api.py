@@ -213,11 +213,14 @@ def run(
     def check(asm: Assembly, candidate: Plan) -> bool:
         return bool(verify(asm, candidate, tol).ok)
 
+    problem = Problem(assembly, tol, check)
     if len(assembly.parts) == 1:  # nothing to take apart: no planner runs
         result = single_part_plan(assembly)
     else:
-        result = solve(Problem(assembly, tol, check), options, budget).plan()
+        result = solve(problem, options, budget).plan()
     seconds = dict(result.stats.seconds)
+    if "compile" in problem.timing:  # every (sub)assembly's constraints, whichever phase asked
+        seconds["compile"] = problem.timing["compile"]
     if result.tree is not None and not result.verified:
         t = time.perf_counter()
         report = verify(assembly, result, tol)

@@ -21,6 +21,7 @@ True
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
@@ -65,6 +66,9 @@ class Problem:
     check: Check = field(default=_no_check, repr=False)
     offsets: Mapping[str, tuple[float, ...]] | None = None
 
+    timing: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
+    """Seconds spent compiling (``"compile"``), shared with every sub-problem."""
+
     _compiled: dict[str, Any] = field(default_factory=dict, init=False, repr=False)
 
     def translational(self, budget: Budget | None = None) -> TranslationalSystem:
@@ -73,7 +77,11 @@ class Problem:
         if "translational" not in self._compiled:
             from assemblyplan.constraints.translational import compile_translational
 
-            system = compile_translational(self.assembly, self.offsets, self.tol, budget)
+            t = time.perf_counter()
+            try:
+                system = compile_translational(self.assembly, self.offsets, self.tol, budget)
+            finally:
+                self._timed(t)
             self._compiled["translational"] = system
         return self._compiled["translational"]
 
@@ -82,8 +90,15 @@ class Problem:
         if "mhanded" not in self._compiled:
             from assemblyplan.constraints.mhanded import compile_mhanded
 
-            self._compiled["mhanded"] = compile_mhanded(self.assembly, self.tol, budget)
+            t = time.perf_counter()
+            try:
+                self._compiled["mhanded"] = compile_mhanded(self.assembly, self.tol, budget)
+            finally:
+                self._timed(t)
         return self._compiled["mhanded"]
+
+    def _timed(self, since: float) -> None:
+        self.timing["compile"] = self.timing.get("compile", 0.0) + time.perf_counter() - since
 
     def sub(
         self,
@@ -98,11 +113,11 @@ class Problem:
             from dataclasses import replace
 
             sub = replace(sub, base=base)
-        return Problem(sub, self.tol, self.check, offsets)
+        return Problem(sub, self.tol, self.check, offsets, self.timing)
 
     def with_assembly(self, assembly: Assembly) -> Problem:
         """The same tolerance and check for another assembly."""
-        return Problem(assembly, self.tol, self.check)
+        return Problem(assembly, self.tol, self.check, timing=self.timing)
 
 
 @dataclass(frozen=True)
