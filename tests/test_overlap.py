@@ -109,12 +109,8 @@ def test_an_allowance_smaller_than_the_lip_keeps_the_block_in(dim):
 
 def test_m_handed_planning_refuses_an_overlap():
     asm = make_assembly("fit", 2, press_fit(2, 0.01), overlap=Overlap(0.02))
-    p_err = None
-    try:
+    with pytest.raises(InputError, match="m-handed planning takes no overlap"):
         plan(asm, "mhanded")
-    except InputError as exc:
-        p_err = str(exc)
-    assert p_err is not None and "overlap" in p_err
 
 
 def test_parts_held_as_one_keep_their_own_allowances():

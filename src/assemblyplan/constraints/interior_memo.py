@@ -66,29 +66,21 @@ class InteriorMemo:
     ----------
     tol : Tolerance
         The point check's thresholds (those the LP answers were accepted with).
-
-    Attributes
-    ----------
-    hits : int
-        Questions answered from the memo (an LP saved each).
     """
 
     def __init__(self, tol: Tolerance) -> None:
         self.tol = tol
         self._supports: dict[int, deque[frozenset[bytes]]] = {}
         self._points: dict[int, deque[FloatArray]] = {}
-        self.hits = 0
 
     def lookup(self, ob: int, A: FloatArray, b: FloatArray, keys: frozenset[bytes]) -> bool | None:
         """``False`` (empty), ``True`` (meets) or ``None`` (not known) for the cell ``(A, b)``
         with :func:`row_keys` ``keys`` and obstacle ``ob``."""
         for support in self._supports.get(ob, ()):
             if support <= keys:
-                self.hits += 1
                 return False
         for x in self._points.get(ob, ()):
             if len(A) == 0 or check_point(A, b, None, None, x, self.tol):
-                self.hits += 1
                 return True
         return None
 
