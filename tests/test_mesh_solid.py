@@ -1,10 +1,12 @@
-"""Exact convex pieces of closed triangle meshes (issue 14; DESIGN.md §2b).
+"""Exact convex pieces of closed triangle meshes (issue 14; DESIGN.md §2b): ``mesh_pieces``.
 
 Every decomposition is checked independently of how it was made: the pieces' volumes add up to
 the mesh's volume, no two pieces overlap (their intersection volume, by clipping, is 0), and
 random points (fixed seed) lie in a piece exactly when the mesh's winding number says they are
 inside. The meshes are built here with numpy: voxel solids (non-manifold edges included),
 prisms over triangulated regions (tubes with and without a slot, a sheared L), a tetrahedron.
+The builders and the check are shared with the tests of the decompositions' modules
+(``test_winding``, ``test_orthogonal_mesh``, ``test_bsp``).
 """
 
 from __future__ import annotations
@@ -15,16 +17,10 @@ import numpy as np
 import pytest
 
 from assemblyplan.budget import Budget, Exhausted
-from assemblyplan.geometry.mesh_solid import (
-    bsp_pieces,
-    check_closed,
-    is_orthogonal,
-    mesh_pieces,
-    mesh_volume,
-    orthogonal_boxes,
-    winding_numbers,
-)
+from assemblyplan.geometry.bsp import bsp_pieces
+from assemblyplan.geometry.mesh_solid import mesh_pieces
 from assemblyplan.geometry.polytope import intersection_volume, make_polytope
+from assemblyplan.geometry.winding import check_closed, mesh_volume, winding_numbers
 from assemblyplan.problem import spatial_part
 
 # ---------------------------------------------------------------------------------------------
@@ -166,15 +162,6 @@ def test_pieces_tile_the_solid(name):
     assert len(part.pieces) == expected
 
 
-@pytest.mark.parametrize("name", list(SHAPES))
-def test_the_partition_alone_tiles_every_shape(name):
-    """The binary space partition without the shortcuts (grid, hull) is exact too."""
-    (V, F), expected = SHAPES[name]
-    pieces = bsp_pieces(V, F)
-    assert len(pieces) <= expected + 1
-    check_tiling(V, F, pieces, samples=1000, seed=1)
-
-
 def test_random_voxel_solids_both_ways():
     rng = np.random.default_rng(7)
     for _ in range(4):
@@ -203,21 +190,7 @@ def test_translated_far_away_and_scaled():
 
 
 # ---------------------------------------------------------------------------------------------
-# the parts
-
-
-def test_orthogonal_boxes():
-    V, F = voxel_mesh([(0, 0, 0), (1, 0, 0), (0, 1, 0)])
-    assert is_orthogonal(V, F)
-    boxes = orthogonal_boxes(V, F)
-    assert sorted((lo.tolist(), hi.tolist()) for lo, hi in boxes) in (
-        [([0, 0, 0], [1, 2, 1]), ([1, 0, 0], [2, 1, 1])],
-        [([0, 0, 0], [2, 1, 1]), ([0, 1, 0], [1, 2, 1])],
-    )
-    V2, F2 = SHAPES["sheared L"][0]
-    assert not is_orthogonal(V2, F2)
-    with pytest.raises(ValueError, match="not orthogonal: face"):
-        orthogonal_boxes(V2, F2)
+# boxes and orientation
 
 
 def test_a_voxel_staircase_needs_few_boxes():
@@ -226,20 +199,6 @@ def test_a_voxel_staircase_needs_few_boxes():
     boxes = mesh_pieces(V, F)
     check_tiling(V, F, boxes, samples=1000)
     assert len(cells) == 32 and len(boxes) <= 12
-
-
-def test_winding_numbers():
-    V, F = TET
-    w = winding_numbers(V, F, [[0.1, 0.1, 0.1], [2, 2, 2], [0.2, 0.2, 0.0], [-1, 0.3, 0.2]])
-    np.testing.assert_allclose(w, [1, 0, 0.5, 0], atol=1e-12)
-    # many points and faces: the blocks add up the same
-    Vt, Ft = tube(64)
-    X = np.random.default_rng(3).uniform(-2.5, 2.5, size=(5000, 3))
-    w = winding_numbers(Vt, Ft, X)
-    r = np.linalg.norm(X[:, :2], axis=1)
-    clear = (r < 0.9) | ((r > 1.05) & (r < 1.9)) | (r > 2.05)
-    inside = (r > 1.05) & (r < 1.9) & (X[:, 2] > 0) & (X[:, 2] < 1)
-    np.testing.assert_allclose(w[clear], inside[clear].astype(float), atol=1e-9)
 
 
 def test_volume_and_orientation():
@@ -266,13 +225,6 @@ def test_a_hole_in_the_surface_is_refused():
     check_closed(F)
     # non-manifold but closed: two cubes along an edge
     check_closed(voxel_mesh([(0, 0, 0), (1, 1, 0)])[1])
-
-
-def test_a_flipped_face_is_refused():
-    bad = TET[1].copy()
-    bad[3] = bad[3][::-1]
-    with pytest.raises(ValueError, match="edge 2-1 of face 0 is used twice from 2 to 1 but 0"):
-        check_closed(bad)
 
 
 @pytest.mark.parametrize(
@@ -326,6 +278,19 @@ def test_the_budget_is_checked(name):
         mesh_pieces(V, F, budget=late)
 
 
+def test_the_volume_self_check_refuses_a_wrong_decomposition(monkeypatch):
+    from assemblyplan.geometry import mesh_solid
+
+    V, F = tube(8)
+    pieces = mesh_pieces(V, F)
+    monkeypatch.setattr(mesh_solid, "bsp_pieces", lambda *a, **k: pieces[1:])  # one missing
+    with pytest.raises(ValueError, match=r"have volume .*, the solid .*: the decomposition failed"):
+        mesh_pieces(V, F)
+    monkeypatch.setattr(mesh_solid, "bsp_pieces", lambda *a, **k: (*pieces, pieces[0]))  # twice
+    with pytest.raises(ValueError, match="the decomposition failed"):
+        mesh_pieces(V, F)
+
+
 def test_inputs_are_not_modified():
     V, F = tube(8, slot=True)
     V0, F0 = V.copy(), F.copy()
@@ -348,3 +313,29 @@ def test_large_meshes_give_one_piece_per_convex_part():
     assert len(pieces) == 256
     total = sum(make_polytope(p).volume for p in pieces)
     assert total == pytest.approx(mesh_volume(V, F), rel=1e-9)
+
+
+def test_a_1250_sided_tube_is_cut_into_its_1250_wedges():
+    """10,000 triangles (the size of the benchmark's largest annulus): one wedge per side, and the
+    wedges tile the tube: their volumes add up, and random points (fixed seed) lie in exactly
+    one wedge inside the tube and in none outside it."""
+    from scipy.spatial import ConvexHull
+
+    V, F = tube(1250)
+    assert len(F) == 10_000
+    pieces = mesh_pieces(V, F)
+    assert len(pieces) == 1250
+    hulls = [ConvexHull(p) for p in pieces]
+    assert sum(h.volume for h in hulls) == pytest.approx(mesh_volume(V, F), rel=1e-9)
+    X = np.random.default_rng(5).uniform([-2.2, -2.2, -0.1], [2.2, 2.2, 1.1], size=(4000, 3))
+    r = np.linalg.norm(X[:, :2], axis=1)
+    # clear of the walls (the polygons are within 1 - cos(pi / 1250) of their circles) and caps
+    clear = (np.abs(r - 1) > 1e-3) & (np.abs(r - 2) > 1e-3) & (np.abs(X[:, 2] - 0.5) < 0.49)
+    clear |= (X[:, 2] < -0.01) | (X[:, 2] > 1.01)
+    X, r = X[clear], r[clear]
+    inside = (r > 1) & (r < 2) & (X[:, 2] > 0) & (X[:, 2] < 1)
+    hits = np.zeros(len(X), dtype=int)
+    slack = 1e-9 * 4
+    for h in hulls:
+        hits += np.all(X @ h.equations[:, :3].T + h.equations[:, 3] <= slack, axis=1)
+    assert inside.sum() > 1000 and np.all(hits[inside] == 1) and np.all(hits[~inside] == 0)
