@@ -62,19 +62,66 @@ from numpy.typing import NDArray
 from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.decompose import convex_pieces
+from assemblyplan.geometry.gauss_map import GaussMap, gauss_map, minkowski_halfspaces
 from assemblyplan.geometry.obstacles import as_box, obstacle_halfspaces
 from assemblyplan.geometry.polygon import PolygonWithHoles, make_polygon
 from assemblyplan.geometry.polytope import (
     box_polytope,
     intersection_volume,
     make_polytope,
+    polytope_corners,
 )
 from assemblyplan.overlap import NO_OVERLAP, Overlap
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["Assembly", "Part", "make_assembly", "planar_part", "spatial_part"]
+__all__ = ["Assembly", "Part", "Surface", "make_assembly", "planar_part", "spatial_part"]
 
 FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class Surface:
+    """A closed, outward-oriented triangle surface in a part's frame (a mesh part's boundary).
+
+    Attributes
+    ----------
+    vertices : (n, 3) float array
+        Read-only.
+    faces : (m, 3) int array
+        Vertex indices, counter-clockwise seen from outside (read-only).
+    owners : tuple of str
+        Per triangle, the part it belongs to when a part holds several parts as one; empty for
+        a part of its own.
+
+    Examples
+    --------
+    >>> tet = Surface.of([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
+    ...                  [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    >>> tet.triangles.shape, tet.vertices.flags.writeable
+    ((4, 3, 3), False)
+    """
+
+    vertices: FloatArray
+    faces: NDArray[np.intp]
+    owners: tuple[str, ...] = ()
+
+    @staticmethod
+    def of(vertices: Any, faces: Any, owners: Sequence[str] = ()) -> Surface:
+        """A surface from array-likes (copied, read-only)."""
+        v = np.array(vertices, dtype=np.float64).reshape(-1, 3)
+        f = np.array(faces, dtype=np.intp).reshape(-1, 3)
+        v.setflags(write=False)
+        f.setflags(write=False)
+        return Surface(v, f, tuple(owners))
+
+    @property
+    def triangles(self) -> FloatArray:
+        """``(m, 3, 3)``: the corners of every triangle."""
+        return self.vertices[self.faces]
+
+    def owner(self, triangle: int, default: str) -> str:
+        """The part triangle ``triangle`` came from (``default`` unless parts were held as one)."""
+        return self.owners[triangle] if self.owners else default
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +141,9 @@ class Part:
         Per piece, the part it belongs to when this part holds several parts as one
         (:meth:`Assembly.held_still`; their pairwise overlap allowances stay theirs); empty
         for a part of its own.
+    surface : Surface or None
+        The closed triangle surface the part was read from (a mesh part), kept beside its
+        pieces so that checks need not trust the decomposition; ``None`` otherwise.
     """
 
     name: str
@@ -101,6 +151,7 @@ class Part:
     pieces: tuple[FloatArray, ...]
     polygons: tuple[PolygonWithHoles, ...] = ()
     owners: tuple[str, ...] = ()
+    surface: Surface | None = None
 
     def owner(self, piece: int) -> str:
         """The part piece ``piece`` came from (this part, unless parts were held as one)."""
@@ -117,6 +168,60 @@ class Part:
         """Per piece its ``(lo, hi)`` corners when it is an axis-aligned box, else ``None``
         (computed once: every subassembly's compilation asks again)."""
         return tuple(as_box(p) for p in self.pieces)
+
+    @functools.cached_property
+    def centre(self) -> FloatArray:
+        """The centre of the bounding box: the frame of :meth:`gauss` and :meth:`facets`."""
+        b = self.bounds
+        out = (b[0] + b[1]) / 2
+        out.setflags(write=False)
+        return out
+
+    @functools.cached_property
+    def _memo(self) -> dict[Any, Any]:
+        return {}
+
+    def gauss(self, piece: int, tol: Tolerance = DEFAULT_TOLERANCE) -> GaussMap:
+        """The Gauss map of a 3D piece about :attr:`centre` (made once)."""
+        key = ("gauss", piece, tol)
+        g = self._memo.get(key)
+        if g is None:
+            g = self._memo[key] = gauss_map(self.pieces[piece] - self.centre, tol=tol)
+        return g
+
+    def facets(
+        self, piece: int, other: Part, other_piece: int, tol: Tolerance = DEFAULT_TOLERANCE
+    ) -> tuple[FloatArray, FloatArray]:
+        """``(N, c)``: the facets of the obstacle ``B (+) (-A)`` of 3D piece ``A`` of this part
+        and ``B`` of ``other``, each about its part's :attr:`centre`
+        (:func:`~assemblyplan.geometry.gauss_map.minkowski_halfspaces`, made once: every
+        subassembly's compilation asks again). In place the obstacle is
+        ``N y <= c + N (other.centre - self.centre)``."""
+        key = ("facets", piece, other, other_piece, tol)
+        f = self._memo.get(key)
+        if f is None:
+            g = other.gauss(other_piece, tol)
+            f = self._memo[key] = minkowski_halfspaces(g, self.gauss(piece, tol).negated(), tol=tol)
+        return f
+
+
+def _held_surface(parts: Sequence[Part]) -> Surface | None:
+    """The surfaces of parts held as one, each triangle owned by its part (``None`` unless
+    every part has one)."""
+    if not parts or any(p.surface is None for p in parts):
+        return None
+    surfaces = [p.surface for p in parts if p.surface is not None]
+    starts = np.cumsum([0] + [len(s.vertices) for s in surfaces])
+    owners = [
+        s.owner(t, p.name)
+        for p, s in zip(parts, surfaces, strict=True)
+        for t in range(len(s.faces))
+    ]
+    return Surface.of(
+        np.vstack([s.vertices for s in surfaces]),
+        np.vstack([s.faces + k for s, k in zip(surfaces, starts[:-1], strict=True)]),
+        owners,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -182,6 +287,7 @@ class Assembly:
             tuple(pc for n in held for pc in self.part(n).pieces),
             tuple(pg for n in held for pg in self.part(n).polygons),
             tuple(self.part(n).owner(k) for n in held for k in range(len(self.part(n).pieces))),
+            _held_surface([self.part(n) for n in held]),
         )
         sub = self.subassembly(names)
         parts = (fixed, *sub.parts)
@@ -323,10 +429,10 @@ def spatial_part(
         what = f"{kind} {k}"
         try:
             if boxes is None:
-                poly = make_polytope(entry, what, tol=tol)
-                if poly.dimension != 3:
+                corners = polytope_corners(entry, what, tol=tol)
+                if corners.shape[1] != 3:
                     raise ValueError(f"{what}: expected [x, y, z] points; got 2 coordinates")
-                pieces.append(poly.vertices)
+                pieces.append(corners)
             else:
                 corners = np.asarray(entry, dtype=np.float64)
                 if corners.shape != (6,):
@@ -406,9 +512,17 @@ def _check_solid(part: Part, tol: Tolerance, where: str) -> None:
         if boxes is not None and boxes[k] is not None:
             continue
         try:
-            make_polytope(piece - piece.min(axis=0), f"piece {k}", tol=tol)
+            polytope_corners(piece - piece.min(axis=0), f"piece {k}", tol=tol)
         except ValueError as exc:
             raise InputError(f"{where}: part {part.name!r}: {exc}") from None
+
+
+def _penetration(pi: Part, a: int, pj: Part, b: int, tol: Tolerance) -> float:
+    """How deep two convex pieces are inside each other: the least overlap of their
+    projections over the facet normals of ``B (+) (-A)`` (positive exactly when their
+    interiors meet; their common part lies in a slab that wide)."""
+    N, c = pi.facets(a, pj, b, tol)
+    return float((c + N @ (pj.centre - pi.centre)).min())
 
 
 def _piece_overlap(
@@ -503,6 +617,7 @@ def _overlaps_3d(
         bi, bj = pieces[i], pieces[j]
         origin = np.minimum(part_boxes[i, 0], part_boxes[j, 0])
         boxes_i, boxes_j = parts[i].boxes, parts[j].boxes
+        d_max, d_min = max(diameters[i], diameters[j]), min(diameters[i], diameters[j])
         volume = 0.0
         made: dict[str, Any] = {}
         for a, b in _box_pairs(bi, bj, budget):
@@ -515,10 +630,11 @@ def _overlaps_3d(
             what = (f"part {parts[i].name!r}: piece {a}", f"part {parts[j].name!r}: piece {b}")
             try:
                 pa, pb = parts[i].pieces[a], parts[j].pieces[b]
+                if _penetration(parts[i], a, parts[j], b, tol) <= tol.contact * d_max:
+                    continue  # touching or apart: in a slab that thin, no volume to count
                 volume += _piece_overlap(pa, pb, origin, tol, what, made)
-            except InputError as exc:
+            except (InputError, ValueError) as exc:
                 raise InputError(f"{where}: {exc}") from None
-        d_max, d_min = max(diameters[i], diameters[j]), min(diameters[i], diameters[j])
         if volume > _threshold(tol, d_max, d_min, 3):
             found.append((parts[i].name, parts[j].name, volume))
     return found

@@ -15,10 +15,11 @@ Examples
 >>> from assemblyplan.bench.meshes import format_meshes
 >>> row = {"name": "pin", "parts": 2, "triangles": 1024, "pieces": 65, "load_seconds": 0.5,
 ...        "obstacles": 64, "verdict": "disassemblable", "expected": "disassemblable",
-...        "verified": True, "engine": "dnodes", "first_seconds": 0.2, "total_seconds": 1.5}
+...        "verified": True, "engine": "dnodes", "first_seconds": 0.2, "total_seconds": 1.5,
+...        "bv_tests": 1397, "piece_pairs": 400, "pair_product": 64}
 >>> print(format_meshes([row]).splitlines()[2].split())
 ['pin', '2', '1024', '65', '0.500', '64', 'dnodes', 'disassemblable', 'disassemblable', 'yes', \
-'0.200', '1.500']
+'0.200', '1.500', '1397', '400', '64']
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from typing import Any
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.errors import InputError
 
-__all__ = ["example_files", "format_meshes", "mesh_triangles", "run_meshes"]
+__all__ = ["example_files", "format_meshes", "mesh_triangles", "run_meshes", "run_scale"]
 
 
 def _expected(path: Path) -> Path:
@@ -127,47 +128,98 @@ def run_meshes(
     for path in files:
         exp = _expected(path)
         expected = json.loads(exp.read_text(encoding="utf-8")) if exp.exists() else {}
-        row: dict[str, Any] = {
-            "name": _name(path),
-            "parts": None,
-            "triangles": mesh_triangles(path),
-            "pieces": None,
-            "load_seconds": None,
-            "obstacles": None,
-            "verdict": "unknown",
-            "reason": None,
-            "expected": expected.get("verdict"),
-            "verified": False,
-            "engine": None,
-            "first_seconds": None,
-            "total_seconds": None,
-        }
-        budget = Budget(time_limit)
-        t0 = time.perf_counter()
-        try:
-            asm = load(str(path), budget=budget)
-        except Exhausted as exc:
-            row["reason"] = exc.reason.value
-            row["load_seconds"] = row["total_seconds"] = time.perf_counter() - t0
-        else:
-            row["load_seconds"] = time.perf_counter() - t0
-            p = plan(asm, "translational", budget=budget)
-            first = p.extra.get("first_separation") or {}
-            row.update(
-                parts=len(asm.parts),
-                pieces=sum(len(part.pieces) for part in asm.parts),
-                obstacles=first.get("obstacles"),
-                verdict=p.verdict.value,
-                reason=p.reason,
-                verified=bool(p.verified),
-                engine=p.extra.get("engine"),
-                first_seconds=p.stats.seconds.get("first_separation"),
-                total_seconds=time.perf_counter() - t0,
-            )
-        rows.append(row)
+        rows.append(_measure(path, _name(path), expected.get("verdict"), time_limit, {}))
         if progress is not None:
-            progress(f"{row['name']}: {row['verdict']} in {row['total_seconds']:.3f} s")
+            r = rows[-1]
+            progress(f"{r['name']}: {r['verdict']} in {r['total_seconds']:.3f} s")
     return rows
+
+
+def run_scale(
+    sides: Sequence[int],
+    *,
+    time_limit: float = 60.0,
+    progress: Callable[[str], None] | None = None,
+) -> list[dict[str, Any]]:
+    """Measure the bolted plate (:func:`~assemblyplan.bench.mesh_family.bolted_plate`) with
+    every number of ``sides``: its five meshes are written as STL files into a temporary
+    folder and planned as a folder of mesh files (base: the plate), as :func:`run_meshes`
+    does; every bolt comes out (the expected verdict is ``disassemblable``)."""
+    import tempfile
+
+    import trimesh
+
+    from assemblyplan.bench.mesh_family import bolted_plate
+
+    rows = []
+    for n in sides:
+        with tempfile.TemporaryDirectory() as tmp:
+            folder = Path(tmp) / f"bolted-plate-{n}"
+            folder.mkdir()
+            for name, V, F in bolted_plate(n):
+                mesh = trimesh.Trimesh(V, F, process=False)
+                (folder / f"{name}.stl").write_bytes(trimesh.exchange.stl.export_stl(mesh))
+            rows.append(
+                _measure(folder, folder.name, "disassemblable", time_limit, {"base": "plate"})
+            )
+        if progress is not None:
+            r = rows[-1]
+            progress(f"{r['name']}: {r['verdict']} in {r['total_seconds']:.3f} s")
+    return rows
+
+
+def _measure(
+    path: Path, name: str, expected: str | None, time_limit: float, options: dict[str, Any]
+) -> dict[str, Any]:
+    """One row: ``path`` loaded (with loader ``options``) and planned under one budget."""
+    from assemblyplan.api import load, plan
+
+    row: dict[str, Any] = {
+        "name": name,
+        "parts": None,
+        "triangles": mesh_triangles(path),
+        "pieces": None,
+        "load_seconds": None,
+        "obstacles": None,
+        "verdict": "unknown",
+        "reason": None,
+        "expected": expected,
+        "verified": False,
+        "engine": None,
+        "first_seconds": None,
+        "total_seconds": None,
+        "bv_tests": None,
+        "piece_pairs": None,
+        "pair_product": None,
+    }
+    budget = Budget(time_limit)
+    t0 = time.perf_counter()
+    try:
+        asm = load(str(path), budget=budget, **options)
+    except Exhausted as exc:
+        row["reason"] = exc.reason.value
+        row["load_seconds"] = row["total_seconds"] = time.perf_counter() - t0
+    else:
+        row["load_seconds"] = time.perf_counter() - t0
+        p = plan(asm, "translational", budget=budget)
+        first = p.extra.get("first_separation") or {}
+        local = first.get("local") or {}
+        counts = [len(part.pieces) for part in asm.parts]
+        row.update(
+            bv_tests=local.get("bv_tests"),
+            piece_pairs=local.get("piece_pairs"),
+            pair_product=sum(a * b for k, a in enumerate(counts) for b in counts[k + 1 :]),
+            parts=len(asm.parts),
+            pieces=sum(len(part.pieces) for part in asm.parts),
+            obstacles=first.get("obstacles"),
+            verdict=p.verdict.value,
+            reason=p.reason,
+            verified=bool(p.verified),
+            engine=p.extra.get("engine"),
+            first_seconds=p.stats.seconds.get("first_separation"),
+            total_seconds=time.perf_counter() - t0,
+        )
+    return row
 
 
 def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
@@ -179,7 +231,7 @@ def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
     head = (
         f"{'example':<24} {'parts':>5} {'tris':>7} {'pieces':>6} {'load s':>7} "
         f"{'obst':>7} {'engine':<6} {'verdict':<15} {'expected':<15} {'ok':<3} "
-        f"{'first s':>7} {'total s':>7}"
+        f"{'first s':>7} {'total s':>7} {'bv tests':>9} {'pairs':>7} {'all pairs':>10}"
     )
     lines = [head, "-" * len(head)]
     for r in rows:
@@ -196,7 +248,9 @@ def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
             f"{num(r['pieces']):>6} {num(r['load_seconds'], '.3f'):>7} "
             f"{num(r['obstacles']):>7} {num(r['engine']):<6} {r['verdict']:<15} "
             f"{num(r['expected']):<15} {ok:<3} "
-            f"{num(r['first_seconds'], '.3f'):>7} {num(r['total_seconds'], '.3f'):>7}"
+            f"{num(r['first_seconds'], '.3f'):>7} {num(r['total_seconds'], '.3f'):>7} "
+            f"{num(r.get('bv_tests')):>9} {num(r.get('piece_pairs')):>7} "
+            f"{num(r.get('pair_product')):>10}"
         )
     lines += [
         "tris: triangles of the mesh files; pieces: convex pieces after decomposition; load s: "
@@ -204,6 +258,9 @@ def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
         "obst: obstacles compiled for the first search; engine: moves (group moves along the "
         "axes) or dnodes (the D-node search);",
         "ok: the expected verdict, and verified ('?': the time limit ran out); first s: search "
-        "to the first separation; total s: loading, planning and verification.",
+        "to the first separation; total s: loading, planning and verification;",
+        "bv tests, pairs: bounding-volume pair tests and pairs of pieces reported by the first "
+        "search when it built obstacles locally (paper §5.4; '-': all were built at once); all "
+        "pairs: pairs of pieces in all.",
     ]
     return "\n".join(lines)

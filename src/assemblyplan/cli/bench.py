@@ -27,6 +27,7 @@ from assemblyplan.cli.common import (
     EXIT_OK,
     EXIT_USAGE,
     Output,
+    UsageError,
     add_force,
     output,
     progress_message,
@@ -137,6 +138,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     add_force(meb)
     meb.add_argument(
         "--time-limit", default="60", metavar="S", help="seconds per example, loading included (60)"
+    )
+    meb.add_argument(
+        "--scale",
+        metavar="N[,N...]",
+        help="instead of the examples: the bolted plate (a plate and 4 bolts) with N-sided "
+        "round faces, for each N (8 <= N <= 4096): how time grows with the triangles",
     )
     meb.set_defaults(func=run_meshes)
     bb = bsub.add_parser(
@@ -275,8 +282,25 @@ def run_meshes(args: argparse.Namespace) -> int:
 
     target = _json_output(args, args.paths)
     seconds = _per_run(args.time_limit)
-    rows = measure(args.paths, time_limit=seconds, progress=progress_message)
+    if args.scale is not None:
+        from assemblyplan.bench.meshes import run_scale
+
+        sides = _sides(args.scale)
+        rows = run_scale(sides, time_limit=seconds, progress=progress_message)
+    else:
+        rows = measure(args.paths, time_limit=seconds, progress=progress_message)
     return _table(rows, format_meshes(rows), "meshes", target, "no mesh examples found")
+
+
+def _sides(text: str) -> list[int]:
+    """``--scale``: comma-separated whole numbers from 8 to 4096."""
+    out = []
+    for item in text.split(","):
+        item = item.strip()
+        if not item.isdigit() or not 8 <= int(item) <= 4096:
+            raise UsageError(f"--scale: {item!r} is not a whole number from 8 to 4096")
+        out.append(int(item))
+    return out
 
 
 def run_burr(args: argparse.Namespace) -> int:

@@ -45,7 +45,7 @@ ValueError: cells must be 'auto', 'lp', 'graph' or 'mixed'; got 'exact'
 from __future__ import annotations
 
 import time
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Iterable
 from typing import Protocol
 
 import numpy as np
@@ -139,7 +139,7 @@ class CellOracle(Protocol):
         self,
         A: FloatArray,
         b: FloatArray,
-        obstacles: Sequence[Obstacle],
+        obstacles: Iterable[Obstacle],
         *,
         budget: Budget | None = None,
         dsys: DifferenceSystem | None = None,
@@ -150,6 +150,10 @@ class CellOracle(Protocol):
     def unbounded(self, A: FloatArray) -> FloatArray | None:
         """A direction ``u`` with ``A u >= 0`` (a ray of the cell), or ``None`` if bounded;
         raises :class:`UndecidedLP`."""
+        ...
+
+    def bounds(self, A: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``(lo, hi)``: a box holding the cell ``{A x >= b}`` (sides may be infinite)."""
         ...
 
 
@@ -248,7 +252,7 @@ class LPCells:
         self,
         A: FloatArray,
         b: FloatArray,
-        obstacles: Sequence[Obstacle],
+        obstacles: Iterable[Obstacle],
         *,
         budget: Budget | None = None,
         dsys: DifferenceSystem | None = None,
@@ -284,6 +288,30 @@ class LPCells:
         if r.time_limited:
             raise Exhausted(Reason.TIME_LIMIT)
         return self._exact_direction(A)
+
+    def bounds(self, A: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``(lo, hi)``: a box holding the cell ``{A x >= b}``, from ``2 d`` LPs (minimum and
+        maximum of every coordinate), padded by ``tol.feasibility`` relative to each value. A
+        side whose LP is unbounded, or not solved to optimality, is infinite: the box is for
+        finding what the cell may reach (:mod:`~assemblyplan.constraints.local`), so it
+        errs on the large side and never claims the cell empty."""
+        d = self.system.d
+        lo, hi = np.full(d, -np.inf), np.full(d, np.inf)
+        if len(A) == 0:
+            return lo, hi
+        pad = self.tol.feasibility
+        for c in range(d):
+            e = np.zeros(d)
+            e[c] = 1.0
+            for maximize, out in ((False, lo), (True, hi)):
+                self.lp_calls += 1
+                r = self.backend.solve(e, A, b, maximize=maximize, time_limit=self._time_left())
+                if r.time_limited:
+                    raise Exhausted(Reason.TIME_LIMIT)
+                if r.status is LPStatus.FEASIBLE:
+                    v = r.objective
+                    out[c] = v + (pad if maximize else -pad) * (1.0 + abs(v))
+        return lo, hi
 
     def _exact_direction(self, A: FloatArray) -> FloatArray | None:
         """The cone ``{A u >= 0}`` decided exactly (:func:`~assemblyplan.lp.exact.exact_cone`)
@@ -352,7 +380,7 @@ class GraphCells(LPCells):
         self,
         A: FloatArray,
         b: FloatArray,
-        obstacles: Sequence[Obstacle],
+        obstacles: Iterable[Obstacle],
         *,
         budget: Budget | None = None,
         dsys: DifferenceSystem | None = None,
@@ -363,6 +391,7 @@ class GraphCells(LPCells):
         ``dsys``: the rows already read as a difference system."""
         if budget is not None:
             self.budget = budget
+        obstacles = list(obstacles)
         table = self._box_table()
         if table is None or not obstacles:
             return super().first_met(A, b, obstacles, budget=budget)
@@ -437,6 +466,8 @@ def is_difference_system(system: TranslationalSystem) -> bool:
     """
     if system.boxes is not None:
         return True
+    if system.local is not None:  # obstacles not built yet: decide cells by LPs
+        return False
     return all(as_difference(ob.rows, ob.rhs) is not None for ob in system.obstacles)
 
 

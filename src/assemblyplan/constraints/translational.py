@@ -37,11 +37,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget
+from assemblyplan.constraints.local import LocalObstacles, PairTrees
+from assemblyplan.geometry.bvh import BoxTree
 from assemblyplan.geometry.obstacles import box_obstacle, obstacle_halfspaces
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
+    "LOCAL_PAIRS",
     "Obstacle",
     "Obstacles",
     "TranslationalSystem",
@@ -50,6 +53,9 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+LOCAL_PAIRS = 1_000
+"""Pairs of pieces beyond which a system that is not all boxes builds its obstacles locally."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -209,6 +215,7 @@ class TranslationalSystem:
     boxes: tuple[FloatArray, FloatArray] | None = None
     tol: Tolerance = DEFAULT_TOLERANCE
     overlap: bool = False
+    local: LocalObstacles | None = None
 
     def offsets(self, x: FloatArray) -> FloatArray:
         """``(k, D)`` offsets of all parts in the user's units at configuration ``x``."""
@@ -259,8 +266,10 @@ def compile_translational(
     offsets: Mapping[str, Sequence[float]] | None = None,
     tol: Tolerance = DEFAULT_TOLERANCE,
     budget: Budget | None = None,
+    local: bool | None = None,
 ) -> TranslationalSystem:
-    """Compile the obstacles of every pair of pieces of an assembly.
+    """Compile the obstacles of every pair of pieces of an assembly, or prepare to build them
+    as the search reaches them (paper §5.4, :mod:`~assemblyplan.constraints.local`).
 
     The assembly's overlap allowance (paper §6, :class:`~assemblyplan.overlap.Overlap`)
     shrinks each obstacle by its pair of pieces' ``eps`` along every facet normal: its rows
@@ -276,6 +285,11 @@ def compile_translational(
     budget : Budget or None
         Checked once per pair of parts: compiling a large assembly is part of the command's
         time (raises :class:`~assemblyplan.budget.Exhausted` when it is gone).
+    local : bool or None
+        Build obstacles locally (``system.local``; ``system.obstacles`` then holds those built
+        so far): ``True``, ``False``, or ``None`` for when some part is not a union of boxes
+        and some part is a mesh (``Part.surface``) or the pairs of pieces number more than
+        :data:`LOCAL_PAIRS`.
 
     Returns
     -------
@@ -306,57 +320,97 @@ def compile_translational(
     obstacles = Obstacles()
     box_lo: list[FloatArray] = []
     box_hi: list[FloatArray] = []
-    all_boxes = True
-    for i in range(k):
-        for j in range(i + 1, k):
-            if budget is not None:
-                budget.check()
-            # the base's fixed offset folded into the right-hand sides
-            shift = np.zeros(D)
-            if i not in columns:
-                shift -= fixed
-            if j not in columns:
-                shift += fixed
-            if all(bx is not None for bx in boxes[i]) and all(bx is not None for bx in boxes[j]):
-                # boxes: every obstacle [lo_B - hi_A, hi_B - lo_A] at once, facets +-e_a
-                alo = np.array([bx[0] for bx in boxes[i]])  # type: ignore[index]
-                ahi = np.array([bx[1] for bx in boxes[i]])  # type: ignore[index]
-                blo = np.array([bx[0] for bx in boxes[j]])  # type: ignore[index]
-                bhi = np.array([bx[1] for bx in boxes[j]])  # type: ignore[index]
-                klo = blo[None, :, :] - ahi[:, None, :]
-                khi = bhi[None, :, :] - alo[:, None, :]
-                if overlap:  # paper §6: every facet moves in by the pair's eps
-                    eps = _eps(assembly, i, j, len(alo), len(blo), scale)[:, :, None]
-                    klo, khi = klo + eps, khi - eps
-                N, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
-                cf_all = np.empty((*klo.shape[:2], 2 * D))
-                cf_all[..., 0::2] = khi
-                cf_all[..., 1::2] = -klo
-                rhs_all = cf_all + (N @ shift)
-                cf_all.setflags(write=False)
-                rhs_all.setflags(write=False)
-                rows = _pair_rows(N, i, j, columns, d, D)
-                obstacles.add_boxes(i, j, N, cf_all, rows, rhs_all)
-                box_lo.append(klo.reshape(-1, D))
-                box_hi.append(khi.reshape(-1, D))
-                continue
-            all_boxes = False
-            eps_ab = _eps(assembly, i, j, len(pieces[i]), len(pieces[j]), scale)
-            for a, A in enumerate(pieces[i]):
-                for b, B in enumerate(pieces[j]):
-                    N, cf = obstacle_halfspaces(A, B, tol=tol)
-                    if eps_ab[a, b]:  # paper §6: a.x >= b - eps
-                        cf = cf - eps_ab[a, b]
-                    rhs = np.array(cf, dtype=np.float64) + N @ shift
-                    rhs.setflags(write=False)
-                    rows = _pair_rows(N, i, j, columns, d, D)
-                    obstacles.add(
-                        Obstacle(
-                            len(obstacles), i, j, a, b, np.asarray(N), np.asarray(cf), rows, rhs
-                        )
-                    )
+    all_boxes = all(bx is not None for p in boxes for bx in p)
+    if local is None:  # meshes, or many pairs of pieces, that are not all boxes
+        counts = [len(p) for p in pieces]
+        many = sum(counts[i] * counts[j] for i in range(k) for j in range(i + 1, k))
+        meshes = any(part.surface is not None for part in assembly.parts)
+        local = not all_boxes and (meshes or many > LOCAL_PAIRS)
+
+    def shift_of(i: int, j: int) -> FloatArray:
+        """The base's fixed offset folded into the right-hand sides of pair ``i, j``."""
+        shift = np.zeros(D)
+        if i not in columns:
+            shift -= fixed
+        if j not in columns:
+            shift += fixed
+        return shift
+
+    def normals_of(i: int, a: int) -> FloatArray:
+        if D != 3:
+            return np.zeros((0, D))
+        if boxes[i][a] is not None:
+            return np.vstack([np.eye(3), -np.eye(3)])
+        return assembly.parts[i].gauss(a, tol).normals
+
+    def eps_of(i: int, a: int, j: int, b: int) -> float:
+        return assembly.eps(i, a, j, b) / scale if overlap else 0.0
+
+    def build(i: int, j: int, a: int, b: int) -> int:
+        if D == 3 and boxes[i][a] is None and boxes[j][b] is None:  # facets from Gauss maps
+            pi, pj = assembly.parts[i], assembly.parts[j]
+            N, c = pi.facets(a, pj, b, tol)  # about the parts' centres, kept on the parts
+            cf = (c + N @ (pj.centre - pi.centre)) / scale
+        else:
+            N, cf = obstacle_halfspaces(pieces[i][a], pieces[j][b], tol=tol)
+        eps = eps_of(i, a, j, b)
+        if eps:  # paper §6: a.x >= b - eps
+            cf = cf - eps
+        rhs = np.array(cf, dtype=np.float64) + N @ shift_of(i, j)
+        rhs.setflags(write=False)
+        rows = _pair_rows(N, i, j, columns, d, D)
+        ob = Obstacle(len(obstacles), i, j, a, b, np.asarray(N), np.asarray(cf), rows, rhs)
+        obstacles.add(ob)
+        return ob.id
+
+    lazy = None
+    if local:
+        trees = [BoxTree.of(*_piece_boxes(p)) for p in pieces]
+        lazy = LocalObstacles(
+            [
+                PairTrees(i, j, trees[i], trees[j], columns.get(i), columns.get(j))
+                for i in range(k)
+                for j in range(i + 1, k)
+            ],
+            fixed,
+            build,
+            pieces,
+            eps_of,
+            normals_of,
+        )
+    eager = [] if lazy is not None else [(i, j) for i in range(k) for j in range(i + 1, k)]
+    for i, j in eager:
+        if budget is not None:
+            budget.check()
+        shift = shift_of(i, j)
+        if all(bx is not None for bx in boxes[i]) and all(bx is not None for bx in boxes[j]):
+            # boxes: every obstacle [lo_B - hi_A, hi_B - lo_A] at once, facets +-e_a
+            alo = np.array([bx[0] for bx in boxes[i]])  # type: ignore[index]
+            ahi = np.array([bx[1] for bx in boxes[i]])  # type: ignore[index]
+            blo = np.array([bx[0] for bx in boxes[j]])  # type: ignore[index]
+            bhi = np.array([bx[1] for bx in boxes[j]])  # type: ignore[index]
+            klo = blo[None, :, :] - ahi[:, None, :]
+            khi = bhi[None, :, :] - alo[:, None, :]
+            if overlap:  # paper §6: every facet moves in by the pair's eps
+                eps = _eps(assembly, i, j, len(alo), len(blo), scale)[:, :, None]
+                klo, khi = klo + eps, khi - eps
+            N, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
+            cf_all = np.empty((*klo.shape[:2], 2 * D))
+            cf_all[..., 0::2] = khi
+            cf_all[..., 1::2] = -klo
+            rhs_all = cf_all + (N @ shift)
+            cf_all.setflags(write=False)
+            rhs_all.setflags(write=False)
+            rows = _pair_rows(N, i, j, columns, d, D)
+            obstacles.add_boxes(i, j, N, cf_all, rows, rhs_all)
+            box_lo.append(klo.reshape(-1, D))
+            box_hi.append(khi.reshape(-1, D))
+            continue
+        for a in range(len(pieces[i])):
+            for b in range(len(pieces[j])):
+                build(i, j, a, b)
     box_table = None
-    if all_boxes:
+    if all_boxes and lazy is None:
         shape = (len(obstacles), D)
         lo_arr = np.concatenate(box_lo).reshape(shape) if box_lo else np.zeros(shape)
         hi_arr = np.concatenate(box_hi).reshape(shape) if box_hi else np.zeros(shape)
@@ -365,8 +419,25 @@ def compile_translational(
         box_table = (lo_arr, hi_arr)
     start.setflags(write=False)
     return TranslationalSystem(
-        assembly.names, base, D, columns, d, obstacles, start, fixed, scale, box_table, tol, overlap
+        assembly.names,
+        base,
+        D,
+        columns,
+        d,
+        obstacles,
+        start,
+        fixed,
+        scale,
+        box_table,
+        tol,
+        overlap,
+        lazy,
     )
+
+
+def _piece_boxes(pieces: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray]:
+    """``(lo, hi)``: the corners of every piece's bounding box."""
+    return np.array([p.min(axis=0) for p in pieces]), np.array([p.max(axis=0) for p in pieces])
 
 
 def _eps(assembly: Assembly, i: int, j: int, na: int, nb: int, scale: float) -> FloatArray:

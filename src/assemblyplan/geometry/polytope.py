@@ -311,33 +311,21 @@ def _polyhedron_facets(
         raise ValueError(f"{what}: qhull cannot build its convex hull ({first})") from None
     eq_n = hull.equations[:, :3]
     eq_c = -hull.equations[:, 3]
-    # merge the triangles of one facet (and nearly coplanar neighbours) greedily
-    label = np.empty(len(eq_n), dtype=np.intp)
-    rep_n = np.empty_like(eq_n)
-    rep_c = np.empty_like(eq_c)
-    nfacets = 0
-    for i in range(len(eq_n)):
-        if nfacets:
-            dn = np.sqrt(((rep_n[:nfacets] - eq_n[i]) ** 2).sum(axis=1))
-            dc = np.abs(rep_c[:nfacets] - eq_c[i])
-            hit = np.flatnonzero((dn <= rtol) & (dc <= rtol * diameter))
-            if len(hit):
-                label[i] = hit[0]
-                continue
-        label[i] = nfacets
-        rep_n[nfacets], rep_c[nfacets] = eq_n[i], eq_c[i]
-        nfacets += 1
+    label, nfacets = _coplanar_facets(hull.neighbors, eq_n, eq_c, rtol, rtol * diameter)
     normals = np.zeros((nfacets, 3))
     np.add.at(normals, label, eq_n)
     normals /= np.linalg.norm(normals, axis=1)[:, None]
     # facet membership of points (combinatorial, from qhull's simplices)
     incidence = np.zeros((nfacets, len(pts)), dtype=bool)
     incidence[np.repeat(label, 3), hull.simplices.ravel()] = True
-    # a corner lies on facets whose normals span space; points on an edge or inside a face do not
-    keep = np.zeros(len(pts), dtype=bool)
-    for v in np.flatnonzero(incidence.any(axis=0)):
-        sv = np.linalg.svd(normals[incidence[:, v]], compute_uv=False)
-        keep[v] = len(sv) == 3 and sv[2] > rtol
+    # a corner lies on facets whose normals span space (the smallest singular value of their
+    # stacked normals, the root of the least eigenvalue of the sum of n n^T, above rtol);
+    # points on an edge or inside a face do not
+    f_idx, v_idx = np.nonzero(incidence)
+    gram = np.zeros((len(pts), 3, 3))
+    np.add.at(gram, v_idx, normals[f_idx][:, :, None] * normals[f_idx][:, None, :])
+    least = np.linalg.eigvalsh(gram)[:, 0]
+    keep = (np.bincount(v_idx, minlength=len(pts)) >= 3) & (least > rtol * rtol)
     # a facet needs at least three corners (slivers between merged facets vanish)
     incidence &= keep[None, :]
     facets = np.flatnonzero(incidence.sum(axis=1) >= 3)
@@ -352,6 +340,30 @@ def _polyhedron_facets(
     if not volume > rtol * diameter**3:
         raise ValueError(f"{what}: zero volume")
     return vertices, normals, offsets, members, volume
+
+
+def _coplanar_facets(
+    neighbors: IntArray, eq_n: FloatArray, eq_c: FloatArray, ntol: float, ctol: float
+) -> tuple[IntArray, int]:
+    """Facet labels of the hull's triangles: neighbouring triangles whose planes agree (unit
+    normals within ``ntol``, offsets within ``ctol``) are one facet, and so are chains of them
+    (connected components); labels numbered by first triangle."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    t = len(eq_n)
+    a = np.repeat(np.arange(t), neighbors.shape[1])
+    b = neighbors.ravel()
+    dn = np.sqrt(((eq_n[a] - eq_n[b]) ** 2).sum(axis=1))
+    same = (dn <= ntol) & (np.abs(eq_c[a] - eq_c[b]) <= ctol)
+    graph = coo_matrix((np.ones(int(same.sum())), (a[same], b[same])), shape=(t, t))
+    _, comp = connected_components(graph, directed=False)
+    # renumber by first appearance
+    first = np.full(comp.max() + 1, t, dtype=np.intp)
+    np.minimum.at(first, comp, np.arange(t))
+    rank = np.empty_like(first)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+    return rank[comp].astype(np.intp), len(first)
 
 
 def make_polytope(
@@ -428,6 +440,85 @@ def make_polytope(
     if pts.shape[1] == 2:
         return _polygon(convex_hull_2d(pts), what, rtol)
     return _polyhedron(pts, what, rtol, diameter)
+
+
+def polytope_corners(
+    points: Any, what: str = "piece", *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> FloatArray:
+    """The corners of the hull of ``points``: exactly the ``vertices`` of
+    :func:`make_polytope` (the same checks and errors), without ordering the corners of every
+    face (what a part's pieces keep; most of the time of a hull of a few points).
+
+    Examples
+    --------
+    >>> pts = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [0.1, 0.1, 0.1]]
+    >>> bool((polytope_corners(pts) == make_polytope(pts).vertices).all())
+    True
+    """
+    rtol = tol.length
+    pts = _clean_points(points, what)
+    d = pts.shape[1]
+    boxy = len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d))
+    if d == 2 or boxy:
+        return make_polytope(pts, what, tol=tol).vertices
+    pts, diameter = _check_full_dimensional(pts, what, rtol)
+    vertices = _polyhedron_facets(pts, what, rtol, diameter)[0]
+    return _ro(vertices[np.lexsort(vertices.T[::-1])])
+
+
+def polytope_edges(
+    points: Any, what: str = "piece", *, tol: Tolerance = DEFAULT_TOLERANCE
+) -> tuple[FloatArray, FloatArray, FloatArray, IntArray, IntArray]:
+    """A 3D hull's facets and edges, for Minkowski sums (:mod:`~assemblyplan.geometry.gauss_map`).
+
+    Returns
+    -------
+    vertices : (v, 3) float array
+        The hull's points (corners, and points qhull keeps on edges).
+    normals, offsets : (f, 3), (f,) float arrays
+        Its facets, merged as in :func:`polytope_halfspaces`.
+    edges : (e, 2) int array
+        Vertex pairs of the segments between two facets (an edge with a point inside it is
+        two segments).
+    sides : (e, 2) int array
+        The two facets of each.
+
+    Examples
+    --------
+    >>> cube = [[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+    >>> V, N, c, E, S = polytope_edges(cube)
+    >>> len(V), len(N), len(E)
+    (8, 6, 12)
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    rtol = tol.length
+    pts = _clean_points(points, what)
+    if pts.shape[1] != 3:
+        raise ValueError(f"{what}: expected [x, y, z] points; got 2 coordinates")
+    pts, diameter = _check_full_dimensional(pts, what, rtol)
+    try:
+        hull = ConvexHull(pts - (pts.min(axis=0) + pts.max(axis=0)) / 2)
+    except QhullError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "no details"
+        raise ValueError(f"{what}: qhull cannot build its convex hull ({first})") from None
+    eq_n = hull.equations[:, :3]
+    label, nfacets = _coplanar_facets(
+        hull.neighbors, eq_n, -hull.equations[:, 3], rtol, rtol * diameter
+    )
+    normals = np.zeros((nfacets, 3))
+    np.add.at(normals, label, eq_n)
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    offsets = (normals @ pts.T).max(axis=1)
+    t = np.repeat(np.arange(len(eq_n)), 3)
+    k = np.tile(np.arange(3), len(eq_n))
+    other = hull.neighbors.ravel()  # the triangle across from vertex k of triangle t
+    cut = (label[t] != label[other]) & (t < other)
+    t, k, other = t[cut], k[cut], other[cut]
+    simp = hull.simplices
+    edges = np.stack([simp[t, (k + 1) % 3], simp[t, (k + 2) % 3]], axis=1).astype(np.intp)
+    sides = np.stack([label[t], label[other]], axis=1).astype(np.intp)
+    return pts, normals, offsets, edges, sides
 
 
 def polytope_halfspaces(

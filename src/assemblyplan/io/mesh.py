@@ -64,6 +64,7 @@ from __future__ import annotations
 import io
 import os
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -74,7 +75,7 @@ from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError
 from assemblyplan.limits import DEFAULT_LIMITS, Limits, check_coordinate, check_count
 from assemblyplan.overlap import NO_OVERLAP, Overlap
-from assemblyplan.problem import Assembly, Part, make_assembly, spatial_part
+from assemblyplan.problem import Assembly, Part, Surface, make_assembly, spatial_part
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
@@ -517,10 +518,11 @@ def mesh_part(
     except ValueError as exc:
         raise InputError(f"{prefix}: cannot cut the solid into convex pieces: {exc}") from None
     try:
-        return spatial_part(name, convex_pieces=pieces, tol=tol, budget=budget)
+        part = spatial_part(name, convex_pieces=pieces, tol=tol, budget=budget)
     except InputError as exc:  # "part 'A': piece 2: ..."
         fault = str(exc).removeprefix(f"part {name!r}: ")
         raise InputError(f"{prefix}: {fault}") from None
+    return replace(part, surface=Surface.of(vertices, faces))
 
 
 def mesh_files(folder: PathLike) -> list[Path]:

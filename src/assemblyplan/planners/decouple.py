@@ -42,7 +42,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from assemblyplan.budget import Budget
-from assemblyplan.constraints.translational import TranslationalSystem
+from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.planners.components import components
 from assemblyplan.planners.moves import contact_pairs
@@ -129,7 +129,11 @@ def touching_pairs(
         on = ((y >= lo - feas) & (y <= hi + feas)).all(axis=1)
         return sorted({(int(i), int(j)) for i, j in zip(ii[on], jj[on], strict=True)})
     out = set()
-    for n, ob in enumerate(system.obstacles):
+    obstacles: Sequence[Obstacle] = system.obstacles
+    if system.local is not None:  # the obstacles the start touches (paper §5.4)
+        ids = system.local.near(system.start - feas, system.start + feas)
+        obstacles = [system.obstacles[o] for o in ids]
+    for n, ob in enumerate(obstacles):
         if budget is not None and n % 256 == 0:
             budget.check()
         if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= feas:

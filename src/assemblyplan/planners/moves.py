@@ -107,6 +107,8 @@ class _Boxes:
 
 
 def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
+    if system.local is not None:  # obstacles built as reached (paper §5.4): not all known
+        return None
     D = system.dimension
     n = len(system.obstacles)
     if system.boxes is not None and n:
@@ -140,7 +142,8 @@ def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
 
 def is_orthogonal(system: TranslationalSystem) -> bool:
     """Whether every obstacle is an axis-aligned box (all constraints bound one difference)
-    of the parts' own lattice: not shrunk by an overlap allowance (paper §6)."""
+    of the parts' own lattice: not shrunk by an overlap allowance (paper §6), and all built
+    (a system that builds its obstacles locally, paper §5.4, is not known to be)."""
     return not system.overlap and _as_boxes(system) is not None
 
 

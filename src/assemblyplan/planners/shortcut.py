@@ -38,7 +38,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.constraints.translational import TranslationalSystem
+from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 
 __all__ = ["segment_free", "shortcut_margin", "shortcut_path"]
 
@@ -107,7 +107,11 @@ def segment_free(
         enter = np.maximum(t_in.max(axis=1), 0.0)
         leave = np.minimum(t_out.min(axis=1), 1.0)
         return not bool(np.any(enter < leave))
-    for ob in system.obstacles:
+    obstacles: Sequence[Obstacle] = system.obstacles
+    if system.local is not None:  # the obstacles the segment's box reaches (paper §5.4)
+        ids = system.local.near(np.minimum(a, b), np.maximum(a, b))
+        obstacles = [system.obstacles[o] for o in ids]
+    for ob in obstacles:
         alpha = ob.rows @ a - ob.rhs  # free where some facet has rows x >= rhs
         beta = ob.rows @ b - ob.rhs - alpha
         lo_t, hi_t = 0.0, 1.0

@@ -190,6 +190,7 @@ _FIRST_COUNTS = (
     "lp_calls",
     "graph_calls",
     "utest_seconds",
+    "obstacles",
     "seconds",
 )
 
@@ -204,6 +205,9 @@ def _first_summed(outcomes: list[Outcome]) -> dict[str, Any] | None:
     for key in _FIRST_COUNTS:
         if all(isinstance(f.get(key), int | float) for f in found):
             out[key] = sum(f[key] for f in found)
+    locals_ = [f["local"] for f in found if isinstance(f.get("local"), dict)]
+    if locals_:
+        out["local"] = {k: sum(c.get(k, 0) for c in locals_) for k in locals_[0]}
     return out
 
 
@@ -347,6 +351,8 @@ def coupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outcome:
         "obstacles": root.stats.get("obstacles"),
         "cell_kind": root.stats.get("cells"),
     }
+    if root.stats.get("local") is not None:  # paper §5.4: what the local computation did
+        first["local"] = dict(root.stats["local"])
     details: dict[str, Any] = {
         "decided_by": decided_by,
         "engine": engine,

@@ -53,6 +53,7 @@ from assemblyplan.constraints.cells import (
     is_difference_system,
     make_oracle,
 )
+from assemblyplan.constraints.local import LocalObstacles
 from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 from assemblyplan.lp.highs import HighsBackend
 
@@ -68,6 +69,10 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 Node = frozenset[tuple[int, int]]
+
+LOCAL_WINDOWS = (1e-3, 1e-2, 1e-1)
+"""Half-widths (normalised units) of the boxes around a known point of a cell in which a local
+system looks for obstacles, nearest first (:func:`_first_met`)."""
 
 
 class _Frontier:
@@ -203,31 +208,144 @@ def _generate(
     node: Node,
     anchor_rows: tuple[FloatArray, FloatArray],
     budget: Budget,
+    seed: FloatArray | None = None,
 ) -> Iterator[Node]:
     """Complete ``node`` by constraint generation: add met inactive obstacles, branching over
-    the facets that keep the anchor (a door or the start point) nonempty."""
-    system = cells.system
-    A, b = cells.rows(node)
-    active = {o for o, _ in node}
-    inactive = [ob for ob in system.obstacles if ob.id not in active]
-    met = cells.first_met(A, b, inactive, budget=budget)
-    if met is None:
-        yield node
-        return
+    the facets that keep the anchor (a door or the start point) nonempty. ``seed``: a point of
+    the anchor, around which a local system looks first (:func:`_first_met`).
+
+    Depth first with an explicit stack (a cell may need thousands of constraints); each branch
+    keeps the obstacles a cell of it was shown to miss: its later cells are smaller."""
     aA, ab = anchor_rows
     point = _anchor_point(anchor_rows)
-    for f in range(len(met.rhs)):
-        if point is not None:
-            # the anchor is one point (the start): the door is nonempty iff it keeps the point
-            row = met.rows[f]
-            norm = float(np.linalg.norm(row))
-            ok = norm == 0 or (row @ point - met.rhs[f]) / norm >= -cells.tol.feasibility
+    if seed is None:
+        seed = point
+    stack: list[tuple[Node, set[Any]]] = [(node, set())]
+    windows: dict[int, list[tuple[int, int, int, int]]] = {}
+    while stack:
+        node, cleared = stack.pop()
+        A, b = cells.rows(node)
+        met = _first_met(cells, node, A, b, cleared, budget, seed, windows)
+        if met is None:
+            yield node
+            continue
+        branches = []
+        for f in range(len(met.rhs)):
+            if point is not None:
+                # the anchor is one point (the start): the door is nonempty iff it keeps it
+                row = met.rows[f]
+                norm = float(np.linalg.norm(row))
+                ok = norm == 0 or (row @ point - met.rhs[f]) / norm >= -cells.tol.feasibility
+            else:
+                door_A = np.vstack([aA, A, met.rows[f : f + 1]])
+                door_b = np.concatenate([ab, b, met.rhs[f : f + 1]])
+                ok = cells.point(door_A, door_b) is not None
+            if ok:
+                branches.append(node | {(met.id, f)})
+        for i, branch in enumerate(reversed(branches)):  # the first facet first
+            stack.append((branch, cleared if i == len(branches) - 1 else set(cleared)))
+
+
+def _first_met(
+    cells: CellOracle,
+    node: Node,
+    A: FloatArray,
+    b: FloatArray,
+    cleared: set[Any],
+    budget: Budget,
+    seed: FloatArray | None,
+    windows: dict[int, list[tuple[int, int, int, int]]],
+) -> Obstacle | None:
+    """The first inactive obstacle the cell ``{A x >= b}`` of ``node`` meets, or ``None``; the
+    obstacles tested and missed are added to ``cleared`` (and not tested again), and so are
+    the pairs of pieces of a local system found apart from the cell without building them.
+
+    A system with every obstacle built tests them all in order. A local one (paper §5.4,
+    :mod:`~assemblyplan.constraints.local`) tests them nearest first: those in boxes of the
+    half-widths :data:`LOCAL_WINDOWS` around ``seed`` (a point of the cell; the obstacles
+    found there are kept in ``windows`` for the next call), so that the obstacles it touches
+    confine the cell before farther ones are built, and last those the cell's bounding box
+    reaches: no obstacle beyond that box can meet the cell."""
+    system = cells.system
+    local = system.local
+    active = {o for o, _ in node}
+    if local is None:
+        todo = [ob for ob in system.obstacles if ob.id not in active and ob.id not in cleared]
+        met = cells.first_met(A, b, todo, budget=budget)
+        _clear(cleared, todo, met)
+        return met
+    margin = cells.tol.interior_margin / 2  # what "meets the interior" asks, and some
+    box = cells.bounds(A, b)
+    pair_boxes = local.pair_boxes(*box)
+    for tier in range(len(LOCAL_WINDOWS) + 1):
+        budget.check()
+        if tier < len(LOCAL_WINDOWS):
+            if seed is None:
+                continue
+            keys = windows.get(tier)
+            if keys is None:
+                r = LOCAL_WINDOWS[tier]
+                keys = windows[tier] = local.candidates(seed - r, seed + r, margin)
         else:
-            door_A = np.vstack([aA, A, met.rows[f : f + 1]])
-            door_b = np.concatenate([ab, b, met.rhs[f : f + 1]])
-            ok = cells.point(door_A, door_b) is not None
-        if ok:
-            yield from _generate(cells, node | {(met.id, f)}, anchor_rows, budget)
+            keys = local.candidates(*box, margin)
+        tested: list[Obstacle] = []  # built one by one, as first_met takes them
+        taken = _local_todo(system, local, node, keys, cleared, margin, pair_boxes, tested)
+        met = cells.first_met(A, b, taken, budget=budget)
+        _clear(cleared, tested, met)
+        if met is not None:
+            return met
+    return None
+
+
+def _local_todo(
+    system: TranslationalSystem,
+    local: LocalObstacles,
+    node: Node,
+    keys: list[tuple[int, int, int, int]],
+    skip: set[Any],
+    margin: float,
+    pair_boxes: dict[tuple[int, int], tuple[FloatArray, FloatArray]],
+    taken: list[Obstacle] | None = None,
+) -> Iterator[Obstacle]:
+    """The obstacles of the pairs of pieces ``keys`` that the cell of ``node`` may meet, each
+    built when it is taken (and appended to ``taken``): not active, not in ``skip``, and not
+    behind a *wall* of the cell (a chosen facet ``n . (p_i - p_j) >= c`` of the same pair of
+    parts) by their support along its
+    normal, at most ``c + margin``: the cell, on the other side, cannot reach ``2 margin``
+    into them; and not separated from the cell's box (``pair_boxes``, per pair of parts) by a
+    facet normal of one of the pieces (:meth:`~assemblyplan.constraints.local.LocalObstacles.
+    separated`). Decided from the pieces, unbuilt: under a bolt's head hundreds of plate
+    pieces touch, and one chosen facet says "above the plate" for all; around its shaft the
+    plate's pieces are apart from the box the shaft's offsets keep to."""
+    active = {o for o, _ in node}
+    walls: dict[tuple[int, int], list[tuple[FloatArray, float]]] = {}
+    for o, f in node:
+        ob = system.obstacles[o]
+        walls.setdefault((ob.i, ob.j), []).append((ob.normals[f], float(ob.offsets[f])))
+    for key in keys:
+        if key in skip:
+            continue
+        made = local.built(key)
+        if made is not None:
+            if made in active or made in skip:
+                continue
+        else:
+            behind = any(local.height(key, n) <= c + margin for n, c in walls.get(key[:2], ()))
+            if behind or local.separated(key, *pair_boxes[key[0], key[1]], margin):
+                skip.add(key)  # the cells after this one are smaller: apart from them too
+                continue
+        ob = system.obstacles[local.obstacle(key) if made is None else made]
+        if taken is not None:
+            taken.append(ob)
+        yield ob
+
+
+def _clear(cleared: set[Any], tested: list[Obstacle], met: Obstacle | None) -> None:
+    """Mark the obstacles of ``tested`` before ``met`` (all when ``None``) as missed."""
+    for ob in tested:
+        if ob is met:
+            return
+        cleared.add(ob.id)
 
 
 def _anchor_point(anchor_rows: tuple[FloatArray, FloatArray]) -> FloatArray | None:
@@ -243,15 +361,29 @@ def _anchor_point(anchor_rows: tuple[FloatArray, FloatArray]) -> FloatArray | No
 
 
 def _reduce(cells: CellOracle, node: Node, budget: Budget) -> Node:
-    """Drop every active constraint whose removal keeps the cell clear of all inactive obstacles."""
+    """Drop every active constraint whose removal keeps the cell clear of all inactive obstacles
+    (of a local system: all those its bounding box reaches)."""
     obstacles = cells.system.obstacles
+    local = cells.system.local
     current = set(node)
     active = {o for o, _ in current}
-    inactive = [ob for ob in obstacles if ob.id not in active]  # kept up to date below
+    inactive = [] if local is not None else [ob for ob in obstacles if ob.id not in active]
     for item in sorted(node, key=lambda t: (-t[0], t[1])):
         trial = frozenset(current - {item})
         A, b = cells.rows(trial)
         freed = [] if any(o == item[0] for o, _ in trial) else [obstacles[item[0]]]
+        if local is not None:
+            if freed and cells.first_met(A, b, freed, budget=budget) is not None:
+                continue  # the likeliest: the dropped obstacle itself
+            margin = cells.tol.interior_margin / 2
+            box = cells.bounds(A, b)
+            keys = local.candidates(*box, margin)
+            near = _local_todo(
+                cells.system, local, trial, keys, set(), margin, local.pair_boxes(*box)
+            )
+            if cells.first_met(A, b, near, budget=budget) is None:
+                current.discard(item)
+            continue
         if cells.first_met(A, b, freed + inactive, budget=budget) is None:  # freed: likeliest
             current.discard(item)
             inactive += freed
@@ -279,6 +411,9 @@ class SearchRun:
     def finish(self, verdict: str, **kw: Any) -> SearchResult:
         """The result, with the oracle's counters and the time in the statistics."""
         o = self.oracle
+        local = o.system.local
+        if local is not None:  # paper §5.4: what the local computation built and tested
+            self.stats.update(obstacles=len(o.system.obstacles), local=dict(local.counts))
         self.stats.update(
             utests=o.utests,
             utest_seconds=o.utest_seconds,
@@ -407,6 +542,8 @@ def search(
             first = _reduce(oracle, first, budget)
         else:
             items = []
+            if system.local is not None:  # every obstacle stays active: build them all
+                system.local.near(np.full(system.d, -np.inf), np.full(system.d, np.inf))
             for ob in system.obstacles:
                 fs = _satisfied_facets(ob, start, system.tol.roundoff)
                 items.append((ob.id, fs[0]))
@@ -480,7 +617,8 @@ def _successors(
             budget.check()
             door_A = np.vstack([A, ob.rows[g : g + 1]])
             door_b = np.concatenate([b, ob.rhs[g : g + 1]])
-            if cells.point(door_A, door_b) is None:
+            seed = cells.point(door_A, door_b)
+            if seed is None:
                 continue
             switched = (node - {(o, f)}) | {(o, g)}
             if not reduction:
@@ -488,7 +626,7 @@ def _successors(
             else:
                 succs = [
                     _reduce(cells, s, budget)
-                    for s in _generate(cells, switched, (door_A, door_b), budget)
+                    for s in _generate(cells, switched, (door_A, door_b), budget, seed)
                 ]
             for s in succs:
                 sA, sb = cells.rows(s)

@@ -10,7 +10,11 @@ and errors). It checks that
   free of collisions: the swept region of each moving piece overlaps no other part by more
   than the contact tolerance (:mod:`~assemblyplan.verify.walk`, with the kernels
   :mod:`~assemblyplan.verify.planar`, triangles and shapely, and
-  :mod:`~assemblyplan.verify.spatial`, convex polytopes and separating axes);
+  :mod:`~assemblyplan.verify.spatial`, convex polytopes and separating axes); for 3D parts
+  that keep the triangle surface they were read from (mesh parts), every step is swept
+  against the two surfaces as well, a cross-check that does not trust their convex pieces
+  (:mod:`~assemblyplan.verify.surface`: surfaces alone miss flush coincident overlaps,
+  DESIGN.md §2b, so both must pass);
 - the verdict agrees with the tree, and every negative claim (parts claimed interlocked) is
   re-checked by the plan's certificate when it has one (:mod:`~assemblyplan.verify.claims`).
 
@@ -41,6 +45,7 @@ from __future__ import annotations
 from assemblyplan.verify.fingerprint import fingerprint
 from assemblyplan.verify.planar import part_triangles
 from assemblyplan.verify.spatial import swept_depth
+from assemblyplan.verify.surface import surface_depth, swept_triangle_depths
 from assemblyplan.verify.thresholds import VerifyTolerance
 from assemblyplan.verify.walk import VerifyReport, clear_time, verify
 
@@ -50,6 +55,8 @@ __all__ = [
     "clear_time",
     "fingerprint",
     "part_triangles",
+    "surface_depth",
     "swept_depth",
+    "swept_triangle_depths",
     "verify",
 ]

@@ -12,12 +12,16 @@ belongs to the assembly (``plan.assembly``'s fingerprint, the root's parts, the 
 ``plan.stuck``), then walks the tree: every straight-line step of every node is swept by the
 planar (:mod:`assemblyplan.verify.planar`) or spatial (:mod:`assemblyplan.verify.spatial`)
 kernel, for all pairs of the node's parts (waypoints may move parts of one group relative to
-each other). The escape is checked as one more straight-line step for every pair of parts in
-different groups, from the last waypoint to the time after which the bounding boxes of **those
-two parts** are disjoint on some axis on which they move apart or not at all (so they stay
-disjoint for ever); the node's clear time ``T`` (:func:`clear_time`, over the groups' boxes) is
-reported and bounds every pair's. Last, the verdict's negative claims are listed and re-checked
-by the plan's certificate (:mod:`assemblyplan.verify.claims`).
+each other); a pair of 3D parts that both keep their triangle surface (mesh parts) and that the
+pieces pass is swept against the two surfaces as well (:mod:`assemblyplan.verify.surface`, a
+cross-check that does not trust the convex decomposition; its collisions say that "their
+surfaces cross"). The escape is checked as one more straight-line step for every pair of parts
+in different groups, from the last waypoint to the time after which the bounding boxes of
+**those two parts** (of their pieces and, when they have one, their surface) are disjoint on
+some axis on which they move apart or not at all (so they stay disjoint for ever); the node's
+clear time ``T`` (:func:`clear_time`, over the groups' boxes) is reported and bounds every
+pair's. Last, the verdict's negative claims are listed and re-checked by the plan's
+certificate (:mod:`assemblyplan.verify.claims`).
 
 Every decision is made per pair of parts in that pair's own frame, with thresholds relative to
 the two parts (:mod:`assemblyplan.verify.thresholds`): overlap area at most ``tol.contact``
@@ -79,6 +83,7 @@ from assemblyplan.verify.claims import check_claims, verdict_failures
 from assemblyplan.verify.fingerprint import fingerprint
 from assemblyplan.verify.planar import PlanarGeometry
 from assemblyplan.verify.spatial import SpatialGeometry
+from assemblyplan.verify.surface import SurfaceGeometry
 from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["VerifyReport", "clear_time", "verify"]
@@ -103,7 +108,9 @@ class VerifyReport:
         waypoint ``k-1`` to ``k``, ``escape (t <= T)`` for the escape), the two parts and, in
         2D, the overlap area (``A and B overlap by area 1``, in the assembly's units squared),
         in 3D the penetration depth (``A and B penetrate by depth 0.5``, in its units: the
-        deepest over the pairs of convex pieces of the two parts).
+        deepest over the pairs of convex pieces of the two parts), or, for mesh parts whose
+        pieces pass, the deepest crossing of their surfaces (``A and B collide: their
+        surfaces cross by depth 0.5 (their convex pieces do not)``).
     steps_checked : int
         Straight-line motions swept (static checks and escapes included), over all nodes.
     clear_time : float
@@ -227,6 +234,7 @@ class _Run:
     failures: list[str] = field(default_factory=list)
     steps: int = 0
     clear: list[tuple[tuple[str, ...], float]] = field(default_factory=list)
+    surfaces: SurfaceGeometry | None = None  # 3D parts with a surface: the cross-check
 
 
 def _label(parts: Sequence[str]) -> str:
@@ -385,12 +393,21 @@ def _sweep(
     if overlap.nonzero:  # paper §6: the pair's own allowance, in the file's units
         names = run.assembly.names
         allowed = np.array([overlap.eps(names[i], names[j]) for i, j in zip(ia, ib, strict=True)])
-    for p, amount in geo.collisions(ia, ib, r0, r1, vt, allowed):
+    found = geo.collisions(ia, ib, r0, r1, vt, allowed)
+    for p, amount in found:
         undecided.discard(p)
         run.failures.append(
             f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} {geo.measure} "
             f"{_fmt(amount)}"
         )
+    if run.surfaces is not None:  # pairs the pieces pass, against their surfaces as well
+        done = {p for p, _ in found}
+        for p, amount in run.surfaces.collisions(ia, ib, r0, r1, vt, overlap, done):
+            undecided.discard(p)
+            run.failures.append(
+                f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} collide: their "
+                f"surfaces cross by depth {_fmt(amount)} (their convex pieces do not)"
+            )
     for p in sorted(undecided):
         run.failures.append(
             f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} cannot be checked "
@@ -553,9 +570,10 @@ def _escape(
                     f"({', '.join(members[gy])}) move at velocities equal up to round-off "
                     f"(relative difference {_fmt(gap)}); they do not separate"
                 )
+    box = geo if run.surfaces is None else run.surfaces  # boxes of pieces and surfaces
     ref = geo.centre[idx[0]]  # the node's boxes in the frame of its first part
-    lo = geo.llo[idx] + (geo.centre[idx] - ref) + last
-    hi = geo.lhi[idx] + (geo.centre[idx] - ref) + last
+    lo = box.llo[idx] + (geo.centre[idx] - ref) + last
+    hi = box.lhi[idx] + (geo.centre[idx] - ref) + last
     with np.errstate(all="ignore"):  # groups equal up to round-off: their time overflows
         T, never = clear_time(lo, hi, u, group)
     if never is not None and len(run.failures) == before:
@@ -571,7 +589,7 @@ def _escape(
     ia, ib = idx[aa], idx[bb]
     r0 = last[aa] - last[bb]
     shift = geo.centre[ia] - geo.centre[ib] + r0  # part a's centre in the frame of part b
-    t = _pair_clear_times(geo.llo[ia] + shift, geo.lhi[ia] + shift, geo.llo[ib], geo.lhi[ib], w)
+    t = _pair_clear_times(box.llo[ia] + shift, box.lhi[ia] + shift, box.llo[ib], box.lhi[ib], w)
     step = f"escape (t <= {_fmt(T / speed)})"
     _sweep(run, name, step, idx, parts, aa, bb, r0, r0 + t[:, None] * w)
     return T / speed
@@ -595,6 +613,7 @@ def _walk(
         return [f"part {p.name} is {p.dimension}D in a {dim}D assembly" for p in mixed], 0, [], None
     problems: list[str] = []
     geo: PlanarGeometry | SpatialGeometry
+    surfaces = None
     if dim == 2:
         geo = PlanarGeometry.build(assembly.parts)
         problems = [
@@ -604,9 +623,11 @@ def _walk(
         ]
     else:
         geo, problems = SpatialGeometry.build(assembly.parts, VerifyTolerance.of(tol))
-    if problems:  # bad pieces: nothing is swept
+        if not problems:
+            surfaces, problems = SurfaceGeometry.build(assembly.parts, geo, VerifyTolerance.of(tol))
+    if problems:  # bad pieces or surfaces: nothing is swept
         return problems, 0, [], None
-    run = _Run(assembly, geo, stuck, VerifyTolerance.of(tol))
+    run = _Run(assembly, geo, stuck, VerifyTolerance.of(tol), surfaces=surfaces)
     with recursion_room(tree):  # the walk recurses once per level of the tree
         clear = _node(run, tree, None, None)
     return run.failures, run.steps, run.clear, clear

@@ -6,7 +6,9 @@
   for planar assemblies, :mod:`assemblyplan.viz.draw3d` for 3D ones on an mplot3d Axes);
 * :mod:`assemblyplan.viz.timeline` turns a plan tree (of any dimension) into the segments and
   frames shown, :mod:`assemblyplan.viz.shapes` a planar part into the outline drawn and
-  :mod:`assemblyplan.viz.solids` a 3D part into its boundary faces (all without matplotlib).
+  :mod:`assemblyplan.viz.solids` a 3D part into its boundary faces (a mesh part's from its
+  surface, simplified for large meshes by :mod:`assemblyplan.viz.mesh_faces`; all without
+  matplotlib).
 
 This is a leaf layer (DESIGN.md §3): it imports only ``geometry``, ``problem``, ``plan`` and
 ``errors``. matplotlib and Pillow are optional (``pip install 'assemblyplan[viz]'``) and are

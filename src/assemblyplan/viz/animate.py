@@ -12,7 +12,10 @@ the motion in progress (in the first frames, the first motion), in the storyboar
 step named in the panel's title, which follows the snapshot. The view is the same for every
 frame: it holds every position visited. A 3D assembly is drawn by
 :class:`assemblyplan.viz.draw3d.Scene3D`: see-through faces with dark edges, seen from a fixed
-camera (``view``, elevation and azimuth in degrees) with equal scale on the three axes.
+camera (``view``, elevation and azimuth in degrees) with equal scale on the three axes; mesh
+parts are drawn from their own triangle surfaces, and when the faces of all parts stand for more
+than ``max_triangles`` triangles (default :data:`~assemblyplan.viz.solids.MAX_TRIANGLES`) the
+large meshes are drawn simplified (:func:`assemblyplan.viz.solids.solids`).
 
 matplotlib and Pillow are optional (extra ``viz``) and imported inside the functions; the Agg
 canvas is used directly, so no backend or rcParams is changed.
@@ -40,6 +43,10 @@ True
 >>> plan3 = Plan("disassemblable", PlanNode(("A", "B"), (zero3,), {"A": (0, 0, 0), "B": (0, 0, 1)}))
 >>> animate(cubes, plan3, out / "cubes.png", dpi=20, view=(30, -45)).is_file()
 True
+>>> animate(cubes, plan3, out / "cubes.gif", max_triangles=0)
+Traceback (most recent call last):
+...
+assemblyplan.errors.InputError: max_triangles must be a positive whole number or None; got 0
 >>> animate(asm, plan, out / "two.svg")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
@@ -81,7 +88,7 @@ from assemblyplan.viz.frame import (
     scene_limits,
 )
 from assemblyplan.viz.shapes import Outline, outline
-from assemblyplan.viz.solids import Solid, solid
+from assemblyplan.viz.solids import MAX_TRIANGLES, Solid, solids
 from assemblyplan.viz.timeline import Frame, Timeline, make_timeline
 
 Shapes = dict[str, Outline] | dict[str, Solid]
@@ -101,7 +108,9 @@ TITLE_SPACE = 0.6
 """Inches above the drawing for the assembly name and the step."""
 
 
-def _check(assembly: Assembly, out: Path, fps: int, seconds: float, dpi: float) -> str:
+def _check(
+    assembly: Assembly, out: Path, fps: int, seconds: float, dpi: float, max_triangles: Any
+) -> str:
     suffix = out.suffix.lower()
     if suffix not in SUFFIXES:
         raise InputError(
@@ -111,6 +120,12 @@ def _check(assembly: Assembly, out: Path, fps: int, seconds: float, dpi: float) 
     check_dimension(assembly)
     if isinstance(fps, bool) or not isinstance(fps, int) or fps <= 0:
         raise InputError(f"fps must be a positive whole number; got {fps!r}")
+    if max_triangles is not None and (
+        isinstance(max_triangles, bool) or not isinstance(max_triangles, int) or max_triangles < 1
+    ):
+        raise InputError(
+            f"max_triangles must be a positive whole number or None; got {max_triangles!r}"
+        )
     for name, value in (("seconds", seconds), ("dpi", dpi)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
             raise InputError(f"{name} must be a positive number; got {value!r}")
@@ -268,6 +283,7 @@ def animate(
     dpi: float = 100,
     view: tuple[float, float] = VIEW,
     tol: Tolerance = DEFAULT_TOLERANCE,
+    max_triangles: int | None = MAX_TRIANGLES,
 ) -> Path:
     """Write an animation (``.gif``, ``.mp4``) or a storyboard (``.png``) of a plan.
 
@@ -294,6 +310,11 @@ def animate(
     tol : Tolerance
         Pictures' thresholds: ``tol.render`` (coplanar faces of 3D parts drawn as one),
         ``tol.label`` (precision of planar label points).
+    max_triangles : int or None
+        3D: the most triangles the faces of all parts together may stand for; mesh parts
+        beyond it are drawn simplified, the large ones first (for the pictures only:
+        :func:`assemblyplan.viz.solids.solids`, :mod:`assemblyplan.viz.mesh_faces` says what
+        is lost). ``None`` for no limit.
 
     Returns
     -------
@@ -304,20 +325,20 @@ def animate(
     ------
     InputError
         An unsupported suffix, an assembly neither 2D nor 3D, ``.mp4`` without ffmpeg, a
-        missing folder, ``fps`` not a positive integer, non-positive ``seconds`` or ``dpi``, a
-        ``view`` that is not two finite numbers, a flat 3D piece, or a plan naming parts the
-        assembly does not have.
+        missing folder, ``fps`` or ``max_triangles`` not a positive integer, non-positive
+        ``seconds`` or ``dpi``, a ``view`` that is not two finite numbers, a flat 3D piece, or
+        a plan naming parts the assembly does not have.
     ImportError
         matplotlib or Pillow is missing (install the ``viz`` extra).
     """
     out = Path(out_path)
-    suffix = _check(assembly, out, fps, seconds, dpi)
+    suffix = _check(assembly, out, fps, seconds, dpi, max_triangles)
     camera = check_view(view)
     require_matplotlib()
     timeline = make_timeline(assembly, plan, fps=fps, seconds=seconds)
     shapes: Shapes
     if assembly.dimension == 3:
-        shapes = {p.name: solid(p, tol) for p in assembly.parts}
+        shapes = solids(assembly.parts, tol, max_triangles)
     else:
         shapes = {p.name: outline(p, tol) for p in assembly.parts}
     frames = timeline.frames()

@@ -54,6 +54,7 @@ from assemblyplan.viz.frame import (
     scene_limits,
 )
 from assemblyplan.viz.shapes import Outline, outline
+from assemblyplan.viz.solids import MAX_TRIANGLES
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -216,6 +217,7 @@ def draw_assembly(
     faded: Collection[str] = (),
     view: tuple[float, float] | None = None,
     tol: Tolerance = DEFAULT_TOLERANCE,
+    max_triangles: int | None = MAX_TRIANGLES,
 ) -> Axes:
     """Draw one snapshot of a planar or 3D assembly.
 
@@ -236,6 +238,9 @@ def draw_assembly(
     tol : Tolerance
         Pictures' thresholds: ``tol.render`` (coplanar faces of 3D parts drawn as one),
         ``tol.label`` (precision of planar label points).
+    max_triangles : int or None
+        3D: the budget of the drawing, beyond which large mesh parts are drawn simplified
+        (:func:`assemblyplan.viz.solids.solids`); ``None`` for no limit.
 
     Returns
     -------
@@ -266,7 +271,7 @@ def draw_assembly(
         if ax is None:
             ax = new_figure(5.0, 4.0, 100).add_subplot(projection="3d")
             assert ax is not None
-        scene3d = Scene3D(ax, assembly, view=camera, tol=tol)
+        scene3d = Scene3D(ax, assembly, view=camera, tol=tol, max_triangles=max_triangles)
         scene3d.update(moved, faded)
         content = content_points(scene3d.solids, [(moved, [])])
         scene3d.set_limits(fit_limits(content, camera), content)

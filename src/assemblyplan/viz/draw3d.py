@@ -1,9 +1,11 @@
 """Drawing a 3D assembly with mplot3d: see-through coloured parts, the base, labels, arrows.
 
-Every part is drawn as the boundary faces of its convex pieces
-(:func:`assemblyplan.viz.solids.solid`): planar polygons, semi-transparent with dark edges, so
-that parts inside a shell stay visible (:data:`FACE_ALPHA` for the faces turned towards the
-camera, the lower :data:`BACK_ALPHA` for those seen through them). All faces of
+Every part is drawn as its boundary faces (:func:`assemblyplan.viz.solids.solids`: those of
+its convex pieces, or of its own triangle surface for a mesh part, large meshes simplified to
+keep the drawing within a budget of triangles): planar polygons, semi-transparent with dark
+edges (fainter on narrow faces, :data:`FINE`), so that parts inside a shell stay visible
+(:data:`FACE_ALPHA` for the faces turned towards the camera, the lower :data:`BACK_ALPHA` for
+those seen through them). All faces of
 the assembly are one ``Poly3DCollection``, so mplot3d's painter's algorithm orders them face by
 face across parts (separate collections would be ordered part by part, which goes wrong for a
 part inside another). Colours come from the same ``tab20`` cycle as the planar pictures, shaded
@@ -47,16 +49,19 @@ from assemblyplan.errors import InputError
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 from assemblyplan.viz.frame import DARK, arrow_starts, part_colours
-from assemblyplan.viz.solids import Solid, solid
+from assemblyplan.viz.solids import MAX_TRIANGLES, Solid
+from assemblyplan.viz.solids import solids as solids_of
 
 __all__ = [
     "BACK_ALPHA",
     "FACE_ALPHA",
+    "FINE",
     "VIEW",
     "Scene3D",
     "add_axes3d",
     "check_view",
     "content_points",
+    "face_widths",
     "fit_limits",
     "projected_aspect",
 ]
@@ -84,6 +89,45 @@ LIGHT = np.array([-0.2, -0.5, 0.85]) / math.sqrt(1.0125)
 
 FILL = 0.92
 """Fraction of its square Axes that the drawing fills (in its longer direction)."""
+
+FINE = 0.008
+"""Faces narrower than this fraction of the assembly's size (its bounding-box diagonal; a
+face's width is twice its area over its perimeter) have fainter edges: of opacity
+``(2 * width / (FINE * size) - 1) ** 2``, none below half of it. A finely divided surface (a
+mesh part's triangles) is then seen by its shading, not as a net of dark lines, while the edges
+of larger faces stay as they were."""
+
+
+def face_widths(faces: Sequence[tuple[FloatArray, ...]], normals: FloatArray) -> FloatArray:
+    """``(f,)``: the width of every face, twice its area over its perimeter (holes counted in
+    both), 0 for a face of no area.
+
+    Examples
+    --------
+    >>> square = np.array([[0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0]], dtype=float)
+    >>> sliver = np.array([[0, 0, 0], [10, 0, 0], [10, 0.1, 0], [0, 0.1, 0]])
+    >>> face_widths([(square,), (sliver,)], np.array([[0, 0, 1.0]] * 2)).round(4).tolist()
+    [1.0, 0.099]
+    >>> face_widths([], np.zeros((0, 3))).tolist()
+    []
+    """
+    rings = [r for f in faces for r in f]
+    if not rings:
+        return np.zeros(0)
+    owner = np.repeat(np.arange(len(faces)), [len(f) for f in faces])
+    sizes = np.array([len(r) for r in rings])
+    first = np.r_[0, np.cumsum(sizes)[:-1]]
+    points = np.concatenate(rings)
+    start = np.repeat(first, sizes)
+    after = points[start + (np.arange(len(points)) - start + 1) % np.repeat(sizes, sizes)]
+    cross = np.add.reduceat(np.cross(points, after), first, axis=0)
+    area = np.einsum("ij,ij->i", cross, np.asarray(normals)[owner]) / 2
+    length = np.add.reduceat(np.linalg.norm(after - points, axis=1), first)
+    area = np.bincount(owner, area, len(faces))
+    perimeter = np.bincount(owner, length, len(faces))
+    width = np.zeros(len(faces))
+    np.divide(2 * np.maximum(area, 0.0), perimeter, out=width, where=perimeter > 0)
+    return width
 
 
 def check_view(view: Any) -> tuple[float, float]:
@@ -228,6 +272,9 @@ class Scene3D:
         Elevation and azimuth of the camera in degrees.
     tol : Tolerance
         For the solids computed here (``tol.render``: coplanar faces drawn as one).
+    max_triangles : int or None
+        For the solids computed here: the budget of the drawing, beyond which large mesh parts
+        are drawn simplified (:func:`assemblyplan.viz.solids.solids`); ``None`` for no limit.
     """
 
     def __init__(
@@ -238,6 +285,7 @@ class Scene3D:
         solids: Mapping[str, Solid] | None = None,
         view: tuple[float, float] = VIEW,
         tol: Tolerance = DEFAULT_TOLERANCE,
+        max_triangles: int | None = MAX_TRIANGLES,
     ) -> None:
         from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
@@ -247,18 +295,22 @@ class Scene3D:
             raise InputError("a 3D assembly is drawn on a 3D Axes (add_subplot(projection='3d'))")
         self.ax = ax
         self.assembly = assembly
-        self.solids = dict(solids) if solids else {p.name: solid(p, tol) for p in assembly.parts}
+        self.solids = dict(solids) if solids else solids_of(assembly.parts, tol, max_triangles)
         self.labels: dict[str, Any] = {}
         self._arrows: Any = None
         owner, faces, codes, faces_rgb, edges_rgb, alphas = [], [], [], [], [], []
         colours = part_colours(len(assembly.parts))
         eye = _screen(view)[2]
+        lows, highs = zip(*(s.bounds for s in self.solids.values()), strict=True)
+        fine = FINE * float(np.linalg.norm(np.max(highs, axis=0) - np.min(lows, axis=0)))
+        edge_alpha = []
         for colour, part in zip(colours, assembly.parts, strict=True):
             s = self.solids[part.name]
             base = part.name == assembly.base
             rgb = np.array(colour[:3]) * (BASE_SHADE if base else 1.0)
             shade = 0.7 + 0.3 * (s.normals @ LIGHT)
             front = s.normals @ eye > 0
+            edge_alpha.append(np.clip(2 * face_widths(s.faces, s.normals) / fine - 1, 0, 1) ** 2)
             for face, light, facing in zip(s.faces, shade, front, strict=True):
                 verts, code = _codes(face)
                 owner.append(part.name)
@@ -282,6 +334,7 @@ class Scene3D:
         self._face_rgb = np.array(faces_rgb, dtype=np.float64).reshape(-1, 3)
         self._edge_rgb = np.array(edges_rgb, dtype=np.float64).reshape(-1, 3)
         self._alpha = np.array(alphas, dtype=np.float64)
+        self._edge_alpha = np.concatenate(edge_alpha)
         self.faces = Poly3DCollection([], linewidths=0.8, zorder=2)
         self.faces.set_verts_and_codes(faces, codes)
         ax.add_collection(self.faces)
@@ -335,7 +388,7 @@ class Scene3D:
         self.faces.set_verts_and_codes(shifted, self._codes)
         dimmed = np.array([n in faded for n in self._owner], dtype=bool)
         face_alpha = np.where(dimmed, FADED_FACE_ALPHA, self._alpha)
-        edge_alpha = np.where(dimmed, FADED_EDGE_ALPHA, 1.0)
+        edge_alpha = np.where(dimmed, FADED_EDGE_ALPHA, 1.0) * self._edge_alpha
         self.faces.set_facecolor(np.column_stack([self._face_rgb, face_alpha]))
         self.faces.set_edgecolor(np.column_stack([self._edge_rgb, edge_alpha]))
         for name, text in self.labels.items():

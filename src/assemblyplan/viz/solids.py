@@ -11,14 +11,23 @@ and coplanar faces of neighbouring pieces become one polygon (possibly with hole
 of a box with a cavity). Pieces whose interiors overlap are drawn as given (faces inside
 another piece stay).
 
-The label point is the part's volume centroid when it lies inside one of its pieces, otherwise
-the centroid of its largest piece (the centroid of a shell lies in its cavity, where another
-part sits). Pure numpy, scipy and shapely; no matplotlib.
+A mesh part (``part.surface`` set: the closed triangle surface it was read from) is drawn from
+that surface instead, without the pieces' hulls (:mod:`assemblyplan.viz.mesh_faces`: coplanar
+neighbouring triangles merged, so a box-like mesh is quadrilaterals too), and its volume and
+centroid come from the surface (divergence theorem). :func:`solids` draws several parts within
+a budget of triangles (:data:`MAX_TRIANGLES`), simplifying the large meshes for the picture
+only. A face of more than :data:`MAX_CORNERS` corners is simplified in its plane (mplot3d
+slows down with the longest face of a drawing).
+
+The label point is the part's volume centroid when it lies inside one of its pieces (a mesh
+part: inside its surface, :func:`winding_number`), otherwise the centroid of its largest piece
+(the centroid of a shell lies in its cavity, where another part sits). Pure numpy, scipy and
+shapely; no matplotlib.
 
 Examples
 --------
 >>> import numpy as np
->>> from assemblyplan.problem import Part
+>>> from assemblyplan.problem import Part, Surface
 >>> from assemblyplan.viz.solids import solid
 >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
 >>> s = solid(Part("cube", 3, (cube,)))
@@ -33,6 +42,14 @@ Examples
 Traceback (most recent call last):
 ...
 assemblyplan.errors.InputError: part 'flat': piece 0 is flat (its vertices span less than 3D)
+
+The same cube as a mesh part (12 triangles, ccw seen from outside): six squares again.
+
+>>> tris = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+...         [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+>>> m = solid(Part("cube", 3, (cube,), surface=Surface.of(cube, tris)))
+>>> len(m.faces), sorted({len(f[0]) for f in m.faces}), m.volume, m.label_point.tolist()
+(6, [4], 1.0, [0.5, 0.5, 0.5])
 """
 
 from __future__ import annotations
@@ -44,13 +61,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.errors import InputError
-from assemblyplan.problem import Part
+from assemblyplan.problem import Part, Surface
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
+from assemblyplan.viz.mesh_faces import drawn_triangles, mesh_faces, simplified, water_level
 
-__all__ = ["Solid", "solid"]
+__all__ = ["MAX_CORNERS", "MAX_TRIANGLES", "Solid", "solid", "solids", "winding_number"]
 
 FloatArray = NDArray[np.float64]
 Face = tuple[FloatArray, ...]
+
+MAX_TRIANGLES = 20_000
+"""Default budget of a drawing: the triangles its faces stand for, all parts together
+(:func:`solids`)."""
+
+MAX_CORNERS = 128
+"""Most corners of one face (all its rings): a face with more is simplified in its plane
+(mplot3d pads every face of a drawing to the longest one, so one long face slows them all)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,34 +197,11 @@ def _merged(
     return out
 
 
-def solid(part: Part, tol: Tolerance = DEFAULT_TOLERANCE) -> Solid:
-    """The boundary faces and label point of the 3D part ``part``.
-
-    Parameters
-    ----------
-    part : Part
-        A 3D part (``part.dimension == 3``); each piece an ``(m, 3)`` array whose convex hull
-        is the piece.
-    tol : Tolerance
-        ``tol.render``: two hull triangles lie in one plane when their unit outward normals
-        differ by less than it and their plane offsets by less than it times the part's size
-        (its bounding-box diagonal); that length is also the grid the merged polygons are
-        snapped to.
-
-    Returns
-    -------
-    Solid
-
-    Raises
-    ------
-    InputError
-        A piece that is not an ``(m, 3)`` array of finite numbers, or is flat.
-    """
-    hulls = [_hull(part.name, i, p) for i, p in enumerate(part.pieces)]
-    lo = np.min([h.triangles.reshape(-1, 3).min(axis=0) for h in hulls], axis=0)
-    hi = np.max([h.triangles.reshape(-1, 3).max(axis=0) for h in hulls], axis=0)
+def _piece_faces(
+    hulls: Sequence[_Hull], tol: Tolerance, length: float
+) -> tuple[tuple[Face, ...], FloatArray]:
+    """The boundary of the union of the pieces, plane by plane (module docstring)."""
     rtol = tol.render
-    length = rtol * (float(np.linalg.norm(hi - lo)) or 1.0)
     triangles = np.concatenate([h.triangles for h in hulls])
     planes, which = _planes(
         np.concatenate([h.normals for h in hulls]),
@@ -221,16 +224,226 @@ def solid(part: Part, tol: Tolerance = DEFAULT_TOLERANCE) -> Solid:
             rings = (exterior, *holes)
             faces.append(tuple(r[:, :1] * u + r[:, 1:] * v + d * n for r in rings))
             normals.append(n)
+    return tuple(faces), np.array(normals, dtype=np.float64).reshape(-1, 3)
+
+
+def _few_corners(face: Face, normal: FloatArray, most: int = MAX_CORNERS) -> Face:
+    """``face`` simplified in its plane to at most ``most`` corners, its rings at most a
+    small fraction of its size away from where they were (Douglas-Peucker, ``shapely.simplify``
+    keeping the rings apart; the tolerance doubled until the corners are few enough)."""
+    if sum(len(r) for r in face) <= most:
+        return face
+    import shapely
+    from shapely.geometry.polygon import orient
+
+    u, v = _plane_basis(normal)
+    basis = np.array([u, v])
+    offset = float(np.mean(face[0] @ normal))
+    shape = shapely.Polygon(face[0] @ basis.T, [h @ basis.T for h in face[1:]])
+    size = float(np.ptp(face[0] @ basis.T, axis=0).max())
+    step = size / (most * most)
+    for _ in range(32):
+        small = shapely.simplify(shape, step, preserve_topology=True)
+        if small.geom_type != "Polygon" or small.is_empty:
+            return face
+        rings = [small.exterior, *small.interiors]
+        if sum(len(r.coords) - 1 for r in rings) <= most:
+            break
+        step *= 2
+    small = orient(small, 1.0)
+    flat = [np.asarray(r.coords, dtype=np.float64)[:-1] for r in (small.exterior, *small.interiors)]
+    return tuple(r[:, :1] * u + r[:, 1:] * v + offset * normal for r in flat)
+
+
+@dataclass(frozen=True)
+class _Body:
+    """What a part's picture needs besides its faces (see :class:`Solid`)."""
+
+    bounds: FloatArray
+    length: float  # tol.render times the part's size
+    label: FloatArray
+    centroid: FloatArray
+    volume: float
+
+
+def _hulls(part: Part) -> list[_Hull]:
+    return [_hull(part.name, i, p) for i, p in enumerate(part.pieces)]
+
+
+def _bounds(part: Part, tol: Tolerance) -> tuple[FloatArray, float]:
+    points = np.vstack([np.asarray(p, dtype=np.float64).reshape(-1, 3) for p in part.pieces])
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    return np.array([lo, hi]), tol.render * (float(np.linalg.norm(hi - lo)) or 1.0)
+
+
+def _largest(hulls: Sequence[_Hull]) -> FloatArray:
+    return hulls[int(np.argmax([h.volume for h in hulls]))].centroid
+
+
+def _pieces_body(part: Part, hulls: Sequence[_Hull], tol: Tolerance) -> _Body:
+    bounds, length = _bounds(part, tol)
     volumes = np.array([h.volume for h in hulls])
     centroid = (volumes[:, None] * np.array([h.centroid for h in hulls])).sum(0) / volumes.sum()
     inside = any(np.all(h.normals @ centroid - h.offsets < -length) for h in hulls)
-    label = centroid if inside else hulls[int(np.argmax(volumes))].centroid
-    return Solid(
-        part.name,
-        tuple(faces),
-        np.array(normals, dtype=np.float64).reshape(-1, 3),
-        label,
-        centroid,
-        float(volumes.sum()),
-        np.array([lo, hi]),
-    )
+    label = centroid if inside else _largest(hulls)
+    return _Body(bounds, length, label, centroid, float(volumes.sum()))
+
+
+def winding_number(triangles: FloatArray, point: FloatArray) -> float:
+    """How often the closed surface of the ``(m, 3, 3)`` ``triangles`` (ccw seen from outside)
+    winds around ``point``: 1 inside, 0 outside (the solid angles of the triangles seen from it
+    over 4 pi; Van Oosterom and Strackee, IEEE Trans. Biomed. Eng. 30 (1983) 125).
+
+    Examples
+    --------
+    >>> tet = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    >>> tris = tet[[[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]]
+    >>> inside, outside = np.array([0.2, 0.2, 0.2]), tet[3] + 1
+    >>> round(winding_number(tris, inside), 9), abs(round(winding_number(tris, outside), 9))
+    (1.0, 0.0)
+    """
+    a, b, c = (triangles[:, k] - point for k in range(3))
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    dot = np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", a, c) * lb
+    den = la * lb * lc + dot + np.einsum("ij,ij->i", b, c) * la
+    return float(np.arctan2(det, den).sum() / (2 * np.pi))
+
+
+def _surface_body(part: Part, surface: Surface, tol: Tolerance) -> _Body | None:
+    """Volume and centroid from the surface (divergence theorem), the label at the centroid
+    when the surface winds around it, else at the centroid of the largest piece; ``None`` for
+    a surface that encloses no volume."""
+    bounds, length = _bounds(part, tol)
+    tri = surface.triangles
+    if len(tri) == 0:
+        return None
+    ref = surface.vertices.mean(axis=0)
+    a, b, c = tri[:, 0] - ref, tri[:, 1] - ref, tri[:, 2] - ref
+    six = np.einsum("ij,ij->i", a, np.cross(b, c))
+    if not six.sum() > 0:
+        return None
+    centroid = ref + (six[:, None] * (a + b + c)).sum(axis=0) / (4 * six.sum())
+    inside = winding_number(tri, centroid) > 0.5
+    label = centroid if inside else _largest(_hulls(part))
+    return _Body(bounds, length, label, centroid, float(six.sum() / 6))
+
+
+def _prepared(part: Part, tol: Tolerance) -> tuple[_Body, tuple[Face, ...], FloatArray]:
+    """The part's body and its faces, drawn as they are."""
+    body = None if part.surface is None else _surface_body(part, part.surface, tol)
+    if body is None or part.surface is None:
+        hulls = _hulls(part)
+        body = _pieces_body(part, hulls, tol)
+        return body, *_capped(_piece_faces(hulls, tol, body.length))
+    drawn = mesh_faces(part.surface, tol)
+    return body, *_capped((drawn.faces, drawn.normals))
+
+
+def _capped(drawing: tuple[tuple[Face, ...], FloatArray]) -> tuple[tuple[Face, ...], FloatArray]:
+    faces, normals = drawing
+    return tuple(_few_corners(f, n) for f, n in zip(faces, normals, strict=True)), normals
+
+
+def solid(
+    part: Part, tol: Tolerance = DEFAULT_TOLERANCE, max_triangles: int | None = None
+) -> Solid:
+    """The boundary faces and label point of the 3D part ``part``.
+
+    Parameters
+    ----------
+    part : Part
+        A 3D part (``part.dimension == 3``); each piece an ``(m, 3)`` array whose convex hull
+        is the piece. A mesh part (``part.surface`` set) is drawn from its surface
+        (:func:`assemblyplan.viz.mesh_faces.mesh_faces`), and its volume and centroid come
+        from it too (from its pieces when the surface encloses no volume).
+    tol : Tolerance
+        ``tol.render``: two hull triangles (or two neighbouring triangles of a surface) lie in
+        one plane when their unit outward normals differ by less than it and their plane
+        offsets by less than it times the part's size (its bounding-box diagonal); that length
+        is also the grid the merged polygons are snapped to.
+    max_triangles : int or None
+        A mesh part whose faces stand for more triangles than this
+        (:func:`~assemblyplan.viz.mesh_faces.drawn_triangles`) is drawn simplified; ``None``
+        (default) for no limit. A part without a surface is always drawn as it is.
+
+    Returns
+    -------
+    Solid
+
+    Raises
+    ------
+    InputError
+        A piece that is not an ``(m, 3)`` array of finite numbers, or is flat (for a mesh
+        part only when its pieces' hulls are needed: for the label of a shell).
+    """
+    return solids([part], tol, max_triangles)[part.name]
+
+
+def solids(
+    parts: Sequence[Part],
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    max_triangles: int | None = MAX_TRIANGLES,
+) -> dict[str, Solid]:
+    """The solids of ``parts`` (:func:`solid`), drawn with at most ``max_triangles`` in all.
+
+    Every part is first drawn as it is. When all faces together stand for more than
+    ``max_triangles`` triangles (:func:`~assemblyplan.viz.mesh_faces.drawn_triangles`), the
+    mesh parts share what the other parts leave: the small ones keep all their faces and each
+    large one is simplified to an equal share of the rest
+    (:func:`~assemblyplan.viz.mesh_faces.water_level`,
+    :func:`~assemblyplan.viz.mesh_faces.mesh_faces`), from the smallest to the largest, each
+    passing on what its simplification did not use. The budget is a target: parts without a
+    surface are never simplified, and a mesh keeps at least a coarse grid
+    (:data:`~assemblyplan.viz.mesh_faces.MIN_RESOLUTION`), so a budget smaller than that is
+    exceeded. Only the pictures change; the parts do not.
+
+    Parameters
+    ----------
+    parts : sequence of Part
+        3D parts with distinct names.
+    tol : Tolerance
+        As for :func:`solid`.
+    max_triangles : int or None
+        The budget of the whole drawing; ``None`` for no limit.
+
+    Returns
+    -------
+    dict of str to Solid
+        By part name, in the order of ``parts``.
+
+    Examples
+    --------
+    >>> from assemblyplan.problem import Surface
+    >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    >>> tris = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+    ...         [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+    >>> box = Part("box", 3, (cube,), surface=Surface.of(cube, tris))  # drawn from its surface
+    >>> peg = Part("peg", 3, (cube + [1.0, 0.0, 0.0],))  # from its piece
+    >>> drawn = solids([box, peg], max_triangles=10)  # over budget, but a box is no less
+    >>> [(n, len(s.faces)) for n, s in drawn.items()]
+    [('box', 6), ('peg', 6)]
+    >>> solids([])
+    {}
+    """
+    prepared = {p.name: _prepared(p, tol) for p in parts}
+    drawn = {n: (faces, normals) for n, (_, faces, normals) in prepared.items()}
+    if max_triangles is not None:
+        cost = {n: drawn_triangles(f) for n, (f, _) in drawn.items()}
+        if sum(cost.values()) > max_triangles:
+            meshes = sorted((p for p in parts if p.surface is not None), key=lambda p: cost[p.name])
+            room = max_triangles - sum(cost[p.name] for p in parts if p.surface is None)
+            for i, p in enumerate(meshes):  # what a simplified one leaves goes to the larger ones
+                share = water_level([cost[q.name] for q in meshes[i:]], room)
+                if p.surface is not None and cost[p.name] > share:
+                    small = simplified(p.surface, share, tol)
+                    drawn[p.name] = _capped((small.faces, small.normals))
+                room -= drawn_triangles(drawn[p.name][0])
+    out = {}
+    for p in parts:
+        body = prepared[p.name][0]
+        faces, normals = drawn[p.name]
+        out[p.name] = Solid(
+            p.name, faces, normals, body.label, body.centroid, body.volume, body.bounds
+        )
+    return out
