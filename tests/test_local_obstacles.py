@@ -182,3 +182,16 @@ def test_bench_scale_refuses_bad_sides(capsys) -> None:
     assert main(["bench", "meshes", "--scale", "3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--scale" in err[0] and "'3'" in err[0]
+
+
+def test_part_facets_are_the_obstacle_in_place() -> None:
+    """The facets a part keeps (about the parts' centres) are the obstacle of the pieces where
+    they stand, and the touching test of the load check reads them."""
+    rng = np.random.default_rng(5)
+    A = spatial_part("A", convex_pieces=[_prism(9, 1.0, 0.0, 1.0) + np.array([3.0, 1.0, 0.0])])
+    B = spatial_part("B", convex_pieces=[rng.normal(size=(12, 3)) + np.array([5.0, 1.0, 0.5])])
+    N, c = A.facets(0, B, 0)
+    N0, c0 = obstacle_halfspaces(A.pieces[0], B.pieces[0])
+    _same_facets(N, c + N @ (B.centre - A.centre), N0, c0)
+    assert A.facets(0, B, 0)[0] is N  # made once
+    assert len(A.normals(0)) == 11  # 9 sides, 2 ends

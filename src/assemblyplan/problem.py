@@ -189,6 +189,21 @@ class Part:
             g = self._memo[key] = gauss_map(self.pieces[piece] - self.centre, tol=tol)
         return g
 
+    def normals(self, piece: int) -> FloatArray:
+        """Outer unit normals of a 3D piece's hull (made once; facets split into triangles
+        give repeated normals: enough for separating-axis tests, not a facet list)."""
+        key = ("normals", piece)
+        n = self._memo.get(key)
+        if n is None:
+            from scipy.spatial import ConvexHull
+
+            pts = self.pieces[piece]
+            n = ConvexHull(pts - pts.mean(axis=0)).equations[:, :3]
+            n = np.unique(np.round(n, 12), axis=0)  # the triangles of one facet, once
+            n.setflags(write=False)
+            self._memo[key] = n
+        return n
+
     def facets(
         self, piece: int, other: Part, other_piece: int, tol: Tolerance = DEFAULT_TOLERANCE
     ) -> tuple[FloatArray, FloatArray]:

@@ -255,8 +255,8 @@ def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
     lines += [
         "tris: triangles of the mesh files; pieces: convex pieces after decomposition; load s: "
         "reading, validation and decomposition;",
-        "obst: obstacles compiled for the first search; engine: moves (group moves along the "
-        "axes) or dnodes (the D-node search);",
+        "obst: obstacles compiled (or built locally) for the first search; engine: moves (group "
+        "moves along the axes) or dnodes (the D-node search);",
         "ok: the expected verdict, and verified ('?': the time limit ran out); first s: search "
         "to the first separation; total s: loading, planning and verification;",
         "bv tests, pairs: bounding-volume pair tests and pairs of pieces reported by the first "

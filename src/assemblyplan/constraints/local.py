@@ -14,8 +14,11 @@ meets box ``A`` moved by some offset of the bound: one dual-tree query
 cell that only touches an obstacle's box still gets the obstacle: a query never misses an
 obstacle that the box reaches.
 
-The paper's figures are counted (:attr:`LocalObstacles.counts`): bounding-volume pair tests,
-piece pairs reported, obstacles built.
+:meth:`LocalObstacles.separated` and :meth:`LocalObstacles.height` answer, from the pieces'
+vertices and without building anything, whether a pair lies apart from a box or behind a
+plane: the search (:func:`assemblyplan.planners.translational.search`) skips such pairs. The
+paper's figures are counted (:attr:`LocalObstacles.counts`): bounding-volume pair tests, piece
+pairs reported, obstacles built.
 
 Examples
 --------
@@ -138,13 +141,9 @@ class LocalObstacles:
         hi = np.asarray(hi, dtype=np.float64) - margin
         self.counts["queries"] += 1
         out: list[tuple[int, int, int, int]] = []
+        boxes = self.pair_boxes(lo, hi)
         for pt in self.pairs:
-            ilo, ihi = self._part_box(pt.col_i, lo, hi)
-            jlo, jhi = self._part_box(pt.col_j, lo, hi)
-            with np.errstate(invalid="ignore"):  # inf - inf: an unbounded side stays unbounded
-                ylo = np.nan_to_num(ilo - jhi, nan=-np.inf, neginf=-np.inf)
-                yhi = np.nan_to_num(ihi - jlo, nan=np.inf, posinf=np.inf)
-            found, tests = overlapping_pairs(pt.tree_i, pt.tree_j, ylo, yhi)
+            found, tests = overlapping_pairs(pt.tree_i, pt.tree_j, *boxes[pt.i, pt.j])
             self.counts["bv_tests"] += tests
             self.counts["piece_pairs"] += len(found)
             out += [(pt.i, pt.j, a, b) for a, b in found.tolist()]

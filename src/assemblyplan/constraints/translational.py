@@ -341,7 +341,7 @@ def compile_translational(
             return np.zeros((0, D))
         if boxes[i][a] is not None:
             return np.vstack([np.eye(3), -np.eye(3)])
-        return assembly.parts[i].gauss(a, tol).normals
+        return assembly.parts[i].normals(a)
 
     def eps_of(i: int, a: int, j: int, b: int) -> float:
         return assembly.eps(i, a, j, b) / scale if overlap else 0.0

@@ -369,15 +369,21 @@ class _Faces:
     times of one set of faces while cones are merged)."""
 
     def __init__(self, sig: NDArray[np.int8]) -> None:
-        self.s = sig.astype(np.float64)
+        # one row per plane: the planes a cone constrains are picked as contiguous rows
+        self.s = np.ascontiguousarray(sig.T, dtype=np.float64)
         self.a = np.abs(self.s)
 
     def inside(self, tau: NDArray[np.int8]) -> NDArray[np.bool_]:
         """Which faces lie in the closed cone of the sign constraints ``tau`` (``+1``/``-1``:
-        that side or on the plane, ``0``: on the plane, ``FREE``: anything)."""
-        t1 = np.where(np.abs(tau) == 1, tau, 0).astype(np.float64)
-        eq = (tau == 0).astype(np.float64)
-        wrong = (self.a @ (np.abs(t1) + 2 * eq) - self.s @ t1) / 2
+        that side or on the plane, ``0``: on the plane, ``FREE``: anything). Only the planes
+        ``tau`` constrains are read (a merged cone leaves most of them free)."""
+        cols = np.flatnonzero(tau != FREE)
+        if not len(cols):
+            return np.ones(self.s.shape[1], dtype=bool)
+        t = tau[cols]
+        t1 = np.where(np.abs(t) == 1, t, 0).astype(np.float64)
+        eq = (t == 0).astype(np.float64)
+        wrong = ((np.abs(t1) + 2 * eq) @ self.a[cols] - t1 @ self.s[cols]) / 2
         return np.asarray(wrong == 0)
 
 

@@ -442,6 +442,19 @@ def make_polytope(
     return _polyhedron(pts, what, rtol, diameter)
 
 
+def _made_or_checked(
+    points: Any, what: str, tol: Tolerance
+) -> ConvexPolytope | tuple[FloatArray, float]:
+    """The polytope itself in 2D and for a box's corners (cheap there); else the cleaned,
+    checked 3D points and their diameter, for a hull without faces."""
+    pts = _clean_points(points, what)
+    d = pts.shape[1]
+    boxy = len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d))
+    if d == 2 or boxy:
+        return make_polytope(pts, what, tol=tol)
+    return _check_full_dimensional(pts, what, tol.length)
+
+
 def polytope_corners(
     points: Any, what: str = "piece", *, tol: Tolerance = DEFAULT_TOLERANCE
 ) -> FloatArray:
@@ -455,14 +468,10 @@ def polytope_corners(
     >>> bool((polytope_corners(pts) == make_polytope(pts).vertices).all())
     True
     """
-    rtol = tol.length
-    pts = _clean_points(points, what)
-    d = pts.shape[1]
-    boxy = len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d))
-    if d == 2 or boxy:
-        return make_polytope(pts, what, tol=tol).vertices
-    pts, diameter = _check_full_dimensional(pts, what, rtol)
-    vertices = _polyhedron_facets(pts, what, rtol, diameter)[0]
+    made = _made_or_checked(points, what, tol)
+    if isinstance(made, ConvexPolytope):
+        return made.vertices
+    vertices = _polyhedron_facets(made[0], what, tol.length, made[1])[0]
     return _ro(vertices[np.lexsort(vertices.T[::-1])])
 
 
@@ -535,15 +544,10 @@ def polytope_halfspaces(
     >>> bool((N == P.normals).all() and (c == P.offsets).all())
     True
     """
-    rtol = tol.length
-    pts = _clean_points(points, what)
-    d = pts.shape[1]
-    boxy = len(pts) == 2**d and all(len(np.unique(pts[:, k])) == 2 for k in range(d))
-    if d == 2 or boxy:
-        P = make_polytope(pts, what, tol=tol)
-        return P.normals, P.offsets
-    pts, diameter = _check_full_dimensional(pts, what, rtol)
-    _, normals, offsets, _, _ = _polyhedron_facets(pts, what, rtol, diameter)
+    made = _made_or_checked(points, what, tol)
+    if isinstance(made, ConvexPolytope):
+        return made.normals, made.offsets
+    _, normals, offsets, _, _ = _polyhedron_facets(made[0], what, tol.length, made[1])
     order = np.lexsort(normals.T[::-1])
     return _ro(normals[order]), _ro(offsets[order])
 

@@ -42,7 +42,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from assemblyplan.budget import Budget
-from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
+from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.planners.components import components
 from assemblyplan.planners.moves import contact_pairs
@@ -129,11 +129,20 @@ def touching_pairs(
         on = ((y >= lo - feas) & (y <= hi + feas)).all(axis=1)
         return sorted({(int(i), int(j)) for i, j in zip(ii[on], jj[on], strict=True)})
     out = set()
-    obstacles: Sequence[Obstacle] = system.obstacles
-    if system.local is not None:  # the obstacles the start touches (paper §5.4)
-        ids = system.local.near(system.start - feas, system.start + feas)
-        obstacles = [system.obstacles[o] for o in ids]
-    for n, ob in enumerate(obstacles):
+    local = system.local
+    if local is not None:  # paper §5.4: one touching pair of pieces per pair of parts is enough
+        lo, hi = system.start - feas, system.start + feas
+        boxes = local.pair_boxes(lo, hi)
+        for n, key in enumerate(local.candidates(lo, hi)):
+            if budget is not None and n % 256 == 0:
+                budget.check()
+            if key[:2] in out or local.separated(key, *boxes[key[:2]], -feas):
+                continue  # known already, or apart by more than feas along an axis
+            ob = system.obstacles[local.obstacle(key)]
+            if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= feas:
+                out.add((ob.i, ob.j))
+        return sorted(out)
+    for n, ob in enumerate(system.obstacles):
         if budget is not None and n % 256 == 0:
             budget.check()
         if len(ob.rhs) and float((ob.rows @ system.start - ob.rhs).max()) <= feas:

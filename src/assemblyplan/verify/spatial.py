@@ -236,19 +236,30 @@ def _sat_depths(
     of ``a`` or to ``d x e`` (``d = r1 - r0``, ``e`` an edge of ``a``), its edges are those of
     ``a`` and ``d``. So the axes ``na``, ``nb``, ``d x ea``, ``ea x eb`` and ``d x eb`` contain
     every facet normal of ``S - b``: the least overlap over them is the exact penetration depth
-    when positive, and non-positive exactly when the interiors are disjoint. The face normals
-    are tried first; only pairs they leave overlapping by more than ``tol`` (one number or
-    ``(H,)``) get the edge-edge
-    axes (their result is then exact; the others' is an upper bound, already ``<= tol``).
+    when positive, and non-positive exactly when the interiors are disjoint. The axes are tried
+    in rounds, each only for the pairs the earlier ones leave overlapping by more than ``tol``
+    (one number or ``(H,)``): the face normals of the piece with fewer faces, all face axes,
+    the edge-edge axes (the result is exact for pairs that reach the last round; the others'
+    is an upper bound, already ``<= tol``).
     Cross products shorter than ``axis_min`` are no axes.
     """
     d = r1 - r0
     dn = np.linalg.norm(d, axis=1)
     du = (d / np.where(dn > 0, dn, 1.0)[:, None])[:, None, :]  # zero when standing still
-    faces = np.concatenate([np.swapaxes(na, 1, 2), np.swapaxes(nb, 1, 2), _cross(du, ea)], 2)
-    axes, valid = _unit_axes(faces, axis_min)
+    limit = np.broadcast_to(np.asarray(tol, dtype=np.float64), (len(va),))
+    # first the face normals of the piece with fewer faces: they part most pairs (a small
+    # piece beside a large one), and a large piece's hundreds of axes are then not needed
+    few = na if na.shape[1] <= nb.shape[1] else nb
+    axes, valid = _unit_axes(np.swapaxes(few, 1, 2), axis_min)
     depth = _overlaps(va, vb, r0, r1, axes, valid)
-    m = np.flatnonzero(depth > tol)
+    m = np.flatnonzero(depth > limit)
+    if len(m):
+        faces = np.concatenate(
+            [np.swapaxes(na[m], 1, 2), np.swapaxes(nb[m], 1, 2), _cross(du[m], ea[m])], 2
+        )
+        axes, valid = _unit_axes(faces, axis_min)
+        depth[m] = np.minimum(depth[m], _overlaps(va[m], vb[m], r0[m], r1[m], axes, valid))
+        m = m[depth[m] > limit[m]]
     if len(m):
         edges = np.concatenate([_cross(ea[m], eb[m]), _cross(du[m], eb[m])], axis=2)
         axes, valid = _unit_axes(edges, axis_min)
