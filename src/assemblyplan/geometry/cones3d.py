@@ -365,26 +365,42 @@ def _faces_on(
 
 
 class _Faces:
-    """Sign vectors of faces, kept as float matrices for :meth:`inside` (asked thousands of
-    times of one set of faces while cones are merged)."""
+    """Sign vectors of faces, kept as bit masks per plane for :meth:`inside` (asked thousands
+    of times of one set of faces while cones are merged): for every plane the faces not on its
+    negative side, not on its positive side, and on it; a face is in a cone exactly when it is
+    in the mask its sign constraint picks on every plane the cone constrains, so a test is an
+    AND of those masks (a few hundred bytes each)."""
 
     def __init__(self, sig: NDArray[np.int8]) -> None:
-        # one row per plane: the planes a cone constrains are picked as contiguous rows
-        self.s = np.ascontiguousarray(sig.T, dtype=np.float64)
-        self.a = np.abs(self.s)
+        self.n = len(sig)
+        cols = np.ascontiguousarray(sig.T)  # one row per plane
+        self.masks = np.stack(
+            [
+                np.packbits(cols != -1, axis=1),
+                np.packbits(cols != 1, axis=1),
+                np.packbits(cols == 0, axis=1),
+            ]
+        )  # (3, planes, bytes): for +1, for -1, for 0
+
+    def _anded(self, tau: NDArray[np.int8]) -> NDArray[np.uint8] | None:
+        rows = [self.masks[0, tau == 1], self.masks[1, tau == -1], self.masks[2, tau == 0]]
+        picked = np.concatenate(rows)
+        if not len(picked):
+            return None  # nothing constrained: every face
+        return np.bitwise_and.reduce(picked, axis=0)
 
     def inside(self, tau: NDArray[np.int8]) -> NDArray[np.bool_]:
         """Which faces lie in the closed cone of the sign constraints ``tau`` (``+1``/``-1``:
-        that side or on the plane, ``0``: on the plane, ``FREE``: anything). Only the planes
-        ``tau`` constrains are read (a merged cone leaves most of them free)."""
-        cols = np.flatnonzero(tau != FREE)
-        if not len(cols):
-            return np.ones(self.s.shape[1], dtype=bool)
-        t = tau[cols]
-        t1 = np.where(np.abs(t) == 1, t, 0).astype(np.float64)
-        eq = (t == 0).astype(np.float64)
-        wrong = ((np.abs(t1) + 2 * eq) @ self.a[cols] - t1 @ self.s[cols]) / 2
-        return np.asarray(wrong == 0)
+        that side or on the plane, ``0``: on the plane, ``FREE``: anything)."""
+        acc = self._anded(tau)
+        if acc is None:
+            return np.ones(self.n, dtype=bool)
+        return np.unpackbits(acc, count=self.n).astype(bool)
+
+    def any_inside(self, tau: NDArray[np.int8]) -> bool:
+        """Whether some face lies in that cone (padding bits are 0 in every mask)."""
+        acc = self._anded(tau)
+        return self.n > 0 if acc is None else bool(acc.any())
 
 
 def _inside(sig: NDArray[np.int8], tau: NDArray[np.int8]) -> NDArray[np.bool_]:
@@ -393,14 +409,12 @@ def _inside(sig: NDArray[np.int8], tau: NDArray[np.int8]) -> NDArray[np.bool_]:
 
 
 def _join(t1: NDArray[np.int8], t2: NDArray[np.int8]) -> NDArray[np.int8]:
-    """The smallest sign constraints holding both cones."""
-    out = np.full_like(t1, FREE)
-    same = t1 == t2
-    out[same] = t1[same]
-    z1, z2 = t1 == 0, t2 == 0
-    side = (z1 & (np.abs(t2) == 1)) | (z2 & (np.abs(t1) == 1))
-    out[side] = (t1 + t2)[side]
-    return out
+    """The smallest sign constraints holding both cones (``t2`` may be a stack of rows: one
+    join each)."""
+    t1 = np.broadcast_to(t1, t2.shape)
+    side = ((t1 == 0) & (np.abs(t2) == 1)) | ((t2 == 0) & (np.abs(t1) == 1))
+    out = np.where(t1 == t2, t1, np.where(side, t1 + t2, FREE))
+    return out.astype(np.int8)
 
 
 def _cone_rows(
@@ -517,7 +531,7 @@ def allowed_cones(
     def valid(tau: NDArray[np.int8]) -> bool:
         if budget is not None:
             budget.check()
-        return not bool(bad_faces.inside(tau).any()) if len(bad_sig) else True
+        return not bad_faces.any_inside(tau) if len(bad_sig) else True
 
     whole = sig[maximal[0]].copy()
     for f in maximal[1:]:
@@ -532,12 +546,21 @@ def allowed_cones(
     while not covered.all():
         seed = int(np.flatnonzero(~covered)[0])
         tau = msig[seed].copy()
-        for k in [*np.flatnonzero(~covered), *np.flatnonzero(covered)]:
-            if k == seed:
-                continue
-            cand = _join(tau, msig[k])
-            if (cand != tau).any() and valid(cand):
-                tau = cand
+        sweep = np.array([*np.flatnonzero(~covered), *np.flatnonzero(covered)])
+        sweep = sweep[sweep != seed]
+        # every join with the current cone at once; after a merge, again for the rest
+        start = 0
+        while start < len(sweep):
+            rest = sweep[start:]
+            cands = _join(tau, msig[rest])
+            grows = np.flatnonzero((cands != tau).any(axis=1))
+            for g in grows.tolist():
+                if valid(cands[g]):
+                    tau = cands[g]
+                    start += g + 1
+                    break
+            else:
+                break
         covered |= m_faces.inside(tau)
         result.append(tau)
     # drop cones inside another one (largest first)
