@@ -199,7 +199,7 @@ class Part:
 
             pts = self.pieces[piece]
             n = ConvexHull(pts - pts.mean(axis=0)).equations[:, :3]
-            n = np.unique(np.round(n, 12), axis=0)  # the triangles of one facet, once
+            n = np.unique(n, axis=0)  # triangles of one facet with equal normals, once
             n.setflags(write=False)
             self._memo[key] = n
         return n

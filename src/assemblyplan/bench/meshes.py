@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from assemblyplan.bench.cells_text import cell
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.errors import InputError
 
@@ -225,9 +226,6 @@ def _measure(
 def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
     """The benchmark as a plain-text table."""
 
-    def num(x: Any, fmt: str = "") -> str:
-        return "-" if x is None else format(x, fmt)
-
     head = (
         f"{'example':<24} {'parts':>5} {'tris':>7} {'pieces':>6} {'load s':>7} "
         f"{'obst':>7} {'engine':<6} {'verdict':<15} {'expected':<15} {'ok':<3} "
@@ -244,13 +242,13 @@ def format_meshes(rows: Sequence[dict[str, Any]]) -> str:
         else:  # a plan with a motion must have been verified
             ok = "yes" if r["verified"] or r["verdict"] == "interlocked" else "NO"
         lines.append(
-            f"{r['name']:<24} {num(r['parts']):>5} {num(r['triangles']):>7} "
-            f"{num(r['pieces']):>6} {num(r['load_seconds'], '.3f'):>7} "
-            f"{num(r['obstacles']):>7} {num(r['engine']):<6} {r['verdict']:<15} "
-            f"{num(r['expected']):<15} {ok:<3} "
-            f"{num(r['first_seconds'], '.3f'):>7} {num(r['total_seconds'], '.3f'):>7} "
-            f"{num(r.get('bv_tests')):>9} {num(r.get('piece_pairs')):>7} "
-            f"{num(r.get('pair_product')):>10}"
+            f"{r['name']:<24} {cell(r['parts']):>5} {cell(r['triangles']):>7} "
+            f"{cell(r['pieces']):>6} {cell(r['load_seconds'], '.3f'):>7} "
+            f"{cell(r['obstacles']):>7} {cell(r['engine']):<6} {r['verdict']:<15} "
+            f"{cell(r['expected']):<15} {ok:<3} "
+            f"{cell(r['first_seconds'], '.3f'):>7} {cell(r['total_seconds'], '.3f'):>7} "
+            f"{cell(r.get('bv_tests')):>9} {cell(r.get('piece_pairs')):>7} "
+            f"{cell(r.get('pair_product')):>10}"
         )
     lines += [
         "tris: triangles of the mesh files; pieces: convex pieces after decomposition; load s: "

@@ -22,6 +22,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from assemblyplan.bench.cells_text import cell
 from assemblyplan.errors import InputError
 
 __all__ = ["PAPER_MHANDED", "example_files", "format_mhanded", "run_mhanded"]
@@ -179,20 +180,17 @@ def format_mhanded(rows: Sequence[dict[str, Any]]) -> str:
     )
     lines = [head, "-" * len(head)]
 
-    def num(x: Any, fmt: str) -> str:
-        return "-" if x is None else format(x, fmt)
-
     for r in rows:
         cells_b = f"{r['base_cells']}{'' if r['base_complete'] else '+'}"
         lines.append(
             f"{r['name']:<22} {r['parts']:>5} {r['separated']:>4} {r['nonseparated']:>6} "
-            f"{r['disjunctive']:>3} {r['verdict']:<15} {num(r['hands'], 'd'):>5} "
+            f"{r['disjunctive']:>3} {r['verdict']:<15} {cell(r['hands'], 'd'):>5} "
             f"{r['cells']:>5} {r['utests']:>7} {r['seconds']:>8.3f} | "
             f"{r['heur_cells']:>5} {r['heur_settled']:>7} {r['heur_seconds']:>8.3f} | "
             f"{cells_b:>6} {r['base_seconds']:>8.3f} {r['base_extrapolated']:>10.3g} "
-            f"{num(r['speedup'], '.3g'):>9} {num(r['planning_speedup'], '.3g'):>9} | "
-            f"{num(r['paper_seconds'], 'g'):>7} "
-            f"{num(r['paper_seconds_without'], 'g'):>9}"
+            f"{cell(r['speedup'], '.3g'):>9} {cell(r['planning_speedup'], '.3g'):>9} | "
+            f"{cell(r['paper_seconds'], 'g'):>7} "
+            f"{cell(r['paper_seconds_without'], 'g'):>9}"
         )
     lines.append(
         "Columns: default planner (convex cell first) | the paper's order (projection "

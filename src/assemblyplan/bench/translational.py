@@ -25,6 +25,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from assemblyplan.bench.cells_text import cell
 from assemblyplan.errors import InputError
 
 __all__ = ["RUNS", "format_translational", "run_translational"]
@@ -126,9 +127,6 @@ def run_translational(
 def format_translational(rows: Sequence[dict[str, Any]]) -> str:
     """The benchmark as a plain-text table."""
 
-    def num(x: Any, fmt: str = "") -> str:
-        return "-" if x is None else format(x, fmt)
-
     head = (
         f"{'example':<24} {'run':<12} {'D':>1} {'parts':>5} {'engine':<7} {'verdict':<15} "
         f"{'ok':<3} {'moves':>5} {'burr':>5} {'nodes':>7} {'U-tests':>7} {'LPs':>7} "
@@ -141,10 +139,11 @@ def format_translational(rows: Sequence[dict[str, Any]]) -> str:
         )
         lines.append(
             f"{r['name']:<24} {r['run']:<12} {r['dimension']:>1} {r['parts']:>5} "
-            f"{num(r['engine']):<7} {r['verdict']:<15} {ok:<3} {num(r['moves']):>5} "
-            f"{num(r['burr_moves']):>5} {num(r['nodes']):>7} {num(r['utests']):>7} "
-            f"{num(r['lps']):>7} {num(r['start_active']):>6} {num(r['first_seconds'], '.4f'):>8} "
-            f"{num(r['planning_seconds'], '.4f'):>8} {r['total_seconds']:>8.3f}"
+            f"{cell(r['engine']):<7} {r['verdict']:<15} {ok:<3} {cell(r['moves']):>5} "
+            f"{cell(r['burr_moves']):>5} {cell(r['nodes']):>7} {cell(r['utests']):>7} "
+            f"{cell(r['lps']):>7} {cell(r['start_active']):>6} "
+            f"{cell(r['first_seconds'], '.4f'):>8} {cell(r['planning_seconds'], '.4f'):>8} "
+            f"{r['total_seconds']:>8.3f}"
         )
     lines.append(
         "nodes: configurations (moves engine) or D-nodes of the first search; active: obstacles "
