@@ -3,13 +3,31 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+CHROMIUM := /usr/bin/chromium
+BROWSER := $(VENV)/.browser
 
 .PHONY: run test lint typecheck unit bench bench-unbounded clean
 
-$(STAMP): pyproject.toml
+# The browser test of `assemblyplan show` drives Debian's chromium: installed here when it is
+# missing and we are root with apt-get; otherwise the test is skipped (the set-up goes on).
+$(BROWSER):
+	@if [ -x $(CHROMIUM) ]; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	  echo "installing chromium (Debian) for the browser test"; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) \
+	    || echo "chromium could not be installed: the browser test will be skipped"; \
+	else echo "no $(CHROMIUM), and no apt-get as root to install it: the browser test will be skipped"; \
+	fi
+	mkdir -p $(VENV)
+	touch $@
+
+$(STAMP): pyproject.toml $(BROWSER)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test]'
+	# bytecode of the sources, which an editable install does not write: without it every
+	# command compiles the package first (0.5 s more; PYTHONDONTWRITEBYTECODE keeps it so)
+	$(PY) -m compileall -q -j 0 src/assemblyplan > /dev/null
 	touch $(STAMP)
 
 EXAMPLE := examples/fig8-four-hands.json
@@ -24,6 +42,8 @@ run: $(STAMP)
 	$(VENV)/bin/assemblyplan plan examples/shell-window.json -o build/shell-plan.json --force
 	$(VENV)/bin/assemblyplan animate examples/shell-window.json build/shell-plan.json -o build/shell.png --force
 	$(VENV)/bin/assemblyplan plan examples/burr/cage-4p-8m.xmpuzzle --export build/cage-4p-8m-ours.xmpuzzle --force
+	$(VENV)/bin/assemblyplan plan examples/paper/fig4-cube.json -o build/cube-plan.json --force
+	$(VENV)/bin/assemblyplan show examples/paper/fig4-cube.json build/cube-plan.json -o build/cube.html --force
 
 bench-unbounded: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(VENV)/bin/assemblyplan bench unbounded --quick

@@ -9,6 +9,7 @@ expected answer ``mhanded3d-*.expected.json``; ``examples/README.md`` explains t
   which meet at its centre; the pyramid under the bottom face is the base.
 * ``mhanded3d-fig8-extruded``: the planar ``fig8-four-hands.json`` with every convex piece a
   prism 2 high, between a plate under and a plate over everything, both of the hub.
+* ``mhanded3d-fig8-16-extruded``: ``fig8-16-parts.json`` extruded the same way.
 * ``mhanded3d-two-pegs``: a holder with two pockets, each under a lip, holding the two pegs of
   one staple.
 """
@@ -183,6 +184,26 @@ def main() -> None:
             "notes": "fig8-four-hands extruded to prisms 2 high between a plate under and a "
             "plate over everything, both of the hub: no part moves along z, and the planar "
             "answer holds, four hands.",
+        },
+    )
+    base, parts = extruded(HERE / "fig8-16-parts.json")
+    write(
+        "mhanded3d-fig8-16-extruded",
+        base,
+        parts,
+        {
+            "method": "mhanded",
+            "parts": 17,
+            "verdict": "disassemblable",
+            "hands": 16,
+            "min_hands": 16,
+            "min_hands_proved": True,
+            "separated_pairs": 80,
+            "nonseparated_pairs": 56,
+            "notes": "fig8-16-parts extruded the same way: the plates fix every height, and "
+            "each drawer's slot in the hub leaves it one direction, so the pairs of drawers "
+            "are compiled on the lines and planes those equalities leave them; the planar "
+            "answer holds, sixteen hands.",
         },
     )
     write(

@@ -217,3 +217,107 @@ def test_bench_meshes_prints_its_table(tmp_path, capsys) -> None:
     assert lines[2].split()[:3] == ["voxel-cage-4p-8m", "4", "548"]
     (row,) = json.loads(out.read_text())["meshes"]
     assert row["verdict"] == row["expected"] == "disassemblable" and row["verified"]
+
+
+# -- bench burr ------------------------------------------------------------------------------
+
+PEG = """<?xml version="1.0"?>
+<puzzle version="2"><gridType type="0"/><colors/><shapes>
+  <voxel x="3" y="1" z="2" name="Base" type="0">####_#</voxel>
+  <voxel x="1" y="1" z="1" name="Peg" type="0">#</voxel>
+</shapes><problems><problem name="peg"><shapes>
+  <shape id="0" count="1"/><shape id="1" count="1"/>
+</shapes><solutions><solution><assembly>0 0 0 0 1 0 1 0</assembly></solution>
+</solutions></problem></problems></puzzle>
+"""
+
+
+def _burr_folder(tmp_path):
+    folder = tmp_path / "burr"
+    folder.mkdir()
+    (folder / "peg.xmpuzzle").write_text(PEG, encoding="utf-8")
+    (folder / "broken.xmpuzzle").write_bytes(b"\x1f\x8b not really gzip")
+    return folder
+
+
+def test_bench_burr_times_and_reference_column(tmp_path) -> None:
+    from assemblyplan.bench.burr import format_burr, run_burr
+
+    folder = _burr_folder(tmp_path)
+    rows = run_burr([str(folder)], reference={"peg.xmpuzzle": 0.00025}, repeat=2)
+    broken, peg = rows  # a file that cannot be read is a row, and the batch goes on
+    assert broken["file"] == "broken.xmpuzzle" and "gzip" in broken["error"]
+    assert broken["reference_s"] is None
+    assert peg["reference_s"] == 0.00025 and peg["verdicts"] == {"disassemblable": 1}
+    for key in ("load", "plan", "verify"):
+        assert 0 < peg[f"median_{key}_s"] <= peg[f"max_{key}_s"]
+    parts = (peg["median_load_s"], peg["median_plan_s"], peg["median_verify_s"])
+    assert peg["median_s"] == pytest.approx(sum(parts))
+    head, rule, *body = format_burr(rows).splitlines()
+    assert head.split(" | ")[7:] == [
+        "load s (median, max)",
+        "planning s (median, max)",
+        "verification s (median, max)",
+        "reference s |",
+    ]
+    assert rule.count("|") == head.count("|") == 12
+    assert body[0].startswith("| broken.xmpuzzle | - | - | - | FAILED: ")
+    assert body[0].endswith("| - | - | - | - | - |  |")  # no reference: blank
+    assert body[1].startswith("| peg.xmpuzzle | 0 | 2 | 1 | disassemblable 1 | 0 / 0 | 1 | ")
+    assert body[1].endswith(" | 0.0003 |")
+    cells = body[1].split(" | ")[7:10]
+    for cell, key in zip(cells, ("load", "plan", "verify"), strict=True):
+        assert cell == f"{peg[f'median_{key}_s']:.4f}, {peg[f'max_{key}_s']:.4f}"
+    with pytest.raises(ValueError, match="repeat"):
+        run_burr([str(folder)], repeat=0)
+
+
+def test_read_reference_and_its_faults(tmp_path) -> None:
+    from assemblyplan.bench.burr import read_reference
+    from assemblyplan.errors import InputError
+
+    good = tmp_path / "ref.csv"
+    good.write_text("file,seconds,note\n/data/burr/A.xmpuzzle,0.065,C++\nB.xmpuzzle, 2e-4 ,\n")
+    assert read_reference(good) == {"A.xmpuzzle": 0.065, "B.xmpuzzle": 0.0002}
+    cases = {
+        "name,time\nA.xmpuzzle,1\n": "needs the columns file,seconds",
+        "file,seconds\nA.xmpuzzle,fast\n": "line 2: seconds must be a number >= 0; got 'fast'",
+        "file,seconds\nA.xmpuzzle,1\nB.xmpuzzle,-1\n": "line 3: seconds must be a number >= 0",
+        "file,seconds\nA.xmpuzzle,nan\n": "line 2: seconds must be a number >= 0",
+        "file,seconds\n,1\n": "line 2: no file name",
+        "file,seconds\nA.xmpuzzle,1\nx/A.xmpuzzle,2\n": "line 3: A.xmpuzzle is listed twice",
+    }
+    for text, fault in cases.items():
+        bad = tmp_path / "bad.csv"
+        bad.write_text(text)
+        with pytest.raises(InputError) as info:
+            read_reference(bad)
+        assert str(info.value).startswith(f"{bad}: ") and fault in str(info.value)
+    with pytest.raises(InputError, match="cannot read the reference table"):
+        read_reference(tmp_path / "missing.csv")
+
+
+def test_cli_bench_burr_reference(tmp_path, capsys) -> None:
+    from assemblyplan.cli import main
+
+    folder = _burr_folder(tmp_path)
+    ref = tmp_path / "burrtools.csv"
+    ref.write_text("file,seconds\npeg.xmpuzzle,0.5\n")
+    out = tmp_path / "burr.json"
+    args = ["bench", "burr", str(folder / "peg.xmpuzzle"), "--reference", str(ref)]
+    assert main([*args, "--json", str(out)]) == 0
+    table = capsys.readouterr().out
+    assert "| reference s |" in table and table.splitlines()[2].endswith(" | 0.5000 |")
+    (row,) = json.loads(out.read_text())["burr"]
+    assert row["reference_s"] == 0.5 and row["median_plan_s"] > 0
+    # the table of references is an input: never written over
+    assert main(["bench", "burr", str(folder), "--reference", str(ref), "--json", str(ref)]) == 2
+    assert ref.read_text() == "file,seconds\npeg.xmpuzzle,0.5\n"
+    capsys.readouterr()
+    ref.write_text("file,seconds\npeg.xmpuzzle,soon\n")
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert f"{ref}: line 2: seconds must be a number >= 0" in err and "Traceback" not in err
+    assert err.count("\n") == 1
+    assert main([*args[:3], "--repeat", "0"]) == 2
+    assert "--repeat" in capsys.readouterr().err

@@ -6,7 +6,7 @@ Problems: every example with an expected answer in ``examples/`` (planar and spa
 polygons with slanted edges, interlocked, partial), plus generated rows of squares. For each
 planner that applies (``moves``: orthogonal assemblies; ``mhanded``: planar ones):
 
-* the verdict is a :class:`~assemblyplan.plan.Verdict`; ``unknown`` carries a reason and only
+* the verdict is a :class:`~assemblyplan.plans.Verdict`; ``unknown`` carries a reason and only
   it does; every plan with a tree is verified, and the verifier accepts it again from its JSON;
 * the assembly is not changed (its fingerprint), and a second run gives the same verdict;
 * ``interlocked`` / ``partial`` name their stuck groups, and a certificate, when given, is
@@ -30,11 +30,11 @@ import pytest
 
 from assemblyplan import planners
 from assemblyplan.api import load, plan, verify
+from assemblyplan.checker import fingerprint
 from assemblyplan.errors import InputError
-from assemblyplan.plan import Plan, Verdict
 from assemblyplan.planners.moves import is_orthogonal
+from assemblyplan.plans import Plan, Verdict
 from assemblyplan.problem import Assembly, make_assembly, planar_part
-from assemblyplan.verify import fingerprint
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 TIME_LIMIT = 60.0

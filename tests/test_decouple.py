@@ -70,7 +70,7 @@ def test_one_closed_chamber_leaves_its_block_stuck():
 
 
 def test_merged_plans_keep_later_parts_still():
-    from assemblyplan.plan import PlanNode
+    from assemblyplan.plans import PlanNode
 
     one = PlanNode(
         ("C", "L"),

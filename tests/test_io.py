@@ -1,4 +1,4 @@
-"""Assembly input: format-1 JSON files and SVG drawings (DESIGN.md §4; io layer).
+"""Assembly input: format-1 JSON files and SVG drawings (``docs/formats.md``; io layer).
 
 Every bad input is an ``InputError`` whose message starts with the file and names the part and
 the fault; the same assembly written as JSON and drawn as SVG loads to the same parts; saving and

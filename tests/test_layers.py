@@ -1,4 +1,4 @@
-"""The import directions of DESIGN.md §3, checked on the source tree.
+"""The import directions of ``docs/design.md``, "The house as it stands", checked on the source tree.
 
 ``lp`` knows nothing about parts; ``verify`` never imports the planners or the constraints;
 ``io`` and ``viz`` are leaves; only ``cli`` sees everything. Top-level helper modules
@@ -18,7 +18,8 @@ SHARED = {"errors", "tolerance", "budget", "limits", "overlap", "__init__"}
 ALLOWED: dict[str, set[str]] = {
     "cli": {"*"},
     "api": {"*"},
-    "puzzles": {"api", "io", "plan", "planners", "constraints", "problem"},
+    "puzzles": {"api", "io", "plans", "planners", "constraints", "problem", "steps"},
+    "batch": {"api", "puzzles", "io", "plans", "problem"},
     "bench": {
         "api",
         "puzzles",
@@ -27,19 +28,21 @@ ALLOWED: dict[str, set[str]] = {
         "constraints",
         "geometry",
         "problem",
-        "plan",
+        "plans",
         "io",
-        "verify",
+        "checker",
     },
-    "planners": {"constraints", "lp", "plan", "problem"},
+    "planners": {"constraints", "lp", "plans", "problem"},
     "constraints": {"geometry", "lp", "problem"},
-    "verify": {"geometry", "problem", "plan"},
-    "io": {"geometry", "problem", "plan"},
-    "viz": {"geometry", "problem", "plan"},
+    "checker": {"geometry", "problem", "plans"},
+    "io": {"geometry", "problem", "plans"},
+    "viz": {"geometry", "problem", "plans", "steps"},
     "geometry": set(),
     "lp": set(),
-    "plan": {"problem"},
+    "plans": {"problem", "steps"},
+    "steps": {"plans", "problem"},
     "problem": {"geometry"},
+    "schemas": {"plans"},
 }
 
 

@@ -37,7 +37,7 @@ from assemblyplan.io.xmpuzzle import (
     separation_faults,
     separation_info,
 )
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import make_assembly, planar_part
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "formats.md"

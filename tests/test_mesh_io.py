@@ -20,6 +20,7 @@ import pytest
 trimesh = pytest.importorskip("trimesh")
 
 from assemblyplan.api import load, plan  # noqa: E402
+from assemblyplan.checker import fingerprint  # noqa: E402
 from assemblyplan.cli import main  # noqa: E402
 from assemblyplan.errors import InputError  # noqa: E402
 from assemblyplan.io import load_json, loads_json  # noqa: E402
@@ -31,7 +32,6 @@ from assemblyplan.io.mesh import (  # noqa: E402
     validate_mesh,
 )
 from assemblyplan.limits import DEFAULT_LIMITS  # noqa: E402
-from assemblyplan.verify import fingerprint  # noqa: E402
 
 CUBE_V = np.array(
     [[x, y, z] for z in (0, 1) for y in (0, 1) for x in (0, 1)], dtype=float

@@ -13,11 +13,11 @@ from hypothesis import strategies as st
 
 from assemblyplan.api import plan
 from assemblyplan.budget import Budget
+from assemblyplan.checker import verify
 from assemblyplan.constraints.mhanded import compile_mhanded
-from assemblyplan.plan import Plan, PlanNode
 from assemblyplan.planners.mhanded import plan_mhanded
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import make_assembly, planar_part
-from assemblyplan.verify import verify
 
 
 def sq(x, y, w=1.0, h=1.0):

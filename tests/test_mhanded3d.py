@@ -11,13 +11,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from assemblyplan.api import load, plan
+from assemblyplan.checker import verify
 from assemblyplan.constraints.mhanded import compile_mhanded
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones3d import allowed_cones, spatial_directions
 from assemblyplan.geometry.obstacles import obstacle_halfspaces
 from assemblyplan.planners.mhanded import plan_mhanded
 from assemblyplan.problem import make_assembly, spatial_part
-from assemblyplan.verify import verify
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -153,6 +153,55 @@ def test_random_pairs_agree_with_brute_force(seed, kind):
     check_against_brute_force(pi, pj, seed)
 
 
+def within_plane_or_line(rng, pieces_i, pieces_j, q: int):
+    """A random subspace (a plane for ``q = 1``, a line for ``q = 2``, often an axis one) and the
+    pair's directions in it, checked against brute force on directions of the subspace."""
+    Q = np.eye(3)[rng.permutation(3)[:q]] if rng.random() < 0.5 else rng.normal(size=(q, 3))
+    Q = np.linalg.qr(Q.T)[0].T
+    sd = spatial_directions(pieces_i, pieces_j, within=Q)
+    basis = np.linalg.svd(Q)[2][q:]
+    dirs = [rng.normal(size=3 - q) @ basis for _ in range(200)]
+    for A, E in sd.cones:
+        assert np.allclose(E, Q)
+        for _ in range(400):
+            v = rng.normal(size=3 - q) @ basis
+            if np.all(A @ v >= 0):
+                dirs.append(v)
+    for v in dirs:
+        v = v / np.linalg.norm(v)
+        assert sd.contains(v, 1e-9) == allowed_by_brute_force(pieces_i, pieces_j, v), (Q, v)
+    return sd
+
+
+@settings(max_examples=20)
+@given(st.integers(0, 10**6), st.sampled_from([1, 2]))
+def test_directions_within_a_subspace_agree_with_brute_force(seed, q):
+    rng = np.random.default_rng(seed)
+    pieces = []
+    for _ in range(4):
+        lo = rng.integers(0, 4, size=3)
+        pieces.append(box(*lo, *(lo + rng.integers(1, 3, size=3))))
+    from assemblyplan.geometry.polytope import intersection_volume, make_polytope
+
+    polys = [make_polytope(p) for p in pieces]
+    if any(intersection_volume(a, b) > 1e-9 for a in polys[:2] for b in polys[2:]):
+        return  # the two parts overlap
+    within_plane_or_line(rng, pieces[:2], pieces[2:], q)
+
+
+def test_a_pair_disjunctive_in_space_is_convex_in_the_horizontal_plane():
+    """A prism against a wall, with a piece of the wall's part farther along the wall: in
+    space the directions over and under that piece stay allowed (two cones), in the plane
+    z = 0 the allowed set is one cone."""
+    A = [box(0, 0, 0, 1, 1, 2)]
+    B = [box(1, 0, 0, 2, 1, 2), box(0, 3, 0, 1, 4, 2)]
+    full = check_against_brute_force(A, B)
+    assert not full.convex
+    assert full.contains([0.0, 1.0, 2.0]) and full.contains([0.0, 1.0, -2.0])
+    flat = spatial_directions(A, B, within=np.array([[0.0, 0.0, 1.0]]))
+    assert flat.convex and flat.contains([-1.0, 0.0, 0.0]) and not flat.contains([0.0, 1.0, 0.0])
+
+
 def test_allowed_cones_of_simple_cone_sets():
     x, y, z = np.eye(3)[:, None, :]
     assert allowed_cones([]) is None
@@ -179,7 +228,23 @@ def extrude(name: str, height: float = 2.0):
     return asm, make_assembly(f"{name}-extruded", 3, parts, base=asm.base)
 
 
-@pytest.mark.parametrize("name", ["stack-3", "fig3-no-separated", "fig8-four-hands"])
+EXTRUDED = [
+    "stack-3",
+    "fig3-no-separated",
+    "fig8-four-hands",
+    "fig9a-separable",
+    "fig9b-blocked",
+    "l-pocket-two-moves",
+    "ring-interlocked",
+    "vpin-2",
+    "vpin-2-two-moves",
+    "vpin-3",
+]
+"""The planar m-handed examples but scatter-20 (12 s extruded) and fig8-16-parts (an example of
+its own, ``mhanded3d-fig8-16-extruded``)."""
+
+
+@pytest.mark.parametrize("name", EXTRUDED)
 def test_extruded_planar_examples_keep_their_answers(name):
     flat, solid = extrude(name)
     p2 = plan(flat, "mhanded", min_hands=True)
@@ -189,6 +254,24 @@ def test_extruded_planar_examples_keep_their_answers(name):
         assert p3.verified is True
         assert p3.extra["min_hands"] == p2.extra["min_hands"]
         assert p3.extra["min_hands_proved"] == p2.extra["min_hands_proved"]
+
+
+@pytest.mark.parametrize("name", ["fig9b-blocked", "vpin-2-two-moves"])
+def test_extruded_interlocked_examples_are_certified_within_the_plane(name):
+    """Between the base's plates every velocity is horizontal: the pairs after the base's are
+    compiled in the plane z = 0, and the certificate says so (its ``within`` list), which the
+    checker re-derives from the plates' equalities."""
+    flat, solid = extrude(name)
+    assert plan(flat, "mhanded").verdict == "interlocked"
+    p = plan(solid, "mhanded")
+    assert p.verdict == "interlocked"
+    group = p.certificate["groups"][0]
+    assert group["within"] and all(len(w["rows"]) >= 1 for w in group["within"])
+    assert verify(solid, p).certified is True
+    from assemblyplan.checker.mhanded_certificate import check_bounded_cells
+
+    forged = {**group, "within": [{**group["within"][0], "rows": [[1.0, 0.0, 0.0]]}]}
+    assert any("does not follow" in f for f in check_bounded_cells(solid, forged))
 
 
 def separated_polyhedra(seed: int, n: int):

@@ -17,15 +17,15 @@ import pytest
 
 from assemblyplan.api import load, plan
 from assemblyplan.budget import Budget
+from assemblyplan.checker import verify
+from assemblyplan.checker.mhanded_certificate import check_bounded_cells
 from assemblyplan.constraints.mhanded import compile_mhanded
 from assemblyplan.lp.highs import default_backend
-from assemblyplan.plan import Plan
 from assemblyplan.planners import mhanded as mh
 from assemblyplan.planners.mhanded import plan_mhanded, stiemke_multipliers
+from assemblyplan.plans import Plan
 from assemblyplan.problem import Assembly, make_assembly, planar_part, spatial_part
 from assemblyplan.tolerance import Tolerance
-from assemblyplan.verify import verify
-from assemblyplan.verify.mhanded_certificate import check_bounded_cells
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 INTERLOCKED = ["ring-interlocked", "fig9b-blocked", "l-pocket-two-moves", "maze-three-turns"]
@@ -380,7 +380,7 @@ def test_the_check_does_not_depend_on_scale_or_placement():
 
 
 def test_rows_of_deficient_rank_fail():
-    from assemblyplan.verify.mhanded_certificate import _leaf_fault
+    from assemblyplan.checker.mhanded_certificate import _leaf_fault
 
     A = np.array([[1.0, 0.0], [-1.0, 0.0]])  # a strip: the line x = 0 is left
     evidence = {"multipliers": [1.0, 1.0]}

@@ -1,7 +1,7 @@
 """The group-move search's ``closed_moves`` certificate and its independent checker.
 
 The search answers ``interlocked`` with the closed set of configurations it reached;
-:func:`assemblyplan.verify.moves_certificate.check_closed_moves` re-expands every one of them
+:func:`assemblyplan.checker.moves_certificate.check_closed_moves` re-expands every one of them
 from the assembly's boxes alone. The cases: sets that hold (3D cage, planar frame, floats,
 a decimal lattice), sets with a configuration taken away (not closed), sets checked against an
 assembly with a wall removed (escape), forged sets (overlap, base moved, start missing, too
@@ -19,13 +19,13 @@ from typing import Any
 import pytest
 
 from assemblyplan.budget import Budget
+from assemblyplan.checker.moves_certificate import check_closed_moves
 from assemblyplan.constraints.translational import compile_translational
 from assemblyplan.planners import moves
 from assemblyplan.planners.moves import search_moves
 from assemblyplan.problem import Assembly, make_assembly, planar_part, spatial_part
-from assemblyplan.verify.moves_certificate import check_closed_moves
 
-CHECKER = Path(moves.__file__).parents[1] / "verify" / "moves_certificate.py"
+CHECKER = Path(moves.__file__).parents[1] / "checker" / "moves_certificate.py"
 
 # a shell of side 4 around a cavity [1, 3]^3, open (the window) on the +x side
 SHELL = [
@@ -330,7 +330,7 @@ def test_the_checker_imports_no_planner() -> None:
             found.add(node.module)
     allowed_own = {
         "assemblyplan.problem",
-        "assemblyplan.plan",
+        "assemblyplan.plans",
         "assemblyplan.tolerance",
         "assemblyplan.errors",
     }

@@ -6,11 +6,11 @@ from __future__ import annotations
 import pytest
 
 from assemblyplan.api import plan
+from assemblyplan.checker import verify
 from assemblyplan.errors import InputError
 from assemblyplan.overlap import Overlap
-from assemblyplan.plan import Plan, PlanNode, Verdict
+from assemblyplan.plans import Plan, PlanNode, Verdict
 from assemblyplan.problem import make_assembly, planar_part, spatial_part
-from assemblyplan.verify import verify
 
 
 def box2(name, x0, y0, x1, y1):

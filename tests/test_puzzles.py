@@ -97,7 +97,7 @@ def test_cli_plans_every_solution_and_exports(puzzle_file, tmp_path, capsys):
     out = tmp_path / "ours.xmpuzzle"
     assert main(["plan", str(puzzle_file), "--export", str(out)]) == 0
     text = capsys.readouterr().out
-    assert "level 1 (first separation 1 moves)" in text and "stored level 1 " in text
+    assert "level 1 (first separation 1 move)" in text and "stored level 1 (1 move)" in text
     assert "no more moves" in text
     assert f"wrote {out}" in text
     again = read_xmpuzzle(out)

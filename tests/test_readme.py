@@ -14,7 +14,8 @@ def test_readme_starts_with_the_two_commands():
     assert "make run" in head and "make test" in head
 
 
-def test_readme_python_blocks_run(capsys):
+def test_readme_python_blocks_run(capsys, monkeypatch):
+    monkeypatch.chdir(README.parent)  # the examples name files of the repository
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
     assert blocks, "README.md shows no Python example"
     for block in blocks:

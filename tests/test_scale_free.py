@@ -1,7 +1,7 @@
 """Verification and planning do not depend on scale, placement or far-away parts (issue 12).
 
 The verifier decides every overlap, sweep and escape per pair of parts, with thresholds relative
-to the two parts (``verify/thresholds.py``); the planners normalise by the largest part's size,
+to the two parts (``checker/thresholds.py``); the planners normalise by the largest part's size,
 not by the assembly's extent (``constraints/translational.py``, ``normalisation``). So:
 
 - the failing cases of the issue fail: two identical squares (or unit cubes) with a part 10^6
@@ -32,10 +32,10 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from assemblyplan.api import plan as make_plan
+from assemblyplan.checker import VerifyReport, fingerprint, verify
 from assemblyplan.io import loads_json
-from assemblyplan.plan import Plan, PlanNode, Verdict
+from assemblyplan.plans import Plan, PlanNode, Verdict
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part, spatial_part
-from assemblyplan.verify import VerifyReport, fingerprint, verify
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 FAR = 1e6

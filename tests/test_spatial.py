@@ -1,6 +1,6 @@
 """Spatial parts: convex polytopes, their intersection volume, 3D assemblies and 3D JSON files.
 
-DESIGN.md §2 (parts are unions of convex pieces), §4 (assembly files); paper §4.1, §4.3.1.
+Parts are unions of convex pieces; assembly files as in ``docs/formats.md``; paper §4.1, §4.3.1.
 Polytopes are checked against qhull's own hull (scipy) and intersection volumes against an
 independent half-space intersection (scipy's ``HalfspaceIntersection`` from an LP interior point).
 """

@@ -153,7 +153,7 @@ def test_l_pocket_needs_two_moves_and_the_plan_verifies():
     asm = make_assembly("l", 2, [planar_part("F", L_FRAME), planar_part("B", sq(1, 1))])
     p = plan(asm)
     assert p.verdict == "disassemblable" and p.verified
-    assert p.extra["moves"] == 1  # one waypoint move (right), then the escape (up)
+    assert p.extra["moves"] == 2  # one waypoint move (right), then the move out (up)
     last = p.tree.path[-1]["B"]
     assert last[0] == pytest.approx(1.0) and abs(last[1]) < 1e-9
     assert p.tree.escape["B"][1] > 0
@@ -201,8 +201,8 @@ def test_engines_agree_on_the_examples():
         b = plan(asm, "moves")
         assert a.verdict == b.verdict, name
         assert a.verified == b.verified
-    # the moves are the fewest: three turns in the maze
-    assert plan(load(str(MAZE)), "moves").extra["moves"] == 3
+    # the moves are the fewest: three turns in the maze, then the move out
+    assert plan(load(str(MAZE)), "moves").extra["moves"] == 4
 
 
 def test_offsets_map_back_to_user_units():
@@ -312,3 +312,30 @@ def test_voxel_puzzles_first_separation_with_burrtools_move_count(path):
     r = search_moves(system, budget=Budget(30))
     assert r.verdict == "disassemblable"
     assert r.stats["moves"] + 1 == expected["burr_moves"]
+
+
+def test_a_certificate_of_the_cell_alone_is_no_proof_that_it_misses_an_obstacle(
+    monkeypatch: pytest.MonkeyPatch,
+):
+    """Multipliers that prove a cell's own rows empty (in exact arithmetic, rows of different
+    obstacles a round-off apart) say nothing of the obstacle: the answer is "meets" (the cell is
+    then branched over the obstacle's facets), and nothing is kept for later cells. Kept, such a
+    certificate once left a tab out of every later cell of fig8-16-parts, and the verifier
+    refused the plan."""
+    from assemblyplan.constraints.cells import LPCells, make_oracle
+
+    sq = lambda x, y: [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]  # noqa: E731
+    asm = make_assembly("two", 2, [planar_part("A", sq(0, 0)), planar_part("B", sq(1, 0))])
+    system = compile_translational(asm)
+    oracle = make_oracle(system, "lp")
+    assert isinstance(oracle, LPCells)
+    ob = system.obstacles[0]
+    A, b = np.eye(system.d)[:1], np.zeros(1)
+    cell_only = np.concatenate([[1.0], np.zeros(len(ob.rhs))])  # nothing on the obstacle
+    monkeypatch.setattr(oracle, "_certified", lambda A2, b2: (None, cell_only))
+    assert oracle.meets_interior(A, b, ob) is True
+    assert not oracle.memo._supports.get(ob.id)
+    with_obstacle = np.concatenate([[1.0], np.ones(len(ob.rhs))])
+    monkeypatch.setattr(oracle, "_certified", lambda A2, b2: (None, with_obstacle))
+    assert oracle.meets_interior(A, b, ob) is False
+    assert oracle.memo._supports.get(ob.id)

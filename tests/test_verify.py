@@ -1,4 +1,4 @@
-"""The independent plan verifier (DESIGN.md §6) on hand-built planar assemblies and plans."""
+"""The independent plan verifier on hand-built planar assemblies and plans."""
 
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.checker import VerifyReport, clear_time, part_triangles, verify
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
-from assemblyplan.verify import VerifyReport, clear_time, part_triangles, verify
 
 Vec = tuple[float, float]
 

@@ -1,4 +1,4 @@
-"""The independent plan verifier (DESIGN.md §6) on hand-built spatial assemblies and plans.
+"""The independent plan verifier on hand-built spatial assemblies and plans.
 
 The 3D path shares the plan semantics, structural checks and report with the planar one
 (``tests/test_verify.py``); here: the swept-volume separating-axis test on boxes, pegs, shells and
@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.checker import VerifyReport, VerifyTolerance, swept_depth, verify
+from assemblyplan.checker import spatial as spatial_kernel
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part
-from assemblyplan.verify import VerifyReport, VerifyTolerance, swept_depth, verify
-from assemblyplan.verify import spatial as spatial_kernel
 
 Vec = tuple[float, float, float]
 ZERO: Vec = (0.0, 0.0, 0.0)

@@ -1,4 +1,4 @@
-"""The verifier's membership checks and negative claims (DESIGN.md §4, §6).
+"""The verifier's membership checks and negative claims (``docs/formats.md``, "Plan files").
 
 A plan belongs to one assembly (its fingerprint, its part names); the verdicts ``interlocked``
 and ``partial`` claim that some parts cannot be separated, which only a certificate re-checks.
@@ -15,11 +15,11 @@ from typing import Any
 import numpy as np
 import pytest
 
+from assemblyplan.checker import VerifyReport, fingerprint, verify
 from assemblyplan.io.assembly_json import dump_json, loads_json
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import Assembly, Part, make_assembly, planar_part, spatial_part
 from assemblyplan.tolerance import Tolerance
-from assemblyplan.verify import VerifyReport, fingerprint, verify
 
 Vec = tuple[float, ...]
 
@@ -249,9 +249,9 @@ def fake_checker(monkeypatch: pytest.MonkeyPatch) -> list[Mapping[str, Any]]:
         seen.append(group)
         return ["configuration 0: parts (C) escape along +y"] if group.get("bad") else []
 
-    module = types.ModuleType("assemblyplan.verify.moves_certificate")
+    module = types.ModuleType("assemblyplan.checker.moves_certificate")
     module.check_closed_moves = check_closed_moves  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "assemblyplan.verify.moves_certificate", module)
+    monkeypatch.setitem(sys.modules, "assemblyplan.checker.moves_certificate", module)
     return seen
 
 

@@ -1,4 +1,4 @@
-"""The verifier's surface cross-check (``assemblyplan.verify.surface``, DESIGN.md §2b, §6).
+"""The verifier's surface cross-check (``assemblyplan.checker.surface``).
 
 Mesh parts keep their closed triangle surface beside their convex pieces; the verifier sweeps
 the surfaces as well, so a plan that the pieces accept but that moves a part through a region
@@ -19,12 +19,12 @@ import pytest
 from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
+from assemblyplan.checker import VerifyTolerance, surface_depth, swept_triangle_depths, verify
+from assemblyplan.checker.spatial import SpatialGeometry
+from assemblyplan.checker.surface import SurfaceGeometry
 from assemblyplan.overlap import Overlap
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import Assembly, Part, Surface, make_assembly, spatial_part
-from assemblyplan.verify import VerifyTolerance, surface_depth, swept_triangle_depths, verify
-from assemblyplan.verify.spatial import SpatialGeometry
-from assemblyplan.verify.surface import SurfaceGeometry
 
 FloatArray = NDArray[np.float64]
 Vec = tuple[float, float, float]
@@ -190,7 +190,7 @@ def test_a_mesh_example_with_pieces_left_out_is_caught() -> None:
 
 
 def test_the_pieces_still_catch_what_the_surfaces_cannot() -> None:
-    """A cube put exactly into another (same footprint): no triangles cross (DESIGN.md §2b),
+    """A cube put exactly into another (same footprint): no triangles cross ,
     the pieces overlap."""
     under = mesh_box("under", [0, 0, 0], [1, 1, 1])
     over = mesh_box("over", [0, 0, 1], [1, 1, 2])

@@ -15,9 +15,11 @@ import numpy as np
 import pytest
 
 from assemblyplan.errors import InputError
-from assemblyplan.plan import Plan, PlanNode
+from assemblyplan.plans import Plan, PlanNode
 from assemblyplan.problem import Assembly, Part, make_assembly
 from assemblyplan.viz import animate, draw_assembly
+from assemblyplan.viz.draw3d import VIEW, picture_plane, screen_axes
+from assemblyplan.viz.layout import layout
 from assemblyplan.viz.solids import solid
 from assemblyplan.viz.timeline import ESCAPE_MARGIN, build_segments, make_timeline
 
@@ -28,6 +30,25 @@ ImageSequence = pytest.importorskip("PIL.ImageSequence")
 DPI = 30
 Z = (0.0, 0.0, 0.0)
 NAMES = ("box", "peg", "side")
+TRIAD = ["x", "y", "z"]
+
+
+@pytest.fixture
+def figures(monkeypatch):
+    """Every figure that :func:`animate` makes, in order."""
+    import importlib
+
+    module = importlib.import_module("assemblyplan.viz.animate")  # the package names a function
+    made = []
+    real = module.new_figure
+
+    def recording(*args):
+        fig = real(*args)
+        made.append(fig)
+        return fig
+
+    monkeypatch.setattr(module, "new_figure", recording)
+    return made
 
 
 def block(lo, hi):
@@ -101,9 +122,9 @@ def test_storyboard_is_a_png(tmp_path):
     assert (pixels.min(axis=2) < 128).mean() > 0.005, "the panels should show dark edges"
     keys = make_timeline(assembly(), hand_plan(), fps=20, seconds=4).key_frames()
     assert [k.label for k in keys] == [
-        "step 1/3: move peg",
+        "step 1/3: move peg +z",
         "step 2/3: separate box+side | peg",
-        "step 3/3: box+side: separate box | side",
+        "step 3/3: separate box | side",  # the box keeps the base: played in place
         "end",
     ]
     assert keys[2].faded == {"peg"} and not keys[-1].faded and not keys[-1].arrows
@@ -142,19 +163,19 @@ def test_faces_are_the_boundary_of_the_union():
 def test_motion_is_continuous_and_escapes_clear_in_3d():
     asm = assembly()
     segments = build_segments(asm, hand_plan())
-    assert [s.kind for s in segments] == ["move", "escape", "escape"]
+    assert [s.kind for s in segments] == ["move", "escape", "park", "escape", "park"]
     for before, after in itertools.pairwise(segments):
         for name in asm.names:
             np.testing.assert_allclose(after.start[name], before.end[name])
     for s in segments:
         np.testing.assert_allclose(s.end["box"], 0.0)  # the base never moves
     margin = ESCAPE_MARGIN * asm.scale
-    for escape, (a, b) in [(segments[1], ("box", "peg")), (segments[2], ("box", "side"))]:
+    for escape, (a, b) in [(segments[1], ("box", "peg")), (segments[3], ("box", "side"))]:
         lo_a, hi_a = asm.part(a).bounds + escape.end[a]
         lo_b, hi_b = asm.part(b).bounds + escape.end[b]
         gap = np.maximum(lo_b - hi_a, lo_a - hi_b)
         assert gap.max() >= margin - 1e-9, (a, b, gap)
-    assert segments[1].end["peg"][2] > 1.5 and segments[2].end["side"][0] > 0
+    assert segments[1].end["peg"][2] > 1.5 and segments[3].end["side"][0] > 0
     tl = make_timeline(asm, hand_plan(), fps=10, seconds=2)
     arrows = tl.start_frame().arrows
     assert [group for group, _ in arrows] == [("peg",)]
@@ -165,7 +186,7 @@ def test_draw_assembly_in_3d(tmp_path):
     asm = assembly()
     ax = draw_assembly(asm, offsets={"peg": (0.0, 0.0, 4.0)}, faded=["side"], view=(30, -50))
     assert ax.name == "3d" and (ax.elev, ax.azim) == (30.0, -50.0)
-    assert sorted(t.get_text() for t in ax.texts) == ["box (base)", "peg", "side"]
+    assert sorted(t.get_text() for t in ax.texts) == ["box (base)", "peg", "side", *TRIAD]
     assert np.ptp(ax.get_zlim()) >= 6.0  # the lifted peg's height is in view
     ax.figure.savefig(tmp_path / "snap.png", dpi=DPI)
     with Image.open(tmp_path / "snap.png") as im:
@@ -194,3 +215,99 @@ def test_mp4(tmp_path):
         pytest.skip("ffmpeg is not installed")
     out = animate(assembly(), hand_plan(), tmp_path / "cavity.mp4", fps=5, seconds=1, dpi=DPI)
     assert out.stat().st_size > 0
+
+
+# -- the axis triad, the base held fixed, removed parts apart on the screen ------------------
+
+
+def triad_arms(ax):
+    """The triad's letters and the direction of its arms on the screen, ``{letter: (dx, dy)}``."""
+    letters = [t for t in ax.texts if t.get_text() in TRIAD]
+    arms = {}
+    for text, line in zip(letters, ax.lines[: len(letters)], strict=True):
+        (x0, y0), (x1, y1) = ax.transAxes.transform(line.get_xydata())
+        arms[text.get_text()] = np.array([x1 - x0, y1 - y0])
+    return arms
+
+
+@pytest.mark.parametrize("suffix", [".png", ".gif"])
+def test_every_3d_picture_has_an_axis_triad(tmp_path, figures, suffix):
+    animate(assembly(), hand_plan(), tmp_path / f"cavity{suffix}", fps=5, seconds=1, dpi=DPI)
+    (fig,) = figures
+    assert fig.axes
+    right, up = screen_axes(VIEW)
+    for ax in fig.axes:
+        arms = triad_arms(ax)
+        assert sorted(arms) == TRIAD
+        for k, letter in enumerate(TRIAD):  # each arm as the camera sees that axis
+            expected = np.array([right[k], up[k]])
+            seen = arms[letter] / np.linalg.norm(arms[letter])
+            np.testing.assert_allclose(seen, expected / np.linalg.norm(expected), atol=1e-6)
+    ax = draw_assembly(assembly(), view=(60, 20))
+    assert sorted(triad_arms(ax)) == TRIAD
+
+
+def test_the_base_stays_fixed_in_3d(tmp_path):
+    asm = assembly()
+    moving_base = {"box": (0.0, 0.0, -1.0), "peg": Z, "side": (0.0, 0.0, -1.0)}
+    child = PlanNode(("box", "side"), ({"box": Z, "side": Z},), {"box": (-1.0, 0, 0), "side": Z})
+    plan = Plan(
+        "disassemblable", PlanNode(NAMES, (dict.fromkeys(NAMES, Z),), moving_base, (child,))
+    )
+    tl = make_timeline(asm, plan, fps=10, seconds=2)
+    for frame in [*tl.frames(), *tl.key_frames()]:
+        np.testing.assert_array_equal(frame.offsets["box"], 0.0)
+    ends = [s.end for s in tl.segments if s.kind == "escape"]
+    assert ends[0]["peg"][2] > 0 and ends[1]["side"][0] > 0  # the others leave it instead
+
+
+def pegs(n, width=1.0):
+    """A slab with ``n`` pegs on it, all lifted off at once (one-shot, m-handed style)."""
+    slab = Part("slab", 3, (block((0, 0, 0), (2 * n, 2, 1)),))
+    parts = [slab] + [
+        Part(f"p{i}", 3, (block((2 * i, 0.5, 1), (2 * i + width, 1.5, 3)),)) for i in range(n)
+    ]
+    asm = make_assembly("pegs", 3, parts)
+    names = tuple(asm.names)
+    escape = {"slab": Z, **{f"p{i}": (0.1 * i, 0.0, 1.0) for i in range(n)}}
+    return asm, Plan("disassemblable", PlanNode(names, (dict.fromkeys(names, Z),), escape))
+
+
+def test_parts_put_aside_do_not_overlap_as_the_camera_sees_them():
+    asm, plan = pegs(8)
+    for view in (VIEW, (40.0, 30.0), (70.0, -120.0)):
+        right_up = screen_axes(view)
+        lay = layout(
+            plan, {p.name: p.bounds for p in asm.parts}, asm.base,
+            plane=picture_plane(view), screen=right_up,
+        )  # fmt: skip
+        assert len(lay.removals) == 8
+        rects = []
+        for box in [lay.centre] + [r.box for r in lay.removals]:
+            corners = np.array([[x, y, z] for x in box[:, 0] for y in box[:, 1] for z in box[:, 2]])
+            seen = corners @ right_up.T
+            rects.append((seen.min(axis=0), seen.max(axis=0)))
+        for (lo_a, hi_a), (lo_b, hi_b) in itertools.combinations(rects, 2):
+            assert np.any(lo_a >= hi_b - 1e-9) or np.any(lo_b >= hi_a - 1e-9), view
+
+
+def test_labels_put_aside_do_not_overlap_in_3d(tmp_path, figures):
+    from mpl_toolkits.mplot3d import proj3d
+
+    asm, plan = pegs(12, 0.2)  # thin pegs: their labels are wider than they are
+    animate(asm, plan, tmp_path / "pegs.png", dpi=60)
+    (fig,) = figures
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    end = fig.axes[-1]  # every peg put aside
+    boxes = {}
+    for text in end.texts:
+        if text.get_text() in TRIAD:
+            continue
+        xs, ys, _ = proj3d.proj_transform(*text.get_position_3d(), end.M)  # as drawn
+        centre = text.get_transform().transform((float(xs), float(ys)))
+        size = text.get_window_extent(renderer).size
+        boxes[text.get_text()] = (centre - size / 2, centre + size / 2)
+    assert len(boxes) == 13
+    for (a, (lo_a, hi_a)), (b, (lo_b, hi_b)) in itertools.combinations(boxes.items(), 2):
+        assert np.any(lo_a >= hi_b) or np.any(lo_b >= hi_a), (a, b)

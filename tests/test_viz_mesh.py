@@ -322,7 +322,7 @@ def test_water_level():
 
 def test_animate_checks_its_budget(tmp_path):
     from assemblyplan.errors import InputError
-    from assemblyplan.plan import Plan
+    from assemblyplan.plans import Plan
     from assemblyplan.viz import animate
 
     v, f = box_surface((0, 0, 0), (1, 1, 1), 1)
@@ -394,3 +394,28 @@ def test_a_mesh_example_draws_as_its_pieces_did():
         assert drawn.volume == pytest.approx(pieces.volume)
         assert np.allclose(face_points(drawn).min(0), face_points(pieces).min(0))
         assert np.allclose(face_points(drawn).max(0), face_points(pieces).max(0))
+
+
+def test_a_mesh_storyboard_keeps_the_base_and_shows_the_axes(rs232_plan, tmp_path, monkeypatch):
+    import importlib
+
+    from assemblyplan.io import load
+    from assemblyplan.io.plan_file import load_plan
+    from assemblyplan.viz.timeline import make_timeline
+
+    module = importlib.import_module("assemblyplan.viz.animate")  # the package names a function
+    made = []
+    real = module.new_figure
+    monkeypatch.setattr(module, "new_figure", lambda *a: made.append(real(*a)) or made[-1])
+    out = tmp_path / "rs232.png"
+    args = ["animate", str(EXAMPLES / "rs232.json"), str(rs232_plan), "-o", str(out)]
+    assert main(args) == 0 and out.is_file()
+    (fig,) = made
+    assert fig.axes
+    for ax in fig.axes:  # every panel has the triad
+        assert {"x", "y", "z"} <= {t.get_text() for t in ax.texts}
+    asm = load(EXAMPLES / "rs232.json")
+    tl = make_timeline(asm, load_plan(rs232_plan), fps=10, seconds=2)
+    for frame in [*tl.frames(), *tl.key_frames()]:
+        np.testing.assert_array_equal(frame.offsets[asm.base], 0.0)
+    assert any(np.any(f.offsets[n]) for f in tl.frames() for n in asm.names if n != asm.base)

@@ -37,7 +37,7 @@ from assemblyplan.io.xmpuzzle import (
     voxel_boxes,
     write_xmpuzzle,
 )
-from assemblyplan.plan import PlanNode
+from assemblyplan.plans import PlanNode
 
 SHARED = Path("/work/shared")
 ORIENTATION_JSON = SHARED / "formats" / "burrtools-orientations.json"

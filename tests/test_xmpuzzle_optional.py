@@ -196,7 +196,7 @@ def test_bench_burr_lists_every_file_a_broken_one_with_its_error(tmp_path, capsy
     assert "| b-info.xmpuzzle | 0 | 2 | 1 | disassemblable 1, failed 1 |" in table[3]
     assert table[4].startswith("| b-info.xmpuzzle | 0 | - | solution 1 | FAILED: ")
     assert table[5].startswith("| c-broken.xmpuzzle | - | - | - | FAILED: ")
-    assert all(line.count(" | ") == 8 for line in table[2:])  # every row has the 9 columns
+    assert all(line.count(" | ") == 10 for line in table[2:])  # every row has the 11 columns
     # the command prints the whole table too
     main(["bench", "burr", str(folder)])
     out = capsys.readouterr().out

@@ -1151,7 +1151,7 @@ size plus 2 on every side, at most 500000 states; no search here came near eithe
 `states_explored` is the number of distinct states at most `burr_moves - 1` moves from the
 start (all the BFS levels searched, so it does not depend on the order of expansion).
 
-The counting was checked on the three BurrTools files in `../shared/data/burr/`
+The counting was checked on three BurrTools sample files (not in the repository)
 (`make_voxel.py --check FILE`): AlPackino 1 move, CubeInCage 4, PelikanBurr 98 (the comment in
 that file says "It takes 98 moves to get the first piece out of the box"), each equal to the
 stored separation's `states - 1`.

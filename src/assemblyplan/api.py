@@ -1,4 +1,4 @@
-"""The Python front door: ``load``, ``plan``, ``verify`` (DESIGN.md §4).
+"""The Python front door: ``load``, ``plan``, ``verify``.
 
 :func:`plan` makes one :class:`~assemblyplan.budget.Budget` (or takes the caller's), compiles
 the assembly once (:class:`~assemblyplan.planners.base.Problem`), runs the planner chosen by
@@ -31,11 +31,11 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
-from assemblyplan import planners
+import assemblyplan.planners as planners
 from assemblyplan.budget import Budget
 from assemblyplan.errors import InputError, VerificationError
-from assemblyplan.plan import Plan, PlanNode, Verdict
 from assemblyplan.planners.base import Solve
+from assemblyplan.plans import Plan, PlanNode, Verdict
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -108,8 +108,8 @@ def load(
 
 
 def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> Any:
-    """Check a plan with the independent verifier (:func:`assemblyplan.verify.verify`)."""
-    from assemblyplan.verify import verify as _verify
+    """Check a plan with the independent verifier (:func:`assemblyplan.checker.verify`)."""
+    from assemblyplan.checker import verify as _verify
 
     return _verify(assembly, plan, tol=tol)
 
@@ -272,7 +272,7 @@ nothing to take apart')
 
 def _identity(assembly: Assembly) -> dict[str, Any]:
     """Which assembly a plan belongs to (checked by the verifier)."""
-    from assemblyplan.verify import fingerprint
+    from assemblyplan.checker import fingerprint
 
     return {
         "name": assembly.name,

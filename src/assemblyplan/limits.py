@@ -1,7 +1,7 @@
-"""Limits on what is read: sizes, counts, digits, nesting, depths (issue 12; ``docs/formats.md``).
+"""Limits on what is read: sizes, counts, digits, nesting, depths (``docs/formats.md``).
 
 A shared module (like :mod:`assemblyplan.tolerance`): the loaders of :mod:`assemblyplan.io`
-and the plan files of :mod:`assemblyplan.plan` take ``limits: Limits = DEFAULT_LIMITS``; a file
+and the plan files of :mod:`assemblyplan.plans` take ``limits: Limits = DEFAULT_LIMITS``; a file
 beyond a limit is refused before the work it would cause, with a one-line
 :class:`~assemblyplan.errors.InputError` naming the file, the part or field, what was too large
 and the limit (by its field name, so that it can be raised with :func:`dataclasses.replace`).

@@ -1,4 +1,4 @@
-"""Parts and assemblies: validated, immutable values (DESIGN.md §2, §4).
+"""Parts and assemblies: validated, immutable values (the assembly files of ``docs/formats.md``).
 
 A :class:`Part` is a union of convex pieces (``(m, D)`` vertex arrays; in the plane ccw convex
 polygons, in space the corners of convex polytopes) and, for planar parts, the polygons it was
@@ -79,7 +79,7 @@ __all__ = ["Assembly", "Part", "Surface", "make_assembly", "planar_part", "spati
 FloatArray = NDArray[np.float64]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Surface:
     """A closed, outward-oriented triangle surface in a part's frame (a mesh part's boundary).
 
@@ -105,6 +105,11 @@ class Surface:
     faces: NDArray[np.intp]
     owners: tuple[str, ...] = ()
 
+    def __repr__(self) -> str:
+        """``Surface(4 vertices, 4 triangles)``: counts, not arrays."""
+        v, f = len(self.vertices), len(self.faces)
+        return f"Surface({_count(v, 'vertex', 'vertices')}, {_count(f, 'triangle')})"
+
     @staticmethod
     def of(vertices: Any, faces: Any, owners: Sequence[str] = ()) -> Surface:
         """A surface from array-likes (copied, read-only)."""
@@ -124,7 +129,7 @@ class Surface:
         return self.owners[triangle] if self.owners else default
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Part:
     """A rigid part: a union of convex pieces.
 
@@ -144,6 +149,13 @@ class Part:
     surface : Surface or None
         The closed triangle surface the part was read from (a mesh part), kept beside its
         pieces so that checks need not trust the decomposition; ``None`` otherwise.
+
+    Examples
+    --------
+    >>> planar_part("block", [[1, 1], [2, 1], [2, 2], [1, 2]])
+    Part('block', 2D, 1 piece, bounds (1, 1)-(2, 2))
+    >>> spatial_part("peg", boxes=[[1, 1, 0, 2, 2, 3], [0, 0, 3, 3, 3, 4]])
+    Part('peg', 3D, 2 pieces, bounds (0, 0, 0)-(3, 3, 4))
     """
 
     name: str
@@ -152,6 +164,18 @@ class Part:
     polygons: tuple[PolygonWithHoles, ...] = ()
     owners: tuple[str, ...] = ()
     surface: Surface | None = None
+
+    def __repr__(self) -> str:
+        """The name, the dimension, the pieces counted and the bounding box."""
+        out = f"Part({self.name!r}, {self.dimension}D, {_count(len(self.pieces), 'piece')}"
+        if self.surface is not None:
+            out += f", mesh of {_count(len(self.surface.faces), 'triangle')}"
+        if self.owners:
+            out += f", holding {', '.join(dict.fromkeys(self.owners))}"
+        if not self.pieces:
+            return out + ")"
+        lo, hi = (_point(c) for c in self.bounds)
+        return f"{out}, bounds {lo}-{hi})"
 
     def owner(self, piece: int) -> str:
         """The part piece ``piece`` came from (this part, unless parts were held as one)."""
@@ -220,6 +244,19 @@ class Part:
         return f
 
 
+_SHOWN = 8  # part names an assembly's repr lists
+
+
+def _count(n: int, word: str, words: str | None = None) -> str:
+    """``1 piece``, ``2 pieces``."""
+    return f"{n} {word if n == 1 else (words or word + 's')}"
+
+
+def _point(coords: Any) -> str:
+    """``(1, 2.5)``: a corner, in short form."""
+    return "(" + ", ".join(f"{float(x):g}" for x in coords) + ")"
+
+
 def _held_surface(parts: Sequence[Part]) -> Surface | None:
     """The surfaces of parts held as one, each triangle owned by its part (``None`` unless
     every part has one)."""
@@ -239,7 +276,7 @@ def _held_surface(parts: Sequence[Part]) -> Surface | None:
     )
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Assembly:
     """Parts in their initial placement (offsets 0), with the base held fixed.
 
@@ -256,6 +293,13 @@ class Assembly:
         Where the assembly came from (a file path, or "" when built in code).
     overlap : Overlap
         The interpenetration allowed per pair of parts (paper §6; none by default).
+
+    Examples
+    --------
+    >>> frame = planar_part("frame", [[0, 0], [3, 0], [3, 1], [0, 1]])
+    >>> block = planar_part("block", [[1, 1], [2, 1], [2, 2], [1, 2]])
+    >>> make_assembly("maze", 2, [frame, block])
+    Assembly('maze', 2D, 2 parts: frame (base), block)
     """
 
     name: str
@@ -266,6 +310,20 @@ class Assembly:
     source: str = ""
     _index: dict[str, int] = field(default_factory=dict, repr=False)
     overlap: Overlap = NO_OVERLAP
+
+    def __repr__(self) -> str:
+        """The name, the dimension and the parts (the first few, the base marked)."""
+        shown = [f"{n} (base)" if n == self.base else n for n in self.names[:_SHOWN]]
+        if len(self.parts) > _SHOWN:
+            shown.append(f"... {len(self.parts) - _SHOWN} more")
+        out = f"Assembly({self.name!r}, {self.dimension}D, {_count(len(self.parts), 'part')}"
+        if shown:
+            out += ": " + ", ".join(shown)
+        if self.groups:
+            out += f"; {_count(len(self.groups), 'group')} that may stay together"
+        if self.overlap.nonzero:
+            out += "; overlap allowed"
+        return out + ")"
 
     def eps(self, i: int, a: int, j: int, b: int) -> float:
         """The depth piece ``a`` of part ``i`` may enter piece ``b`` of part ``j`` by (file

@@ -9,7 +9,9 @@ has the plan verified (:func:`assemblyplan.api.plan` never returns an unverified
 rewrites it as a BurrTools separation tree, which gives the numbers BurrTools users know:
 
 * ``moves``: the moves of our first separation in BurrTools' sense (one group sliding along one
-  axis is one move; the removing move counts), the first number of the level string;
+  axis is one move; the removing move counts), the first number of the level string: the count
+  of :meth:`~assemblyplan.plans.PlanNode.moves`, the one count of the text summary and of the
+  plan's ``moves`` too;
 * ``level``: BurrTools' level string of our whole plan (``"4.9.3"``);
 * ``stored_moves`` / ``stored_level``: the same of the stored separation, when there is one, and
   ``within_stored``: whether our first separation needs no more moves than the stored one
@@ -61,9 +63,10 @@ from assemblyplan.io.xmpuzzle import (
     solution_assembly,
     unplaced_pieces,
 )
-from assemblyplan.plan import Plan
 from assemblyplan.planners.moves import is_orthogonal, search_moves
+from assemblyplan.plans import Plan
 from assemblyplan.problem import Assembly
+from assemblyplan.steps import count_moves
 
 __all__ = [
     "PuzzleFault",
@@ -90,7 +93,9 @@ class PuzzleResult:
         Our plan as BurrTools' separation tree (``None`` when the plan has no motion, or moves
         that are not whole-voxel group moves along the axes).
     moves : int or None
-        BurrTools moves of our first separation (``separation``'s root states - 1).
+        BurrTools moves of our first separation (:meth:`~assemblyplan.plans.PlanNode.moves` of
+        the plan's root, equal to ``separation``'s root states - 1), when ``separation`` is
+        not ``None``.
     level : str or None
         BurrTools' level string of our plan.
     stored_moves, stored_level : int or str or None
@@ -250,14 +255,15 @@ def plan_solution(
         if is_orthogonal(system):
             r = search_moves(system, budget=budget)
             if r.verdict == "disassemblable":
-                fewest_moves = len(r.path)  # the moves before the escape, and the escape
+                # the configurations after each move start with the first: then the escape
+                fewest_moves = count_moves(len(r.path) - 1, True)
     out = PuzzleResult(
         problem,
         solution,
         asm,
         result,
         sep,
-        None if sep is None else first_separation_moves(sep),
+        None if sep is None or result.tree is None else result.tree.moves(),
         None if sep is None else level_string(sep),
         stored_moves,
         stored_level,

@@ -4,7 +4,7 @@ Each case is one ``assemblyplan plan`` command line on one of the hardest inputs
 run in a fresh process (so start-up, imports, loading, compiling, splitting, every search and
 the verification are all inside the measured time) with ``--time-limit T`` for every ``T``
 asked for. Reported: the wall-clock seconds, the verdict and reason, the exit code, and whether
-the command returned within ``T + 0.5`` s (the target of issue 11). The inputs come from the
+the command returned within ``T + 0.5`` s (the target). The inputs come from the
 examples folder; a case whose file is missing is skipped.
 
 Examples

@@ -1,4 +1,4 @@
-"""A family of mesh assemblies of growing size for the scaling benchmark (paper §5.4; issue 14).
+"""A family of mesh assemblies of growing size for the scaling benchmark (paper §5.4).
 
 :func:`bolted_plate` makes a square plate with four round holes and four bolts through them,
 every round face an ``n``-sided polygon: a shaft of radius 0.9 through a hole of radius 1 (so

@@ -91,7 +91,7 @@ NOTES_PLANNING: Mapping[int, Mapping[str, float]] = {
     10: {"rank_us": 85, "new_us": 587, "bare_us": 366, "simple_us": 7905},
     20: {"rank_us": 465, "new_us": 2005, "bare_us": 1322, "simple_us": 55872},
 }
-"""The prototype's bounded planning cells (``notes/lp-measurements.md``), microseconds."""
+"""The prototype's bounded planning cells, microseconds."""
 
 
 def simple_cap(d: int, quick: bool) -> int | None:

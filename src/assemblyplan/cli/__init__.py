@@ -15,6 +15,8 @@ Subcommands, one module each (``add_parser(subparsers)`` and ``run(args) -> int`
   [--base NAME]``: mesh files as one assembly file.
 * ``assemblyplan animate FILE PLAN -o out.gif|out.mp4|out.png``
   (:mod:`~assemblyplan.cli.animate`): pictures of a plan.
+* ``assemblyplan show FILE PLAN -o plan.html`` (:mod:`~assemblyplan.cli.show`): an interactive
+  page of a plan (step slider, play button, the numbered moves), self-contained.
 * ``assemblyplan bench unbounded|mhanded|translational|burr|paper|meshes``
   (:mod:`~assemblyplan.cli.bench`): the paper's tables measured here.
 
@@ -38,12 +40,12 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from assemblyplan.cli import animate, bench, convert, plan, verify
+from assemblyplan.cli import animate, bench, convert, plan, show, verify
 from assemblyplan.cli.common import EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, UsageError
 
 __all__ = ["main"]
 
-SUBCOMMANDS = (plan, verify, convert, animate, bench)
+SUBCOMMANDS = (plan, verify, convert, animate, show, bench)
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -90,7 +90,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "extrapolated), unboundedness tests, time; the paper's figures beside ours.",
     )
     mb.add_argument(
-        "paths", nargs="*", default=["examples"], help="example files or folders (examples/)"
+        "paths",
+        nargs="*",
+        default=[],
+        help="example files or folders (default: examples/, here or in the repository)",
     )
     mb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     add_force(mb)
@@ -110,7 +113,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "search, and the D-node search without reduction.",
     )
     tb.add_argument(
-        "paths", nargs="*", default=["examples", "examples/voxel"], help="files or folders"
+        "paths",
+        nargs="*",
+        default=[],
+        help="files or folders (default: examples/ and examples/voxel/, here or in the repository)",
     )
     tb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     add_force(tb)
@@ -131,8 +137,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     meb.add_argument(
         "paths",
         nargs="*",
-        default=["examples/meshes"],
-        help="assembly files, folders of them, folders of mesh files (examples/meshes)",
+        default=[],
+        help="assembly files, folders of them, folders of mesh files (default: examples/meshes/)",
     )
     meb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     add_force(meb)
@@ -150,12 +156,26 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "burr",
         help="BurrTools puzzles: every stored assembly planned, moves against the stored ones",
         description="Per .xmpuzzle file: pieces, assemblies checked, verdicts, agreement of our "
-        "first separation with the stored one (no more moves), seconds per assembly.",
+        "first separation with the stored one (no more moves), and per assembly the seconds of "
+        "loading, planning and verification, beside a reference time (--reference).",
     )
     bb.add_argument("paths", nargs="+", help=".xmpuzzle files or folders")
     bb.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     add_force(bb)
     bb.add_argument("--time-limit", default="60", metavar="S", help="seconds per assembly (60)")
+    bb.add_argument(
+        "--reference",
+        metavar="FILE.csv",
+        help="reference seconds per puzzle file (columns file,seconds; matched on the file's "
+        "name), shown beside ours: e.g. BurrTools' own disassembler",
+    )
+    bb.add_argument(
+        "--repeat",
+        type=_repeat,
+        default=1,
+        metavar="N",
+        help="plan every assembly N times and keep the least of each time (1)",
+    )
     bb.set_defaults(func=run_burr)
     pp = bsub.add_parser(
         "paper",
@@ -166,7 +186,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "complete disassembly without reduction (Table 5), decoupled and not, beside the "
         "paper's.",
     )
-    pp.add_argument("folder", nargs="?", default="examples/paper", help="the models' folder")
+    pp.add_argument(
+        "folder", nargs="?", default=None, help="the models' folder (default: examples/paper/)"
+    )
     pp.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     add_force(pp)
     pp.add_argument("--time-limit", default="120", metavar="S", help="seconds per run (120)")
@@ -186,12 +208,47 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "loading and verification included), verdict, reason, exit code, and whether it "
         "returned within T + 0.5 s.",
     )
-    bg.add_argument("folder", nargs="?", default="examples", help="the examples folder")
+    bg.add_argument(
+        "folder", nargs="?", default=None, help="the examples folder (default: examples/)"
+    )
     bg.add_argument("--json", metavar="FILE", help="write the measured numbers to FILE")
     add_force(bg)
     bg.add_argument("--limits", default="1,5", help="comma-separated time limits in seconds (1,5)")
     bg.set_defaults(func=run_budget)
     return bench
+
+
+def examples_folder(sub: str, command: str, *, cwd: Path | None = None) -> str:
+    """The default examples folder of a benchmark: ``examples/SUB`` of the current folder, else
+    that of the repository the package runs from; a :class:`UsageError` saying how to point the
+    benchmark at one when neither exists.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> Path(examples_folder("paper", "paper", cwd=Path(tempfile.gettempdir()))).name
+    'paper'
+    """
+    here = (cwd or Path.cwd()) / "examples" / sub
+    if here.is_dir():
+        return str(here) if cwd is not None else str(Path("examples") / sub)
+    import assemblyplan
+
+    clone = Path(assemblyplan.__file__).resolve().parents[2] / "examples" / sub
+    if clone.is_dir():
+        return str(clone)
+    shown = "/".join(("examples", sub)).rstrip("/")
+    raise UsageError(
+        f"bench {command}: no {shown}/ folder here or beside the package; "
+        f"point it at the examples: assemblyplan bench {command} PATH"
+    )
+
+
+def _repeat(text: str) -> int:
+    """``--repeat``: a whole number from 1."""
+    if not text.strip().isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number from 1; got {text}")
+    return int(text)
 
 
 def _per_run(text: str) -> float:
@@ -251,6 +308,7 @@ def run_mhanded(args: argparse.Namespace) -> int:
     from assemblyplan.bench.mhanded import format_mhanded
     from assemblyplan.bench.mhanded import run_mhanded as measure
 
+    args.paths = args.paths or [examples_folder("", "mhanded")]
     target = _json_output(args, args.paths)
     rows = measure(args.paths, baseline_budget=args.baseline_budget, progress=progress_message)
     missing = "no m-handed examples with expected answers found"
@@ -262,6 +320,9 @@ def run_translational(args: argparse.Namespace) -> int:
     from assemblyplan.bench.translational import format_translational
     from assemblyplan.bench.translational import run_translational as measure
 
+    if not args.paths:
+        args.paths = [examples_folder("", "translational")]
+        args.paths.append(str(Path(args.paths[0]) / "voxel"))
     target = _json_output(args, args.paths)
     seconds = _per_run(args.time_limit)
     paths = [p for p in args.paths if Path(p).exists()] or args.paths
@@ -280,6 +341,8 @@ def run_meshes(args: argparse.Namespace) -> int:
     from assemblyplan.bench.meshes import format_meshes
     from assemblyplan.bench.meshes import run_meshes as measure
 
+    if not args.paths and args.scale is None:
+        args.paths = [examples_folder("meshes", "meshes")]
     target = _json_output(args, args.paths)
     seconds = _per_run(args.time_limit)
     if args.scale is not None:
@@ -305,12 +368,20 @@ def _sides(text: str) -> list[int]:
 
 def run_burr(args: argparse.Namespace) -> int:
     """``bench burr``: BurrTools puzzles against their stored disassemblies."""
-    from assemblyplan.bench.burr import burr_exit, format_burr
+    from assemblyplan.bench.burr import burr_exit, format_burr, read_reference
     from assemblyplan.bench.burr import run_burr as measure
 
-    target = _json_output(args, args.paths)
+    inputs = [*args.paths, *([args.reference] if args.reference else [])]
+    target = _json_output(args, inputs)
     seconds = _per_run(args.time_limit)
-    rows = measure(args.paths, time_limit=seconds, progress=progress_message)
+    reference = read_reference(args.reference) if args.reference else None
+    rows = measure(
+        args.paths,
+        time_limit=seconds,
+        repeat=args.repeat,
+        reference=reference,
+        progress=progress_message,
+    )
     code = _table(rows, format_burr(rows), "burr", target, "no .xmpuzzle files found")
     return code if code != EXIT_OK else burr_exit(rows)  # 2: a file or an assembly failed
 
@@ -320,6 +391,7 @@ def run_paper(args: argparse.Namespace) -> int:
     from assemblyplan.bench.paper import format_paper
     from assemblyplan.bench.paper import run_paper as measure
 
+    args.folder = args.folder or examples_folder("paper", "paper")
     target = _json_output(args, args.folder)
     seconds = _per_run(args.time_limit)
     tables = tuple(t.strip() for t in args.tables.split(","))
@@ -345,6 +417,7 @@ def run_budget(args: argparse.Namespace) -> int:
     from assemblyplan.bench.budget import format_budget
     from assemblyplan.bench.budget import run_budget as measure
 
+    args.folder = args.folder or examples_folder("", "budget")
     target = _json_output(args, args.folder)
     try:
         limits = [float(t) for t in args.limits.split(",")]

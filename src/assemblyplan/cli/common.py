@@ -30,7 +30,7 @@ import os
 import sys
 import tempfile
 import time
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass
 from pathlib import Path
@@ -445,11 +445,38 @@ def progress_message(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
-class ProgressBar:
-    """One self-overwriting status line on stderr, shown after the first second.
+PROGRESS_SECONDS = 5.0
+"""``--progress``: seconds between two progress lines on a stderr that is no terminal."""
 
-    Called with a search's statistics (keys ``nodes``, ``utests``, ``frontier``; missing keys
-    count as 0).
+
+def search_status(stats: dict[str, Any]) -> str:
+    """A search's progress (keys ``nodes`` or ``cells``, ``utests``, ``frontier``; missing
+    keys count as 0).
+
+    >>> search_status({"nodes": 12, "utests": 40})
+    'searched 12  unboundedness tests 40  frontier 0'
+    """
+    cells = stats.get("nodes", stats.get("cells", 0))
+    return (
+        f"searched {cells}  unboundedness tests {stats.get('utests', 0)}  "
+        f"frontier {stats.get('frontier', 0)}"
+    )
+
+
+def batch_status(done: int, total: int, failed: int) -> str:
+    """A batch's progress.
+
+    >>> batch_status(12, 40, 3)
+    '12/40 done, 3 failed'
+    """
+    return f"{done}/{total} done, {failed} failed"
+
+
+class ProgressBar:
+    """One self-overwriting status line on stderr (a terminal), shown after the first second.
+
+    Called with a search's statistics (:func:`search_status`); :meth:`batch` shows a batch's
+    count of jobs instead.
     """
 
     def __init__(self) -> None:
@@ -457,18 +484,18 @@ class ProgressBar:
         self.shown = False
 
     def __call__(self, stats: dict[str, Any]) -> None:
+        self._show(search_status(stats) + " ")
+
+    def batch(self, done: int, total: int, failed: int) -> None:
+        """Show how many jobs of a batch are done and how many failed."""
+        self._show(batch_status(done, total, failed) + " ")
+
+    def _show(self, text: str) -> None:
         elapsed = time.perf_counter() - self.t0
         if elapsed < 1.0:
             return
         self.shown = True
-        cells = stats.get("nodes", stats.get("cells", 0))
-        print(
-            f"\r  searched {cells}  unboundedness tests {stats.get('utests', 0)}  "
-            f"frontier {stats.get('frontier', 0)}  {elapsed:.1f} s   ",
-            end="",
-            file=sys.stderr,
-            flush=True,
-        )
+        print(f"\r  {text} {elapsed:.1f} s   ", end="", file=sys.stderr, flush=True)
 
     def close(self) -> None:
         """End the status line (if it was shown)."""
@@ -476,9 +503,71 @@ class ProgressBar:
             print(file=sys.stderr)
 
 
-def progress_bar(quiet: bool) -> ProgressBar | None:
-    """A progress bar, unless ``quiet`` or stderr is not a terminal."""
-    return None if quiet or not sys.stderr.isatty() else ProgressBar()
+class ProgressLines:
+    """``--progress`` on a stderr that is no terminal (a log file, CI): one line at the first
+    report, then at most one every ``every`` seconds, and at :meth:`close` the last status if
+    it was not printed; each line ends with the seconds since the start (``12/40 done, 3
+    failed, 41 s``).
+
+    Examples
+    --------
+    >>> ticks = iter([0.0, 0.1, 2.0, 6.0, 7.0])
+    >>> lines = ProgressLines(every=5.0, clock=lambda: next(ticks), stream=sys.stdout)
+    >>> lines.batch(0, 3, 0); lines.batch(1, 3, 0); lines.batch(2, 3, 1)
+      0/3 done, 0 failed, 0 s
+      2/3 done, 1 failed, 6 s
+    >>> lines.batch(3, 3, 1); lines.close()
+      3/3 done, 1 failed, 7 s
+    """
+
+    def __init__(
+        self,
+        every: float = PROGRESS_SECONDS,
+        *,
+        clock: Callable[[], float] = time.perf_counter,
+        stream: Any = None,
+    ) -> None:
+        self.every = every
+        self.clock = clock
+        self.stream = stream
+        self.t0 = clock()
+        self.printed: float | None = None
+        self.pending: tuple[str, float] | None = None
+
+    def __call__(self, stats: dict[str, Any]) -> None:
+        self._status(search_status(stats).replace("  ", ", "))
+
+    def batch(self, done: int, total: int, failed: int) -> None:
+        """Report how many jobs of a batch are done and how many failed."""
+        self._status(batch_status(done, total, failed))
+
+    def _status(self, text: str) -> None:
+        now = self.clock()
+        self.pending = (text, now)
+        if self.printed is None or now - self.printed >= self.every:
+            self._print(text, now)
+
+    def _print(self, text: str, now: float) -> None:
+        stream = sys.stderr if self.stream is None else self.stream
+        print(f"  {text}, {now - self.t0:.0f} s", file=stream, flush=True)
+        self.printed = now
+        self.pending = None
+
+    def close(self) -> None:
+        """Print the last status (with its time), if it was not printed."""
+        if self.pending is not None:
+            self._print(*self.pending)
+
+
+def progress_bar(quiet: bool, lines: bool = False) -> ProgressBar | ProgressLines | None:
+    """How a command shows its progress on stderr: none if ``quiet``; on a terminal a
+    :class:`ProgressBar`; elsewhere :class:`ProgressLines` if ``lines`` (``--progress``),
+    else none."""
+    if quiet:
+        return None
+    if sys.stderr.isatty():
+        return ProgressBar()
+    return ProgressLines() if lines else None
 
 
 # -- budgets -----------------------------------------------------------------------------------
@@ -678,7 +767,7 @@ def dumps_json(data: Any) -> str:
     >>> len(dumps_json(deep)) > 3000
     True
     """
-    from assemblyplan.plan import recursion_limit
+    from assemblyplan.plans import recursion_limit
 
     with recursion_limit(3 * _nesting(data)):
         return json.dumps(data, indent=2)

@@ -3,7 +3,7 @@
 ``--method`` picks a planner of the registry (:func:`assemblyplan.planners.names`); each
 planner flag sets one option of that planner (:data:`~assemblyplan.cli.common.PLANNER_FLAGS`),
 and a flag the planner does not have is a usage error. The exit code is the verdict's
-(:attr:`assemblyplan.plan.Verdict.exit_code`): 0 disassemblable, 1 interlocked, 5 partial,
+(:attr:`assemblyplan.plans.Verdict.exit_code`): 0 disassemblable, 1 interlocked, 5 partial,
 3 unknown. A BurrTools puzzle (``.xmpuzzle``) plans every stored assembly of a problem, each
 with the pieces it places (the ones it leaves out are named: a line ``not placed: ...`` and
 ``extra["unplaced"]``). Planning every stored assembly (no ``--solution``, or ``--all``), one
@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from assemblyplan import planners
+from assemblyplan.cli.batch import add_batch_flags, check_batch_flags, run_batch
 from assemblyplan.cli.common import (
     Output,
     RemovedFlag,
@@ -80,6 +81,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     pl.add_argument(
         "--quiet", action="store_true", help="no progress bar on stderr for long searches"
     )
+    pl.add_argument(
+        "--progress",
+        action="store_true",
+        help="when stderr is no terminal (a log), a progress line every few seconds",
+    )
     pl.add_argument("--json", action="store_true", help="print the plan as JSON")
     pl.add_argument("-o", "--output", metavar="PLAN", help="write the plan to this JSON file")
     add_force(pl)
@@ -126,6 +132,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         metavar="OUT.xmpuzzle",
         help="write a copy of the puzzle with our plans stored as BurrTools separations",
     )
+    add_batch_flags(pl)
     pl.set_defaults(func=run)
     return pl
 
@@ -133,7 +140,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def combined_exit(verdicts: Sequence[Any]) -> int:
     """The exit code of several plans: 3 if any unknown, else 1 if any interlocked, else 5 if
     any partial, else 0."""
-    from assemblyplan.plan import Verdict
+    from assemblyplan.plans import Verdict
 
     found = {Verdict(str(v)) for v in verdicts}
     for verdict in (Verdict.UNKNOWN, Verdict.INTERLOCKED, Verdict.PARTIAL):
@@ -168,11 +175,14 @@ def run(args: argparse.Namespace) -> int:
     """Plan ``args.file``; the exit code of the verdict."""
     from assemblyplan.budget import Budget
 
+    check_batch_flags(args)
+    if args.summary is not None:
+        return run_batch(args)
     # one budget for the whole command: started before the planners and the file are loaded
     seconds = time_limit(args.time_limit)
     budget = Budget(seconds, budget_cells(args.budget_cells))
     options, plan_out, export_out = _check(args)
-    bar = progress_bar(args.quiet)
+    bar = progress_bar(args.quiet, args.progress)
     budget.progress = bar
     if is_puzzle(args.file):
         return _run_puzzle(args, options, budget, plan_out, export_out)
@@ -189,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         if bar is not None:
             bar.close()
-    return _emit(args, result, plan_out, lambda: summary(asm, result))
+    return _emit(args, result, plan_out, lambda: summary(asm, result), asm)
 
 
 def _run_puzzle(
@@ -200,6 +210,7 @@ def _run_puzzle(
     export_out: Output | None,
 ) -> int:
     from assemblyplan.budget import Exhausted
+    from assemblyplan.io.plan_file import plan_json
     from assemblyplan.io.xmpuzzle import read_xmpuzzle, write_xmpuzzle
     from assemblyplan.puzzles import PuzzleFault, plan_solution, select_solutions, try_plan_solution
 
@@ -236,7 +247,10 @@ def _run_puzzle(
             budget.progress.close()
     results = [r for r in entries if not isinstance(r, PuzzleFault)]
     faults = [r for r in entries if isinstance(r, PuzzleFault)]
-    data: Any = [r.to_dict() if isinstance(r, PuzzleFault) else r.plan.to_dict() for r in entries]
+    data: Any = [
+        r.to_dict() if isinstance(r, PuzzleFault) else plan_json(r.plan, r.assembly)
+        for r in entries
+    ]
     if len(entries) == 1:
         data = data[0]
     if plan_out is not None:
@@ -275,7 +289,7 @@ def _unknown_while_loading(
     args: argparse.Namespace, exc: Any, budget: Any, plan_out: Output | None
 ) -> int:
     """The budget ran out while the file was read: verdict ``unknown`` (exit 3), no tree."""
-    from assemblyplan.plan import Plan, Stats, Verdict
+    from assemblyplan.plans import Plan, Stats, Verdict
 
     seconds = float(budget.elapsed())
     result = Plan(
@@ -293,10 +307,18 @@ def _unknown_while_loading(
 
 
 def _emit(
-    args: argparse.Namespace, result: Any, plan_out: Output | None, text: Callable[[], str]
+    args: argparse.Namespace,
+    result: Any,
+    plan_out: Output | None,
+    text: Callable[[], str],
+    asm: Any = None,
 ) -> int:
-    """Write the plan (``-o``), print it as JSON or as the text ``text()``; its exit code."""
-    data = result.to_dict()
+    """Write the plan (``-o``), print it as JSON or as the text ``text()``; its exit code.
+    With the assembly ``asm``, grid coordinates are written as whole numbers
+    (:func:`assemblyplan.io.plan_file.plan_json`)."""
+    from assemblyplan.io.plan_file import plan_json
+
+    data = result.to_dict() if asm is None else plan_json(result, asm)
     if plan_out is not None:
         plan_out.write_json(data)
     if args.json:
@@ -312,11 +334,10 @@ def _burr_line(r: Any) -> str:
     if r.moves is None:
         ours = "no separation" if r.plan.verdict != "disassemblable" else "not in voxel moves"
     else:
-        # "moves" even for 1: tests/test_puzzles.py matches this wording
-        ours = f"level {r.level} (first separation {r.moves} moves)"
+        ours = f"level {r.level} (first separation {plural(r.moves, 'move')})"
     line = f"  BurrTools: {ours}"
     if r.stored_level is not None:
-        line += f"; stored level {r.stored_level} ({r.stored_moves} moves)"
+        line += f"; stored level {r.stored_level} ({plural(r.stored_moves, 'move')})"
         if r.within_stored is not None:
             line += ": no more moves" if r.within_stored else ": MORE moves than stored"
     if r.fewest_moves is not None:
@@ -356,14 +377,15 @@ def summary(asm: Any, plan: Any) -> str:
         head = _ONESHOT_HEADS.get(verdict, head)
     lines = [f"{asm.name}: {plural(len(asm.parts), 'part')}, base {asm.base!r}: {head}"]
     decided_by = plan.extra.get("decided_by")
-    if decided_by:  # e.g. a single part: no search ran
+    searched = len(asm.parts) > 1  # a single part: nothing to do, no search ran
+    if decided_by:
         lines.append(f"  {decided_by}")
-    else:
-        lines += _oneshot_lines(asm, plan) if oneshot else _tree_lines(plan)
+    if searched:
+        lines += _oneshot_lines(asm, plan) if oneshot else _tree_lines(plan, asm.base)
     lines += _verdict_lines(plan, oneshot)
     if plan.tree is not None and plan.tree.escape is not None:
         lines.append(f"  verified: {'yes' if plan.verified else 'no'}")
-    if verdict != "unknown" and not decided_by:  # the unknown line has the counts
+    if verdict != "unknown" and searched:  # the unknown line has the counts
         lines += _count_lines(plan, oneshot)
     return "\n".join(lines)
 
@@ -372,24 +394,54 @@ def _undecided(plan: Any) -> set[tuple[str, ...]]:
     return {tuple(u) for u in plan.extra.get("undecided", []) or []}
 
 
-def _tree_lines(plan: Any) -> list[str]:
+LISTED_MOVES = 12
+"""The text summary lists every move of a separation of at most this many moves; of a longer
+one its first ``LISTED_MOVES - 2`` and its last (the move out), with ``... k more`` between."""
+
+LISTED_SEPARATIONS = 20
+"""The text summary lists the moves of this many separations; the rest are counted in one line
+(stuck and undecided groups are always named). The plan file has every move."""
+
+
+def _listed(steps: Sequence[Any]) -> list[str]:
+    """The lines of one separation's moves (:data:`LISTED_MOVES`)."""
+    lines = [f"    {s.index}. {s.text}" for s in steps]
+    if len(lines) <= LISTED_MOVES:
+        return lines
+    head = LISTED_MOVES - 2
+    return [*lines[:head], f"    ... {len(lines) - head - 1} more", lines[-1]]
+
+
+def _tree_lines(plan: Any, base: str | None = None) -> list[str]:
+    """Per separation (prefix order of the tree) its groups and its moves, numbered, in the
+    notation of :func:`assemblyplan.steps.plan_steps`; the stuck and undecided groups."""
+    from assemblyplan.steps import separations
+
     lines: list[str] = []
     undecided = _undecided(plan)
-
-    def walk(node: Any, depth: int) -> None:
-        pad = "  " * (depth + 1)
+    by_separation: dict[int, list[Any]] = {}
+    for step in plan.steps(base):
+        by_separation.setdefault(step.separation, []).append(step)
+    hidden, hidden_moves = 0, 0
+    for number, _, node in separations(plan.tree):
         if node.escape is None:
             what = "undecided" if tuple(node.parts) in undecided else "stuck"
-            lines.append(f"{pad}{', '.join(node.parts)}: {what}")
-            return
-        moves = len(node.path) - 1
-        parts = " | ".join(", ".join(g) for g in node.groups())
-        lines.append(f"{pad}{plural(moves, 'move')}, then apart: {parts}")
-        for child in node.children:
-            walk(child, depth + 1)
-
-    if plan.tree is not None:
-        walk(plan.tree, 0)
+            lines.append(f"  {', '.join(node.parts)}: {what}")
+            continue
+        if number == 0:  # one group: nothing comes apart here
+            continue
+        steps = by_separation[number]
+        if number > LISTED_SEPARATIONS:
+            hidden, hidden_moves = hidden + 1, hidden_moves + len(steps)
+            continue
+        groups = " | ".join(", ".join(g) for g in node.groups())
+        lines.append(f"  separation {number}: {groups}; {plural(len(steps), 'move')}")
+        lines += _listed(steps)
+    if hidden:
+        lines.append(
+            f"  ... {plural(hidden, 'more separation')} ({plural(hidden_moves, 'move')}; the "
+            "plan file lists them all)"
+        )
     return lines
 
 

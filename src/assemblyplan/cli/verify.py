@@ -1,6 +1,6 @@
 """``assemblyplan verify FILE PLAN``: re-check a plan file with the independent verifier.
 
-The verifier (:func:`assemblyplan.verify.verify`) checks every motion of the plan, that the plan
+The verifier (:func:`assemblyplan.checker.verify`) checks every motion of the plan, that the plan
 belongs to this assembly, that the verdict agrees with the tree, and re-checks each negative
 claim (parts claimed interlocked) by the plan's certificate when it has one. The output says how
 many motions were checked and, for ``interlocked`` and ``partial`` plans, one line per claim:

@@ -245,6 +245,15 @@ class LPCells:
             self.memo.record_point(ob.id, x)
             return True
         if y is not None:
+            y_ob = y[len(A) :]
+            if not bool(np.any(y_ob > self.tol.positive * float(np.abs(y).max()))):
+                # The multipliers prove the cell's own rows empty, not that it misses the
+                # obstacle: a cell the search holds nonempty (within the feasibility tolerance)
+                # but empty in exact arithmetic (nearly parallel rows of different obstacles,
+                # apart by round-off). "Misses" would leave the obstacle out of every later
+                # cell with those rows, however far into it they reach; "meets" only branches
+                # the cell over the obstacle's facets, which loses none of its free part.
+                return True
             self.memo.record_empty(ob.id, A, b, y[: len(A)])
         return False
 

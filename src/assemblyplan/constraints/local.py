@@ -1,8 +1,8 @@
 """Local computation of constraints: obstacles built for the cells that reach them (paper §5.4).
 
 The D-node search never needs a whole configuration space: only the obstacles whose interiors the
-current cell, its doors and its successors can meet. For parts with many convex pieces (meshes,
-DESIGN.md §2b) building every obstacle of every pair of pieces up front is the product of their
+current cell, its doors and its successors can meet. For parts with many convex pieces (meshes)
+building every obstacle of every pair of pieces up front is the product of their
 counts; :class:`LocalObstacles` instead keeps one :class:`~assemblyplan.geometry.bvh.BoxTree` of
 piece boxes per part and builds the obstacle of a pair of pieces the first time a query box
 reaches it. A query is a box of the compound configuration space (a cell's bounding box, a

@@ -41,9 +41,8 @@ from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import normalisation
 from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones import OverlapError, pair_directions
-from assemblyplan.geometry.cones3d import spatial_directions
+from assemblyplan.geometry.cones3d import obstacle_gap, spatial_directions
 from assemblyplan.geometry.minkowski import convex_hull_2d
-from assemblyplan.geometry.obstacles import obstacle_polytope
 from assemblyplan.geometry.polytope import make_polytope
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
@@ -72,6 +71,10 @@ class PairConstraint:
     alternatives : tuple of (rows, eq_rows)
         The same cones embedded in the full space: ``rows x >= 0`` and ``eq_rows x = 0``, one
         entry per cone (for ``blocked``: one entry with the equality rows of ``v_i = v_j``).
+    within : (q, 3) float array or None
+        In space, when the equalities of other pairs leave ``v_i - v_j`` only the directions
+        ``w`` with ``within @ w = 0``: the cones are the allowed set in that subspace
+        (:func:`~assemblyplan.geometry.cones_within.directions_within`).
     """
 
     i: int
@@ -80,6 +83,7 @@ class PairConstraint:
     separated: bool
     rel_cones: tuple[FloatArray, ...]
     alternatives: tuple[Alternative, ...]
+    within: FloatArray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,6 +110,10 @@ class MHandedSystem:
         The thresholds the planner decides with.
     dimension : int
         ``D``: 2 for planar parts, 3 for spatial ones.
+    restricted : tuple of int
+        Indices into ``pairs`` of the pairs compiled within a subspace, in the order they were
+        compiled: each subspace follows from the equality rows of pairs with one alternative
+        that are unrestricted or earlier in this order.
     """
 
     names: tuple[str, ...]
@@ -117,6 +125,7 @@ class MHandedSystem:
     scale: float
     tol: Tolerance = DEFAULT_TOLERANCE
     dimension: int = 2
+    restricted: tuple[int, ...] = ()
 
     def relative_map(self, i: int, j: int) -> FloatArray:
         """The ``(D, d)`` matrix ``L`` with ``L x = v_i - v_j``."""
@@ -127,6 +136,16 @@ class MHandedSystem:
         if j in self.columns:
             L[:, self.columns[j] : self.columns[j] + D] -= np.eye(D)
         return L
+
+    def relative(self, i: int, j: int, x: FloatArray) -> FloatArray:
+        """``v_i - v_j`` at the point ``x`` (``relative_map(i, j) @ x`` without the matrix)."""
+        D = self.dimension
+        out = np.zeros(D)
+        if i in self.columns:
+            out += x[self.columns[i] : self.columns[i] + D]
+        if j in self.columns:
+            out -= x[self.columns[j] : self.columns[j] + D]
+        return out
 
     def velocities(self, x: FloatArray) -> FloatArray:
         """``(k, D)`` velocities of all parts (the base's is 0) from a point ``x``."""
@@ -217,6 +236,7 @@ def _pair(
     blocked: bool,
     cones: tuple[Alternative, ...],
     rel: tuple[FloatArray, ...],
+    within: FloatArray | None = None,
 ) -> PairConstraint:
     """The pair's constraint from its allowed relative velocities: ``cones`` as ``(A, E)`` on
     ``v_i - v_j``, embedded in the compound space (read-only rows)."""
@@ -232,11 +252,18 @@ def _pair(
     for rows, eq in alts:
         rows.setflags(write=False)
         eq.setflags(write=False)
-    return PairConstraint(i, j, kind, separated, rel, alts)
+    return PairConstraint(i, j, kind, separated, rel, alts, within)
 
 
 def _compile_spatial(assembly: Assembly, tol: Tolerance, budget: Budget | None) -> MHandedSystem:
-    """:func:`compile_mhanded` for spatial parts (paper §4.2.2)."""
+    """:func:`compile_mhanded` for spatial parts (paper §4.2.2).
+
+    The pairs with the base come first. Equalities they (or any pair) impose on the
+    velocities, such as two plates of the base fixing every part's height, hold for every
+    motion; each later pair is asked only for its allowed directions in the subspace those
+    equalities leave its relative velocity (:func:`_within`), which is exact and where the
+    set is often one convex cone. Such pairs record the subspace (``PairConstraint.within``)
+    in the order they were compiled (``MHandedSystem.restricted``)."""
     k = len(assembly.parts)
     base = assembly.index(assembly.base)
     columns: dict[int, int] = {}
@@ -249,22 +276,63 @@ def _compile_spatial(assembly: Assembly, tol: Tolerance, budget: Budget | None) 
     hulls = [make_polytope(np.vstack(ps), "hull", tol=tol).vertices for ps in pieces]
     reference = np.array([h.mean(axis=0) * size + centre for h in hulls], dtype=np.float64)
     sys0 = MHandedSystem(assembly.names, base, columns, d, (), reference, size, tol, 3)
-    pairs = []
-    for i in range(k):
-        for j in range(i + 1, k):
-            if budget is not None:
-                budget.check()
-            separated = bool(
-                float((-obstacle_polytope(hulls[i], hulls[j], tol=tol).offsets).max()) > tol.length
+    order = sorted(
+        ((i, j) for i in range(k) for j in range(i + 1, k)), key=lambda ij: base not in ij
+    )
+    found: dict[tuple[int, int], PairConstraint] = {}
+    restricted: list[tuple[int, int]] = []
+    equalities: list[FloatArray] = []
+    free_space: FloatArray | None = None  # orthonormal basis of the velocities they leave
+    for i, j in order:
+        if budget is not None:
+            budget.check()
+        separated = obstacle_gap(hulls[i], hulls[j], tol) > tol.length
+        L = sys0.relative_map(i, j)
+        within = None if free_space is None else _within(L, free_space, tol)
+        try:
+            sd = spatial_directions(
+                pieces[i], pieces[j], separated=separated, within=within, tol=tol, budget=budget
             )
-            try:
-                sd = spatial_directions(
-                    pieces[i], pieces[j], separated=separated, tol=tol, budget=budget
-                )
-            except OverlapError:
-                raise _overlap_error(assembly, i, j) from None
-            rel = sd.inequality_rows()
-            for r in rel:
-                r.setflags(write=False)
-            pairs.append(_pair(sys0, i, j, separated, sd.free, sd.blocked, sd.cones, rel))
-    return MHandedSystem(assembly.names, base, columns, d, tuple(pairs), reference, size, tol, 3)
+        except OverlapError:
+            raise _overlap_error(assembly, i, j) from None
+        rel = sd.inequality_rows()
+        for r in rel:
+            r.setflags(write=False)
+        pair = _pair(sys0, i, j, separated, sd.free, sd.blocked, sd.cones, rel, within)
+        found[(i, j)] = pair
+        if within is not None:
+            restricted.append((i, j))
+        if pair.kind in ("convex", "blocked") and len(pair.alternatives[0][1]):
+            equalities.append(pair.alternatives[0][1])
+            free_space = _null_space(np.vstack(equalities), tol)
+    pairs = tuple(found[(i, j)] for i in range(k) for j in range(i + 1, k))
+    index = {(p.i, p.j): n for n, p in enumerate(pairs)}
+    return MHandedSystem(
+        assembly.names,
+        base,
+        columns,
+        d,
+        pairs,
+        reference,
+        size,
+        tol,
+        3,
+        tuple(index[ij] for ij in restricted),
+    )
+
+
+def _null_space(E: FloatArray, tol: Tolerance) -> FloatArray:
+    """Orthonormal basis (columns) of ``{x : E x = 0}``."""
+    _, s, vt = np.linalg.svd(E, full_matrices=True)
+    rank = int((s > tol.rank * max(float(s[0]), 1.0)).sum()) if len(s) else 0
+    return np.array(vt[rank:].T)
+
+
+def _within(L: FloatArray, free_space: FloatArray, tol: Tolerance) -> FloatArray | None:
+    """Orthonormal rows ``Q`` of the directions a relative velocity ``L x`` cannot take when
+    ``x`` stays in the span of ``free_space``; ``None`` when it can take every direction."""
+    u, s, _ = np.linalg.svd(L @ free_space, full_matrices=True)
+    rank = int((s > tol.rank * max(float(s[0]), 1.0)).sum()) if len(s) and s[0] > 0 else 0
+    if rank == L.shape[0]:
+        return None
+    return np.array(u[:, rank:].T)

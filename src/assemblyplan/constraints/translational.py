@@ -1,4 +1,4 @@
-"""Configuration-space constraints of translational planning (paper §4.1, §4.3; DESIGN.md §2).
+"""Configuration-space constraints of translational planning (paper §4.1, §4.3).
 
 Every part but the base translates by an offset ``p_i`` (``D`` coordinates); the base stays at
 its start offset. For convex pieces ``A`` of part ``i`` and ``B`` of part ``j`` the obstacle
@@ -12,7 +12,7 @@ Coordinates are normalised (:func:`normalisation`): centred on the assembly's bo
 divided by the size of its largest part (the diagonal of that part's own bounding box), so one
 tolerance serves every model; :meth:`TranslationalSystem.offsets` maps a point back to the
 user's units. The unit does not grow with the distances between parts: a part far away does
-not shrink the others to nothing in normalised units (issue 12), where the LP's absolute
+not shrink the others to nothing in normalised units, where the LP's absolute
 tolerances would swallow their geometry.
 
 Examples

@@ -3,7 +3,7 @@
 §5.4 of the paper extracts "the triangle pairs that matter" for a configuration-space cell with a
 bounding-volume hierarchy (Larsen et al. 1999): only pairs of features whose bounding volumes can
 meet, for the relative offsets the cell allows, contribute constraints. Here the features are a
-part's convex pieces (DESIGN.md §2b: constraints must know which side is solid) and the volumes
+part's convex pieces (constraints must know which side is solid) and the volumes
 axis-aligned boxes. A :class:`BoxTree` is a binary tree built top-down by median splits along the
 longest axis of the box centres (one box per leaf); :func:`overlapping_pairs` walks two trees
 together, breadth first and vectorised over the whole front of node pairs, and returns every pair

@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 from assemblyplan.geometry.minkowski import minkowski_difference
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
-__all__ = ["PairDirections", "forbidden_wedge", "pair_directions"]
+__all__ = ["PairDirections", "allowed_arcs", "arc_cones", "forbidden_wedge", "pair_directions"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -160,7 +160,7 @@ def arc_cones(start: float, end: float, tol: Tolerance = DEFAULT_TOLERANCE) -> l
     return [np.array([_left(start)]), np.array([-_left(end)])]
 
 
-def _allowed_arcs(
+def allowed_arcs(
     wedges: list[tuple[float, float]], tol: Tolerance = DEFAULT_TOLERANCE
 ) -> list[tuple[float, float]]:
     """Complement on the circle of a union of open wedges ``(start, width)``.
@@ -231,7 +231,7 @@ def pair_directions(
             wedges.append(forbidden_wedge(minkowski_difference(A, B), tol))
     if not wedges:
         return PairDirections((), True, (), separated)
-    arcs = _allowed_arcs(wedges, tol)
+    arcs = allowed_arcs(wedges, tol)
     cones: list[FloatArray] = []
     for s, e in arcs:
         for c in arc_cones(s, e, tol):

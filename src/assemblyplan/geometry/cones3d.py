@@ -72,6 +72,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget
 from assemblyplan.geometry.cones import OverlapError
+from assemblyplan.geometry.cones_within import directions_within
 from assemblyplan.geometry.obstacles import obstacle_polytope
 from assemblyplan.geometry.polytope import make_polytope
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
@@ -82,6 +83,7 @@ __all__ = [
     "SpatialDirections",
     "allowed_cones",
     "forbidden_cone",
+    "obstacle_gap",
     "spatial_directions",
 ]
 
@@ -109,12 +111,17 @@ class SpatialDirections:
         The parts' convex hulls are disjoint (recorded from the caller).
     forbidden : tuple of (k, 3) float arrays
         One per pair of pieces: rows ``M`` with ``v`` forbidden by that pair iff ``M v < 0``.
+    within : (q, 3) float array or None
+        When given, only the directions ``v`` with ``within @ v = 0`` were asked for: ``cones``
+        (and ``free``, ``blocked``) describe the allowed set in that subspace
+        (:func:`~assemblyplan.geometry.cones_within.directions_within`).
     """
 
     cones: tuple[Cone, ...]
     free: bool
     separated: bool
     forbidden: tuple[FloatArray, ...]
+    within: FloatArray | None = None
 
     @property
     def blocked(self) -> bool:
@@ -143,8 +150,43 @@ class SpatialDirections:
         )
 
 
+def _hull(points: FloatArray) -> tuple[FloatArray, FloatArray, IntArray] | None:
+    """Outward unit normals ``n``, offsets ``e`` (``n.x + e <= 0`` inside) and triangles of the
+    convex hull of ``points``; ``None`` when qhull cannot build it (flat input)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = ConvexHull(points)
+    except (QhullError, ValueError):
+        return None
+    eq = hull.equations
+    return eq[:, :3], eq[:, 3], hull.simplices
+
+
+def obstacle_gap(A: FloatArray, B: FloatArray, tol: Tolerance = DEFAULT_TOLERANCE) -> float:
+    """How far the origin lies outside ``K = B (+) (-A)`` along the facet it is farthest
+    outside of (negative: inside every facet); above ``tol.length`` the pieces are apart.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+    >>> round(obstacle_gap(cube, cube + [3.0, 0.0, 0.0]), 9)
+    2.0
+    """
+    diffs = (B[None, :, :] - A[:, None, :]).reshape(-1, 3)
+    got = _hull(diffs)
+    if got is None:
+        return float((-obstacle_polytope(A, B, tol=tol).offsets).max())
+    return float(got[1].max())
+
+
 def forbidden_cone(A: FloatArray, B: FloatArray, tol: Tolerance = DEFAULT_TOLERANCE) -> FloatArray:
     """Rows ``M`` (unit) such that the ray of ``v`` enters ``int K`` iff ``M v < 0``.
+
+    The hulls are qhull's (triangulated: a facet of several triangles gives its row once per
+    triangle, which the arrangement merges); flat input goes through
+    :func:`~assemblyplan.geometry.obstacles.obstacle_polytope`.
 
     Parameters
     ----------
@@ -168,11 +210,35 @@ def forbidden_cone(A: FloatArray, B: FloatArray, tol: Tolerance = DEFAULT_TOLERA
     --------
     >>> import numpy as np
     >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
-    >>> (forbidden_cone(cube, cube + [1.0, 0.0, 0.0]) + 0.0).tolist()  # face contact
+    >>> (np.unique(forbidden_cone(cube, cube + [1.0, 0.0, 0.0]), axis=0) + 0.0).tolist()
     [[-1.0, 0.0, 0.0]]
-    >>> len(forbidden_cone(cube, cube + [3.0, 0.0, 0.0]))  # over the far cube's 4 silhouette
+    >>> len(np.unique(forbidden_cone(cube, cube + [3.0, 0.0, 0.0]).round(9), axis=0))
     4
     """
+    diffs = (B[None, :, :] - A[:, None, :]).reshape(-1, 3)
+    got = _hull(diffs)
+    if got is None:
+        return _forbidden_flat(A, B, tol)
+    normals, e, _ = got
+    outside = float(e.max())
+    eps = tol.length
+    if outside <= eps:
+        active = e >= -eps
+        if not active.any():
+            raise OverlapError("the origin is inside the obstacle")
+        return np.array(normals[active])
+    cone = _hull(np.vstack([np.zeros((1, 3)), diffs]))
+    if cone is None:  # pragma: no cover - a full-dimensional K has a full-dimensional cone hull
+        return _forbidden_flat(A, B, tol)
+    n, _, tri = cone
+    through = (tri == 0).any(axis=1)
+    if not through.any():  # the origin merged into K's surface: a contact
+        return np.array(normals[e >= -(outside + eps)])
+    return np.array(n[through])
+
+
+def _forbidden_flat(A: FloatArray, B: FloatArray, tol: Tolerance) -> FloatArray:
+    """:func:`forbidden_cone` through the polytope layer (input qhull cannot take)."""
     K = obstacle_polytope(A, B, tol=tol)
     c = np.asarray(K.offsets)
     outside = float((-c).max())
@@ -201,17 +267,24 @@ def _planes(cones: Sequence[FloatArray], tol: Tolerance) -> tuple[FloatArray, li
     """
     rows = np.vstack(cones)
     rows = rows / np.linalg.norm(rows, axis=1)[:, None]
-    U = np.zeros((len(rows), 3))
+    # equal rows (a facet of several hull triangles) are looked up once
+    distinct, first, back = np.unique(rows, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first)  # in the order the rows come
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    distinct, back = distinct[order], rank[np.asarray(back).reshape(-1)]
+    U = np.zeros((len(distinct), 3))
     P = 0
-    ref = np.zeros(len(rows), dtype=np.int64)
-    for r, n in enumerate(rows):
+    ref_d = np.zeros(len(distinct), dtype=np.int64)
+    for r, n in enumerate(distinct):
         near = np.flatnonzero(np.linalg.norm(np.cross(U[:P], n), axis=1) <= tol.angle)
         if len(near):
             k = int(near[0])
         else:
             U[P], k = n, P
             P += 1
-        ref[r] = (k + 1) * (1 if float(U[k] @ n) > 0 else -1)
+        ref_d[r] = (k + 1) * (1 if float(U[k] @ n) > 0 else -1)
+    ref = ref_d[back]
     out: list[IntArray] = []
     start = 0
     for M in cones:
@@ -580,6 +653,7 @@ def spatial_directions(
     pieces_j: Sequence[FloatArray],
     *,
     separated: bool = False,
+    within: FloatArray | None = None,
     tol: Tolerance = DEFAULT_TOLERANCE,
     budget: Budget | None = None,
 ) -> SpatialDirections:
@@ -592,6 +666,11 @@ def spatial_directions(
         normalised coordinates (the largest part of size 1).
     separated : bool
         Recorded in the result (computed by the caller from the convex hulls).
+    within : (q, 3) float array or None
+        Orthonormal rows ``Q``: only the directions with ``Q v = 0`` are wanted (the other
+        pairs force the relative velocity into that subspace); the allowed set there is
+        computed by :func:`~assemblyplan.geometry.cones_within.directions_within` instead of
+        the arrangement on the sphere.
     tol : Tolerance
         See :func:`forbidden_cone` and :func:`allowed_cones`.
     budget : Budget or None
@@ -615,10 +694,15 @@ def spatial_directions(
     forbidden = tuple(forbidden_list)
     for M in forbidden:
         M.setflags(write=False)
-    cones = allowed_cones(forbidden, tol, budget)
+    if within is not None:
+        within = np.array(within, dtype=np.float64).reshape(-1, 3)
+        within.setflags(write=False)
+        cones = directions_within(forbidden, within, tol)
+    else:
+        cones = allowed_cones(forbidden, tol, budget)
     if cones is None:
-        return SpatialDirections((), True, separated, forbidden)
+        return SpatialDirections((), True, separated, forbidden, within)
     for A, E in cones:
         A.setflags(write=False)
         E.setflags(write=False)
-    return SpatialDirections(cones, False, separated, forbidden)
+    return SpatialDirections(cones, False, separated, forbidden, within)

@@ -1,4 +1,4 @@
-"""Convex decomposition of planar polygons with holes (DESIGN.md §2: unions of convex pieces).
+"""Convex decomposition of planar polygons with holes (parts are unions of convex pieces).
 
 A triangulation of the polygon is merged greedily into convex pieces (Hertel-Mehlhorn): a
 diagonal is removed whenever the union of the two pieces it separates is still convex. The

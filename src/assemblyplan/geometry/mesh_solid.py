@@ -1,10 +1,10 @@
-"""Exact convex pieces of a closed triangle mesh (issue 14, "meshes in"; DESIGN.md §2b).
+"""Exact convex pieces of a closed triangle mesh (``docs/design.md``, "The house as it stands", "Meshes").
 
 A closed, consistently oriented triangle mesh is the boundary of a solid. Obstacles built from
-pairs of its triangles only know the surface, and DESIGN.md §2b shows with a counterexample (a cube
+pairs of its triangles only know the surface, and a counterexample shows (a cube
 pushed straight down into a flush cube) that such constraints are unsound wherever features
 coincide: constraints must know which side is solid. The sound route taken here is the one the
-package already has for spatial parts (DESIGN.md §2, paper §4.1 and §4.3.1: a part is a union of
+package already has for spatial parts (paper §4.1 and §4.3.1: a part is a union of
 convex pieces and an obstacle is a Minkowski difference of two of them): cut the solid into convex
 pieces whose union is the solid and whose interiors are disjoint, and hand them to
 :func:`~assemblyplan.problem.spatial_part` as ``convex_pieces``.

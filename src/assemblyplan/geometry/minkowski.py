@@ -1,4 +1,4 @@
-"""Pairwise configuration-space obstacles of convex pieces (paper §4.1, DESIGN.md §2).
+"""Pairwise configuration-space obstacles of convex pieces (paper §4.1).
 
 For convex pieces ``A`` (of part ``i``) and ``B`` (of part ``j``), the interiors of ``A + p_i``
 and ``B + p_j`` meet exactly when ``p_i - p_j`` lies in the interior of the convex obstacle

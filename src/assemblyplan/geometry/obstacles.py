@@ -1,6 +1,6 @@
 """Pairwise configuration-space obstacles of convex pieces as half-spaces, in 2D and 3D.
 
-Paper §4.1 and §4.3.1, DESIGN.md §2. For a convex piece ``A`` of part ``i`` and a convex piece
+Paper §4.1 and §4.3.1. For a convex piece ``A`` of part ``i`` and a convex piece
 ``B`` of part ``j``, the interiors of ``A + p_i`` and ``B + p_j`` meet exactly when
 ``p_i - p_j`` lies in the interior of the convex obstacle
 

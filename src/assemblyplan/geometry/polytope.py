@@ -1,6 +1,6 @@
 """Convex polytopes in the plane and in space: hull, facets, volume, intersection.
 
-A convex piece of a part (DESIGN.md §2; paper §4.1, "the formulation extends directly to
+A convex piece of a part (paper §4.1, "the formulation extends directly to
 polyhedra") and a pairwise obstacle (paper §4.3.1: "the configuration space obstacle of two
 translating polyhedral parts in space is also a polyhedron") are both a :class:`ConvexPolytope`:
 its vertices, its facets as half-spaces ``normals @ x <= offsets`` with unit normals, the vertex

@@ -1,6 +1,6 @@
 """The 48 orientations of BurrTools' cube grid, in BurrTools' numbering.
 
-A placement ``x y z t`` in a ``.xmpuzzle`` solution (``shared/formats/xmpuzzle.md``, section
+A placement ``x y z t`` in a ``.xmpuzzle`` solution (``docs/formats.md``, section
 "Solutions") puts voxel ``v`` of a piece's shape at ``R[t] @ (v - hotspot) + (x, y, z)``. Entries
 0-23 are the rotations (determinant +1), 24-47 the mirrored orientations (determinant -1).
 
@@ -29,8 +29,8 @@ __all__ = ["ORIENTATIONS", "orientation"]
 Matrix = tuple[tuple[int, int, int], tuple[int, int, int], tuple[int, int, int]]
 
 # BurrTools' cube-grid orientation numbering: entry t is the row-major 3x3 matrix R[t].
-# Generated once from /work/shared/formats/burrtools-orientations.json and embedded as data
-# (tests/test_xmpuzzle.py compares it with that file when it is present).
+# Generated once from BurrTools' published orientation table and embedded as data
+# (tests/test_xmpuzzle.py compares it with a copy of that table when one is present).
 ORIENTATIONS: tuple[Matrix, ...] = (
     ((1, 0, 0), (0, 1, 0), (0, 0, 1)),  # 0
     ((1, 0, 0), (0, 0, -1), (0, 1, 0)),  # 1

@@ -1,4 +1,4 @@
-"""Limits on what a loader reads: sizes, counts, digits, nesting (issue 12; ``docs/formats.md``).
+"""Limits on what a loader reads: sizes, counts, digits, nesting (``docs/formats.md``).
 
 Every loader (:func:`assemblyplan.io.load_json`, :func:`~assemblyplan.io.load_svg`,
 :func:`~assemblyplan.io.xmpuzzle.read_xmpuzzle`, :func:`assemblyplan.io.plan_file.load_plan`) takes

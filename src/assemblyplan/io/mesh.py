@@ -1,4 +1,4 @@
-"""Mesh files as spatial parts: STL (ascii and binary), OBJ, PLY, OFF (DESIGN.md §4 "Meshes").
+"""Mesh files as spatial parts: STL (ascii and binary), OBJ, PLY, OFF (``docs/formats.md``, "Mesh parts").
 
 A mesh file is the boundary of one solid part. Reading it (:func:`mesh_part`) takes five steps:
 

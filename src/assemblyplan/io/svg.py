@@ -1,4 +1,4 @@
-"""Planar assemblies drawn in SVG (DESIGN.md §3 ``io/``; the parts of an assembly file, §4).
+"""Planar assemblies drawn in SVG (the parts of an assembly file, ``docs/formats.md``).
 
 Each ``<polygon points=...>``, ``<rect x y width height>`` and ``<path d=...>`` made only of
 straight segments is one part, named by its ``id``. A path's first subpath is the part's

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
 from assemblyplan.budget import Budget
-from assemblyplan.plan import Plan, PlanNode, Stats, Verdict
+from assemblyplan.plans import Plan, PlanNode, Stats, Verdict
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -55,7 +55,7 @@ class Problem:
     tol : Tolerance
     check : callable
         ``check(assembly, plan) -> bool``: does the plan hold? The front door passes the
-        independent verifier; the planners never import it (DESIGN.md §3). Without one,
+        independent verifier; the planners never import it (``docs/design.md``, "The house as it stands"). Without one,
         every combined plan is refused and the split strategies plan together.
     offsets : mapping or None
         Where the parts are now (user units), for a sub-problem in a displaced placement.
@@ -162,7 +162,7 @@ class Outcome:
             raise ValueError(f"an unknown outcome needs a reason, and only it has one: {self}")
 
     def plan(self) -> Plan:
-        """The :class:`~assemblyplan.plan.Plan` of this outcome (not yet verified)."""
+        """The :class:`~assemblyplan.plans.Plan` of this outcome (not yet verified)."""
         extra = dict(self.details)
         if self.undecided:
             extra["undecided"] = [list(u) for u in self.undecided]

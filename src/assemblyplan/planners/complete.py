@@ -38,13 +38,13 @@ from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
-from assemblyplan.plan import PlanNode
 from assemblyplan.planners.base import Problem
 from assemblyplan.planners.floorgraph import search_pairs
 from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.shortcut import shortcut_path
 from assemblyplan.planners.translational import SearchResult, search
+from assemblyplan.plans import PlanNode
 from assemblyplan.tolerance import Tolerance
 
 __all__ = ["ENGINES", "Disassembly", "disassemble", "simplify_path"]

@@ -43,10 +43,10 @@ import numpy as np
 
 from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
-from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.planners.components import components
 from assemblyplan.planners.moves import contact_pairs
 from assemblyplan.planners.translational import reduced_start_pairs
+from assemblyplan.plans import PlanNode, Vector
 from assemblyplan.problem import Assembly
 
 __all__ = ["decoupling_split", "interaction_graph", "merge_plans", "touching_pairs", "tree_stuck"]

@@ -1,4 +1,4 @@
-"""Groups of parts that move together: equal velocities, up to a tolerance (DESIGN.md §2).
+"""Groups of parts that move together: equal velocities, up to a tolerance.
 
 A separating direction gives every part a velocity; parts whose velocities agree form a group
 that comes apart from the others as one rigid body. The base's group is the one at rest.

@@ -34,10 +34,11 @@ searches for the fewest hands of any one-shot separating motion (:func:`min_hand
 
 **Certificate.** An ``interlocked`` answer comes with the search tree as its proof (kind
 ``"bounded_cells"``, :attr:`MHandedResult.certificate`), which
-:func:`assemblyplan.verify.mhanded_certificate.check_bounded_cells` re-checks from the geometry
+:func:`assemblyplan.checker.mhanded_certificate.check_bounded_cells` re-checks from the geometry
 alone::
 
-    {"kind": "bounded_cells", "parts": [names], "base": name, "tree": NODE}
+    {"kind": "bounded_cells", "parts": [names], "base": name, "tree": NODE,
+     "within": [{"pair": [name_i, name_j], "rows": Q}, ...]}   (in space; optional)
     NODE = {"leaf": {"multipliers": [z per inequality row], "eq_multipliers": [w per equality]}}
          | {"branch": [name_i, name_j], "children": [NODE per alternative of the pair]}
 
@@ -46,7 +47,11 @@ The root's cell is the conjunction of the pairs with one alternative (``convex``
 ``k`` of a branch on a disjunctive pair takes that pair's alternative ``k``). A leaf's rows are
 its cell's inequality rows and equality rows in that order, each scaled to unit length; its
 multipliers ``z > 0`` (largest 1) and ``w`` cancel, ``A^T z + E^T w = 0``, and ``[A; E]`` has full
-column rank, so its cell holds no direction but 0 (Stiemke). Every one-shot motion lies in the
+column rank, so its cell holds no direction but 0 (Stiemke). ``within`` lists, in the order
+they were compiled, the spatial pairs whose alternatives are their allowed directions in the
+subspace ``Q (v_i - v_j) = 0`` (:func:`~assemblyplan.geometry.cones_within.directions_within`):
+each subspace is implied by the equality rows of the pairs with one alternative that are not
+listed or listed before it, so every motion lies in it. Every one-shot motion lies in the
 root's cell and, at each branch, in one child's cell, so it ends in a leaf: it is 0. The
 multipliers are the unboundedness test's own certificate (one extra LP when it would not
 check); a tree of more than :data:`MAX_CERTIFICATE_NODES` nodes, or deeper than
@@ -85,8 +90,8 @@ from assemblyplan.lp.implied import implied_inequality
 from assemblyplan.lp.outcome import BoundedCertificate, UStatus
 from assemblyplan.lp.status import LPStatus
 from assemblyplan.lp.unboundedness import unboundedness_test
-from assemblyplan.plan import PlanNode
 from assemblyplan.planners.groups import velocity_groups
+from assemblyplan.plans import PlanNode
 from assemblyplan.tolerance import Tolerance
 
 __all__ = [
@@ -170,7 +175,7 @@ def _satisfies(system: MHandedSystem, pair: PairConstraint, x: FloatArray, tol: 
     """Whether the relative velocity of ``pair`` under ``x`` lies in one of its cones."""
     if pair.kind == "free":
         return True
-    rel = system.relative_map(pair.i, pair.j) @ x
+    rel = system.relative(pair.i, pair.j, x)
     scale = max(float(np.abs(x).max(initial=0.0)), sys.float_info.min)  # x = 0: no division
     if pair.kind == "blocked":
         return float(np.abs(rel).max()) <= tol * scale
@@ -369,12 +374,18 @@ class _Tree:
                 self.failed = "a bounded cell without checked multipliers"
                 return None
             node["leaf"] = {"multipliers": got[0].tolist(), "eq_multipliers": got[1].tolist()}
-        return {
+        cert: dict[str, Any] = {
             "kind": CERTIFICATE_KIND,
             "parts": list(s.names),
             "base": s.names[s.base],
             "tree": self.root,
         }
+        if s.restricted:
+            cert["within"] = [
+                {"pair": [s.names[p.i], s.names[p.j]], "rows": np.asarray(p.within).tolist()}
+                for p in (s.pairs[k] for k in s.restricted)
+            ]
+        return cert
 
 
 def _heuristic(

@@ -1,4 +1,4 @@
-"""Orthogonal assemblies: breadth-first search over group moves along the axes (DESIGN.md §2a).
+"""Orthogonal assemblies: breadth-first search over group moves along the axes (``docs/design.md``, "Orthogonal assemblies").
 
 When every obstacle is an axis-aligned box (the parts are unions of axis-aligned boxes), every
 constraint of the configuration space is a bound on a difference of two coordinates along one
@@ -25,8 +25,16 @@ continuous model exactly; it is BurrTools' move model, made exact for any box co
 * When the queue runs out the configurations visited are closed under every move and none of
   them lets a group escape: the answer ``interlocked`` comes with that set as its certificate
   (``SearchResult.certificate``, kind ``closed_moves``, see :func:`search_moves`), which
-  :func:`assemblyplan.verify.moves_certificate.check_closed_moves` re-expands without the
+  :func:`assemblyplan.checker.moves_certificate.check_closed_moves` re-expands without the
   planners.
+
+The queue is expanded many configurations at a time, in its order, with array operations:
+the free distance of every pair along every axis direction comes from a table filled as the
+search reaches new relative offsets (:mod:`assemblyplan.planners.move_distances`), the groups
+from the pushes of each configuration and direction (:mod:`assemblyplan.planners.move_groups`),
+each group's reach is the least distance from a member to a part outside, and the successors
+of all of them are deduplicated against the configurations seen in one pass. The order of the
+configurations, and so every path, count and certificate, is that of expanding them one by one.
 
 Every threshold comes from the system's :class:`~assemblyplan.tolerance.Tolerance`
 (``system.tol``): ``length`` for alignments and for the identity of configurations,
@@ -69,10 +77,11 @@ from __future__ import annotations
 
 import functools
 import time
+import weakref
 from bisect import bisect_left, bisect_right
-from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import repeat
 from typing import Any
 
 import numpy as np
@@ -80,20 +89,33 @@ from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
+from assemblyplan.planners.move_distances import PairDistances
+from assemblyplan.planners.move_groups import Pushes, movable_groups
 from assemblyplan.planners.translational import SearchResult
-from assemblyplan.tolerance import Tolerance
 
 __all__ = ["contact_pairs", "is_orthogonal", "search_moves"]
 
 FloatArray = NDArray[np.float64]
-VECTOR_GROUPS = 400
-"""Groups times parts from which a node's reaches are computed with arrays, not loops."""
 LATTICE_DIVISIONS = (1, 2, 4, 5, 8, 10, 16, 20, 32, 64, 100, 1000)
 """Lattices tried: steps of ``1 / m`` user units for these ``m``, coarsest first."""
 LATTICE_RANGE = 2**40
 """Largest coordinate in lattice steps (beyond it a float search is kept)."""
 CERTIFICATE_LIMIT = 200_000
 """Most configurations written into an ``interlocked`` certificate."""
+SMALL_STEPS = 8
+"""On a lattice, a move of at most this many steps stops at every step (as BurrTools moves);
+a longer one stops at the alignments of faces only."""
+BATCH_ENTRIES = 1 << 18
+"""Configurations expanded at once: at most this many (configuration, direction, part, part)
+entries (bounds the memory of one batch)."""
+BATCH_SHARE = 4
+"""Configurations expanded at once: also at most one in this many of those expanded so far
+(and at least :data:`BATCH_LEAST`), so that the batch in which a separation turns up, whose
+later configurations are expanded in vain, is a small part of the work."""
+BATCH_LEAST = 64
+"""Configurations a batch may always hold (small batches cost more than they save)."""
+PROGRESS_EVERY = 200
+"""Configurations between two progress reports."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +128,18 @@ class _Boxes:
     j: NDArray[np.intp]
 
 
+_BOXES: weakref.WeakKeyDictionary[TranslationalSystem, _Boxes | None] = weakref.WeakKeyDictionary()
+_FRAMES: weakref.WeakKeyDictionary[TranslationalSystem, _Frame] = weakref.WeakKeyDictionary()
+
+
 def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
+    """The system's obstacles as boxes (``None`` when some is not one), made once per system."""
+    if system not in _BOXES:
+        _BOXES[system] = _boxes_of(system)
+    return _BOXES[system]
+
+
+def _boxes_of(system: TranslationalSystem) -> _Boxes | None:
     if system.local is not None:  # obstacles built as reached (paper §5.4): not all known
         return None
     D = system.dimension
@@ -156,152 +189,6 @@ def _positions(system: TranslationalSystem, x: FloatArray) -> FloatArray:
     return P
 
 
-def _closed_masks(adj: list[int], base: int) -> list[int]:
-    """All sets closed under ``adj`` (``i`` in the set => ``adj[i]`` in it) without the base.
-
-    Closures of single parts, then all their unions, as bitmasks, smallest first.
-    """
-    k = len(adj)
-    base_bit = 1 << base
-    closures = []
-    for start in range(k):
-        if start == base:
-            continue
-        mask, frontier = 1 << start, 1 << start
-        while frontier:
-            nxt = 0
-            f = frontier
-            while f:
-                low = f & -f
-                nxt |= adj[low.bit_length() - 1]
-                f ^= low
-            frontier = nxt & ~mask
-            mask |= nxt
-        if not mask & base_bit:
-            closures.append(mask)
-    groups = set(closures)
-    todo = list(groups)
-    while todo:  # unions of closures are closed too
-        g = todo.pop()
-        for c in closures:
-            u = g | c
-            if u not in groups:
-                groups.add(u)
-                todo.append(u)
-    return sorted(groups, key=lambda m: (m.bit_count(), m))
-
-
-@functools.lru_cache(maxsize=65536)
-def _groups_of(adj: tuple[int, ...], base: int) -> list[int]:
-    """:func:`_closed_masks`, remembered (the searches of one complete disassembly meet the
-    same blocking relations again)."""
-    return _closed_masks(list(adj), base)
-
-
-@functools.lru_cache(maxsize=4096)
-def _group_matrix(adj: tuple[int, ...], base: int) -> NDArray[np.bool_]:
-    """The sets of :func:`_groups_of` as rows of a boolean matrix (for many groups at once)."""
-    masks = _groups_of(adj, base)
-    k = len(adj)
-    if k < 63:
-        bits = np.array(masks, dtype=np.int64).reshape(-1, 1) >> np.arange(k, dtype=np.int64)
-        G = (bits & 1).astype(bool)
-    else:
-        G = np.array([[m >> i & 1 for i in range(k)] for m in masks], dtype=bool)
-    return G.reshape(len(masks), k)
-
-
-def _closed_groups(blocked: NDArray[np.bool_], base: int) -> list[frozenset[int]]:
-    """All sets closed under ``blocked[i, j]`` (i in the set => j in it) without the base.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> b = np.zeros((3, 3), dtype=bool); b[1, 2] = True  # part 1 pushes part 2
-    >>> [sorted(g) for g in _closed_groups(b, base=0)]
-    [[2], [1, 2]]
-    """
-    k = len(blocked)
-    adj = [0] * k
-    for i, j in zip(*np.nonzero(blocked), strict=True):
-        adj[int(i)] |= 1 << int(j)
-    masks = _closed_masks(adj, base)
-    return [frozenset(i for i in range(k) if m >> i & 1) for m in masks]
-
-
-class _Pairs:
-    """Per pair of parts: its obstacle boxes, their face coordinates per axis, and a cache of
-    the free distances along the ``2 D`` axis directions by relative offset.
-
-    Coordinates are in units of ``unit`` (normalised length); when every face and start offset
-    is an integer multiple of it the values are ``int`` and everything is exact (``eps = 0``).
-    """
-
-    def __init__(
-        self, boxes: _Boxes, k: int, D: int, unit: float, exact: bool, tol: Tolerance
-    ) -> None:
-        self.D, self.eps = D, 0.0 if exact else tol.length / unit
-        conv = (lambda v: np.round(v / unit)) if exact else (lambda v: v / unit)
-        self.lo: dict[tuple[int, int], FloatArray] = {}
-        self.hi: dict[tuple[int, int], FloatArray] = {}
-        self.faces: dict[tuple[int, int, int], list[float]] = {}
-        for i in range(k):
-            for j in range(i + 1, k):
-                sel = (boxes.i == i) & (boxes.j == j)
-                if not sel.any():
-                    continue
-                lo, hi = conv(boxes.lo[sel]), conv(boxes.hi[sel])
-                self.lo[i, j], self.hi[i, j] = lo, hi
-        self.cast = int if exact else float
-        self.cache: dict[tuple[Any, ...], tuple[list[float], tuple[int, ...]]] = {}
-
-    def face_list(self, i: int, j: int, a: int) -> list[float]:
-        """Sorted face coordinates of the pair's boxes along axis ``a``."""
-        out = self.faces.get((i, j, a))
-        if out is None:
-            lo, hi = self.lo[i, j], self.hi[i, j]
-            values = np.concatenate([lo[:, a], hi[:, a]]).tolist()
-            out = self.faces[i, j, a] = sorted({self.cast(v) for v in values})
-        return out
-
-    def dist(
-        self, i: int, j: int, pi: tuple[float, ...], pj: tuple[float, ...]
-    ) -> tuple[list[float], tuple[int, ...]]:
-        """Free distances of ``y = p_i - p_j`` along ``+e_0, -e_0, +e_1, ...`` and the
-        directions in which it is blocked (distance 0)."""
-        ck = (i, j, pi, pj)
-        out = self.cache.get(ck)
-        if out is not None:
-            return out
-        lo, hi = self.lo[i, j], self.hi[i, j]
-        eps = self.eps
-        yy = np.asarray(pi, dtype=np.float64) - np.asarray(pj, dtype=np.float64)
-        inside = (yy > lo + eps) & (yy < hi - eps)
-        others = (inside.sum(axis=1)[:, None] - inside) == self.D - 1
-        ahead_p = lo - yy  # entering through the lower face, moving +
-        ahead_m = yy - hi  # entering through the upper face, moving -
-        dp = np.where(others & (ahead_p >= -eps), np.maximum(ahead_p, 0.0), np.inf).min(axis=0)
-        dm = np.where(others & (ahead_m >= -eps), np.maximum(ahead_m, 0.0), np.inf).min(axis=0)
-        dd = np.stack([dp, dm], axis=1).ravel().tolist()
-        blocked = tuple(e for e, v in enumerate(dd) if v <= eps)
-        out = (dd, blocked)
-        self.cache[ck] = out
-        return out
-
-
-def _crossing(g: int, incident: list[list[tuple[int, int, int]]], k: int) -> list[tuple[int, int]]:
-    """The pairs with one part in group ``g`` (a bitmask) and one outside: ``(pair, flip)``,
-    ``flip`` 1 when the member is the pair's second part (its distances are the opposite
-    direction's)."""
-    out = []
-    for i in range(k):
-        if g >> i & 1:
-            for idx, j, sign in incident[i]:
-                if not g >> j & 1:
-                    out.append((idx, 0 if sign > 0 else 1))
-    return out
-
-
 def _lattice(system: TranslationalSystem, boxes: _Boxes) -> int | None:
     """``m`` such that every box face (from the assembly's centre) and start offset is a whole
     multiple of ``1 / m`` user units, if one of :data:`LATTICE_DIVISIONS` fits and the step is
@@ -325,6 +212,243 @@ def _unit(system: TranslationalSystem, lattice: int | None) -> float:
     return 1.0 if lattice is None else 1.0 / system.scale / lattice
 
 
+@functools.lru_cache(maxsize=64)
+def hash_weights(width: int) -> NDArray[np.int64]:
+    """Odd 64-bit weights of a row hash (``rows @ hash_weights(w)``, wrapping around);
+    fixed, so that runs repeat.
+
+    >>> hash_weights(3).shape, bool((hash_weights(3) % 2 == 1).all())
+    ((3,), True)
+    """
+    rng = np.random.default_rng(20000901 + width)
+    out = rng.integers(1, 2**62, size=width, dtype=np.int64) | 1
+    out.setflags(write=False)
+    return out
+
+
+class _Seen:
+    """The configurations reached, in the order found: positions, parents, identities.
+
+    A configuration's identity is its positions in whole steps on a lattice (else rounded to
+    the key step), as 64-bit integers. Configurations are looked up by a hash of the identity
+    and every hit is compared in full, so two configurations are one exactly when their
+    identities are equal (different ones with equal hashes are told apart by their bytes)."""
+
+    def __init__(self, k: int, D: int, exact: bool, key_step: float) -> None:
+        self.exact, self.key_step = exact, key_step
+        self.weights = hash_weights(k * D)
+        self.pos = np.empty((256, k, D))
+        self.ident = np.empty((256, k * D), dtype=np.int64)
+        self.parent = np.empty(256, dtype=np.intp)
+        self.n = 0
+        self.first: dict[int, int] = {}  # hash -> the first configuration with it
+        self.shared: dict[bytes, int] = {}  # identities whose hash another one has too
+
+    def add(self, pos: FloatArray, parent: NDArray[np.intp]) -> int:
+        """Keep the configurations not seen before (the first of equal ones); how many."""
+        m = len(pos)
+        if m == 0:
+            return 0
+        ident = np.round(pos if self.exact else pos / self.key_step).astype(np.int64)
+        ident = ident.reshape(m, -1)
+        hashes = ident @ self.weights
+        distinct, lead, inverse = np.unique(hashes, return_index=True, return_inverse=True)
+        inverse = inverse.reshape(-1)  # lead: the first row of each hash in the batch
+        at = np.fromiter(map(self.first.get, distinct.tolist(), repeat(-1)), np.intp)
+        # a hash with two different configurations (in the batch, or one seen before)
+        clash = np.zeros(len(distinct), dtype=bool)
+        clash[inverse[(ident != ident[lead[inverse]]).any(axis=1)]] = True
+        seen = (at >= 0).nonzero()[0]
+        clash[seen[(self.ident[at[seen]] != ident[lead[seen]]).any(axis=1)]] = True
+        new = np.sort(lead[(at < 0) & ~clash])
+        if clash.any():  # decided row by row, by their bytes
+            for q in at[clash & (at >= 0)].tolist():
+                self.shared.setdefault(self.ident[q].tobytes(), 0)
+            extra = []
+            for r in clash[inverse].nonzero()[0].tolist():
+                key = ident[r].tobytes()
+                if key not in self.shared:
+                    self.shared[key] = 0
+                    extra.append(r)
+            new = np.sort(np.concatenate([new, np.array(extra, dtype=np.intp)]))
+        if not len(new):
+            return 0
+        end = self.n + len(new)
+        if end > len(self.pos):
+            grow = max(end, 2 * len(self.pos)) - len(self.pos)
+            self.pos = np.concatenate([self.pos, np.empty((grow, *pos.shape[1:]))])
+            self.ident = np.concatenate([self.ident, np.empty((grow, ident.shape[1]), np.int64)])
+            self.parent = np.concatenate([self.parent, np.empty(grow, dtype=np.intp)])
+        self.pos[self.n : end] = pos[new]
+        self.ident[self.n : end] = ident[new]
+        self.parent[self.n : end] = parent[new]
+        for h, q in zip(hashes[new].tolist(), range(self.n, end), strict=True):
+            self.first.setdefault(h, q)  # a clash keeps the first configuration of its hash
+        self.n = end
+        return len(new)
+
+    def path(self, node: int) -> list[int]:
+        """The configurations from the start to ``node``."""
+        out = []
+        while node >= 0:
+            out.append(node)
+            node = int(self.parent[node])
+        return out[::-1]
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """How a system is searched: its boxes, the lattice (``None``: floats), the unit of the
+    search (the lattice step), the tolerance of contacts and of the identity of
+    configurations, and the pairs' distance table (filled by every search of the system)."""
+
+    boxes: _Boxes
+    lattice: int | None
+    unit: float
+    eps: float
+    key_step: float
+    table: PairDistances
+
+    @property
+    def exact(self) -> bool:
+        return self.lattice is not None
+
+
+def _frame(system: TranslationalSystem, what: str) -> _Frame:
+    """The search frame of an orthogonal system, made once per system (a complete disassembly
+    searches a system again to try other separations, after its contacts were read)."""
+    frame = _FRAMES.get(system)
+    if frame is None:
+        boxes = _as_boxes(system)
+        if boxes is None:
+            raise ValueError(f"{what} needs an orthogonal assembly (axis-aligned boxes)")
+        lattice = _lattice(system, boxes)
+        unit = _unit(system, lattice)
+        eps = 0.0 if lattice is not None else system.tol.length / unit
+        lo, hi = boxes.lo / unit, boxes.hi / unit
+        if lattice is not None:
+            lo, hi = np.round(lo), np.round(hi)
+        table = PairDistances(lo, hi, boxes.i, boxes.j, eps=eps, integral=lattice is not None)
+        frame = _Frame(boxes, lattice, unit, eps, system.tol.length / unit, table)
+        _FRAMES[system] = frame
+    return frame
+
+
+@dataclass
+class _Moves:
+    """The moves out of a batch of configurations, in the order of expanding them one by one:
+    per move its configuration (index in the batch), direction ``e`` (axis ``e // 2``, sign
+    ``+`` for even ``e``), group (bit mask and ``(k,)`` membership) and reach (``inf``: the
+    group escapes)."""
+
+    node: NDArray[np.intp]
+    e: NDArray[np.intp]
+    mask: NDArray[Any]
+    member: NDArray[np.bool_]
+    reach: FloatArray
+
+
+class _Expansion:
+    """What expanding configurations needs: the distance table, the base, the lattice."""
+
+    def __init__(
+        self, table: PairDistances, k: int, base: int, exact: bool, eps: float, key_step: float
+    ) -> None:
+        self.table, self.k, self.base = table, k, base
+        self.exact, self.eps, self.key_step = exact, eps, key_step
+        self.pushes = Pushes(table.pi, table.pj, k)
+        # per part: its pairs, the other part, and whether it is the pair's first part
+        self.incident: list[list[tuple[int, int, bool]]] = [[] for _ in range(k)]
+        for p, (i, j) in enumerate(table.pairs):
+            self.incident[i].append((p, j, True))
+            self.incident[j].append((p, i, False))
+
+    def moves(self, P: FloatArray) -> tuple[_Moves, FloatArray]:
+        """Every group move out of configurations ``P`` (``(n, k, D)``), and the pairs'
+        relative offsets ``(n, pairs, D)``."""
+        table, k = self.table, self.k
+        n, _, D = P.shape
+        ndir = 2 * D
+        pi, pj = table.pi, table.pj
+        Y = P[:, pi] - P[:, pj]
+        dist = table.distances(Y)  # (n, pairs, ndir): the pair's first part moving along e
+        blocked = (dist <= self.eps).transpose(0, 2, 1)  # (n, ndir, pairs)
+        rows, masks = movable_groups(self.pushes.masks(blocked), self.base)
+        node, e = np.divmod(rows, ndir)
+        member = ((masks[:, None] >> np.arange(k)) & 1).astype(bool)
+        # reach: the least distance from a member to a part outside, along e
+        along = np.ascontiguousarray(dist.transpose(0, 2, 1)).reshape(n * ndir, -1)
+        mi, mj = member[:, pi], member[:, pj]
+        ahead = np.where(mi > mj, along[rows], np.inf)  # the pair's first part moves, along e
+        back = rows + (e ^ 1) - e  # its second part moves: the first along -e
+        ahead = np.minimum(ahead, np.where(mj > mi, along[back], np.inf))
+        reach = ahead.min(axis=1, initial=np.inf)
+        return _Moves(node, e, masks, member, reach), Y
+
+    def queue(
+        self, seen: _Seen, mv: _Moves, Y: FloatArray, P: FloatArray, head: int, which: Any
+    ) -> None:
+        """Queue the configurations that the moves ``which`` (indices, in order) reach."""
+        which = np.asarray(which, dtype=np.intp)
+        if not len(which):
+            return
+        reach = mv.reach[which]
+        small = reach <= SMALL_STEPS if self.exact else np.zeros(len(which), dtype=bool)
+        count = np.where(small, reach, 0).astype(np.intp)
+        longer = (~small).nonzero()[0].tolist()
+        stops = {q: self._stops(mv, Y, int(which[q])) for q in longer}
+        for q, found in stops.items():
+            count[q] = len(found)
+        start = count.cumsum() - count
+        total = int(count.sum())
+        steps = (np.arange(total) - np.repeat(start, count) + 1).astype(np.float64)
+        for q, found in stops.items():  # every whole step on a lattice, else the alignments
+            steps[start[q] : start[q] + count[q]] = found
+        rep = np.repeat(which, count)
+        e = mv.e[rep]
+        node = mv.node[rep]
+        Q = P[node]
+        D = Q.shape[2]
+        moved, part = np.nonzero(mv.member[rep])  # every moving part of every successor
+        shift = np.where(e % 2 == 0, steps, -steps)
+        Q.reshape(total, -1)[moved, part * D + e[moved] // 2] += shift[moved]
+        seen.add(Q, head + node)
+
+    def _stops(self, mv: _Moves, Y: FloatArray, w: int) -> list[float]:
+        """The stops of move ``w``: every alignment of a moving face with a standing one on
+        the way (within the tolerance, one per alignment), nearest first."""
+        eps, exact = self.eps, self.exact
+        e, g, t_max = int(mv.e[w]), int(mv.mask[w]), float(mv.reach[w])
+        a, up = e // 2, e % 2 == 0
+        y = Y[int(mv.node[w])]
+        stops: dict[Any, float] = {}
+        for i in range(self.k):
+            if not g >> i & 1:
+                continue
+            for p, j, first in self.incident[i]:
+                if g >> j & 1:
+                    continue
+                fa = self.table.faces(p, a)
+                ya = float(y[p, a])
+                if first == up:  # the relative offset grows
+                    lo, hi = bisect_right(fa, ya + eps), bisect_right(fa, ya + t_max + eps)
+                    found = [f - ya for f in fa[lo:hi]]
+                else:
+                    lo, hi = bisect_left(fa, ya - t_max - eps), bisect_left(fa, ya - eps)
+                    found = [ya - f for f in fa[lo:hi]]
+                for t in found:
+                    stops.setdefault(t if exact else round(t / self.key_step), t)
+        return sorted(stops.values())
+
+
+def _escape(system: TranslationalSystem, member: NDArray[np.bool_], e: int) -> FloatArray:
+    """The unit direction of the group ``member`` sliding along ``e``."""
+    u = np.zeros(system.d)
+    for part in member.nonzero()[0].tolist():
+        u[system.columns[part] + e // 2] = 1.0 if e % 2 == 0 else -1.0
+    return u / np.linalg.norm(u)
+
+
 def search_moves(
     system: TranslationalSystem,
     *,
@@ -338,9 +462,10 @@ def search_moves(
     system : TranslationalSystem
         Must be orthogonal (:func:`is_orthogonal`). Its ``tol`` gives every threshold.
     budget : Budget or None
-        Spent once per configuration expanded and checked for the time; running out gives
-        "unknown" with the budget's reason. Its progress callback gets the statistics every
-        few hundred configurations. ``None``: no limit.
+        Spent once per configuration expanded (a cell budget stops at exactly its count) and
+        checked for the time once per batch of configurations; running out gives "unknown"
+        with the budget's reason. Its progress callback gets the statistics every few hundred
+        configurations. ``None``: no limit.
     accept : callable or None
         Called with each separating direction found; the search ends at the first one
         accepted (default: the first one) and goes on past the others.
@@ -366,196 +491,93 @@ def search_moves(
         ``"too large"`` (more than :data:`CERTIFICATE_LIMIT` configurations) or
         ``"escapes rejected"``.
     """
-    boxes = _as_boxes(system)
-    if boxes is None:
-        raise ValueError("search_moves needs an orthogonal assembly (axis-aligned boxes)")
+    frame = _frame(system, "search_moves")
     budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
-    tol = system.tol
     D, k, base = system.dimension, len(system.names), system.base
     stats: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles), "utests": 0}
-    lattice = _lattice(system, boxes)
-    exact = lattice is not None
-    unit = _unit(system, lattice)
+    lattice, unit, exact, eps = frame.lattice, frame.unit, frame.exact, frame.eps
+    key_step = frame.key_step  # configurations closer than this are one
     stats["exact"] = exact
-    pairs = _Pairs(boxes, k, D, unit, exact, tol)
-    eps = pairs.eps
-    key_step = tol.length / unit  # configurations closer than this are one
-    plist = sorted(pairs.lo)
-    ndir = 2 * D
+    expand = _Expansion(frame.table, k, base, exact, eps, key_step)
+    seen = _Seen(k, D, exact, key_step)
+    P0 = _positions(system, system.start) / unit
+    seen.add((np.round(P0) if exact else P0)[None], np.array([-1], dtype=np.intp))
+    batch = max(1, BATCH_ENTRIES // (2 * D * k * k))
+    head = 0
+    rejected = False  # an escape that ``accept`` turned down: the set is not escape-free
 
     def finish(verdict: str, **kw: Any) -> SearchResult:
         stats.update(lp_calls=0, seconds=time.perf_counter() - t0)
         return SearchResult(verdict, stats=stats, **kw)
 
-    State = tuple[tuple[float, ...], ...]  # one position per part, in lattice units
-
-    def key(state: State) -> State:
-        if exact:
-            return state
-        return tuple(tuple(round(v / key_step) for v in p) for p in state)
-
-    P0 = _positions(system, system.start) / unit
-    start: State = tuple(
-        tuple(row) for row in (np.round(P0).astype(np.int64) if exact else P0).tolist()
-    )
-    parent: dict[State, tuple[State | None, State]] = {key(start): (None, start)}
-    queue: deque[State] = deque([key(start)])
-    # the pairs of each part, with the sign of its offset in the pair's relative offset
-    incident: list[list[tuple[int, int, int]]] = [[] for _ in range(k)]
-    for idx, (i, j) in enumerate(plist):
-        incident[i].append((idx, j, 1))
-        incident[j].append((idx, i, -1))
-    small_steps = 8 if exact else 0
-    pair_i = np.array([i for i, _ in plist], dtype=np.intp)
-    pair_j = np.array([j for _, j in plist], dtype=np.intp)
-    flip = np.arange(ndir) ^ 1  # the opposite direction
-    cache_get = pairs.cache.get
-    members_of: dict[int, list[int]] = {}
-    crossing_of: dict[int, list[tuple[int, int]]] = {}
-    rejected = False  # an escape that ``accept`` turned down: the set is not escape-free
     try:
         budget.check()
-        while queue:
-            budget.spend()
-            node = queue.popleft()
-            pos = parent[node][1]
-            stats["nodes"] += 1
-            if stats["nodes"] % 200 == 0:
-                budget.report({**stats, "frontier": len(queue)})
-            # per pair: free distances; per direction: who blocks whom (adj[e][i] bits j)
-            pair_dist = []
-            adj = [[0] * k for _ in range(ndir)]
-            for i, j in plist:
-                hit = cache_get((i, j, pos[i], pos[j]))
-                dd, blocked = hit if hit is not None else pairs.dist(i, j, pos[i], pos[j])
-                pair_dist.append(dd)
-                for e in blocked:
-                    adj[e][i] |= 1 << j  # i moving along e pushes j
-                    adj[e ^ 1][j] |= 1 << i  # j moving against e pushes i
-            dist: FloatArray | None = None
-            for e in range(ndir):
-                a, s = e // 2, (1 if e % 2 == 0 else -1)
-                ak = tuple(adj[e])
-                masks = _groups_of(ak, base)
-                if not masks:
-                    continue
-                # per group the least distance of a member to a part outside
-                if len(masks) * k < VECTOR_GROUPS:
-                    reach = []
-                    for g in masks:
-                        cross = crossing_of.get(g)
-                        if cross is None:
-                            cross = crossing_of[g] = _crossing(g, incident, k)
-                        reach.append(
-                            min([pair_dist[idx][e ^ f] for idx, f in cross], default=np.inf)
-                        )
-                else:  # all groups at once; dist[e, i, j]: how far i may move along e before j
-                    budget.check()
-                    if dist is None:
-                        dist = np.full((ndir, k, k), np.inf)
-                        PD = np.array(pair_dist)
-                        dist[:, pair_i, pair_j] = PD.T
-                        dist[:, pair_j, pair_i] = PD[:, flip].T
-                    G = _group_matrix(ak, base)
-                    across = G[:, :, None] & ~G[:, None, :]
-                    reach = np.where(across, dist[e][None], np.inf).min(axis=(1, 2)).tolist()
-                for g, t_max in zip(masks, reach, strict=True):
-                    if t_max <= eps:
+        while head < seen.n:
+            n = min(seen.n - head, batch, max(BATCH_LEAST, stats["nodes"] // BATCH_SHARE))
+            room = None if budget.cells is None else budget.cells - budget.spent
+            short = room is not None and room < n
+            if room is not None and short:  # what the cell budget allows, then stop
+                n = max(room, 0)
+            if n:
+                budget.spend(n)
+                P = seen.pos[head : head + n].copy()
+                mv, Y = expand.moves(P)
+                go = mv.reach > eps
+                for t in (mv.reach == np.inf).nonzero()[0].tolist():
+                    u = _escape(system, mv.member[t], int(mv.e[t]))
+                    if accept is not None and not accept(u):
+                        rejected = True
+                        go[t] = False
                         continue
-                    members = members_of.get(g)
-                    if members is None:
-                        members = members_of[g] = [i for i in range(k) if g >> i & 1]
-                    if t_max == np.inf:
-                        u = np.zeros(system.d)
-                        for part in members:
-                            u[system.columns[part] + a] = s
-                        u /= np.linalg.norm(u)
-                        if accept is not None and not accept(u):
-                            rejected = True
-                            continue
-                        path = []
-                        cur: State | None = node
-                        while cur is not None:
-                            prev, Q = parent[cur]
-                            path.append(_config(system, np.array(Q, dtype=np.float64) * unit))
-                            cur = prev
-                        path.reverse()
-                        stats["frontier"] = len(queue)
-                        stats["moves"] = len(path) - 1
-                        return finish("disassemblable", path=path, direction=u)
-                    steps: Any
-                    if t_max <= small_steps:
-                        # lattice: every whole step is a configuration of the edge (BurrTools)
-                        steps = range(1, int(t_max) + 1)
-                    else:
-                        # stops: every alignment of a moving face with a standing one
-                        stops: dict[Any, float] = {}
-                        crossing = [
-                            (idx, i) for i in members for idx, j, _ in incident[i] if not g >> j & 1
-                        ]
-                        for idx, i in crossing:
-                            pi, pj = plist[idx]
-                            fa = pairs.face_list(pi, pj, a)
-                            ya = pos[pi][a] - pos[pj][a]
-                            if (pi == i) == (s > 0):
-                                lo_i = bisect_right(fa, ya + eps)
-                                hi_i = bisect_right(fa, ya + t_max + eps)
-                                found = [f - ya for f in fa[lo_i:hi_i]]
-                            else:
-                                lo_i = bisect_left(fa, ya - t_max - eps)
-                                hi_i = bisect_left(fa, ya - eps)
-                                found = [ya - f for f in fa[lo_i:hi_i]]
-                            for t in found:  # one stop per alignment (within the tolerance)
-                                stops.setdefault(t if exact else round(t / key_step), t)
-                        steps = sorted(stops.values())
-                    for t in steps:
-                        q = list(pos)
-                        st = s * t
-                        for i in members:
-                            p = q[i]
-                            q[i] = (*p[:a], p[a] + st, *p[a + 1 :])
-                        nq = tuple(q)
-                        kq = nq if exact else key(nq)
-                        if kq not in parent:
-                            parent[kq] = (node, nq)
-                            queue.append(kq)
+                    # as if expanded one by one: the moves before this one were queued
+                    before = (go[:t] & (mv.reach[:t] < np.inf)).nonzero()[0]
+                    expand.queue(seen, mv, Y, P, head, before)
+                    node = head + int(mv.node[t])
+                    stats["nodes"] += int(mv.node[t]) + 1
+                    stats["frontier"] = seen.n - node - 1
+                    path = [_config(system, seen.pos[q] * unit) for q in seen.path(node)]
+                    stats["moves"] = len(path) - 1
+                    return finish("disassemblable", path=path, direction=u)
+                expand.queue(seen, mv, Y, P, head, go.nonzero()[0])
+                done = stats["nodes"]
+                stats["nodes"] += n
+                head += n
+                if stats["nodes"] // PROGRESS_EVERY > done // PROGRESS_EVERY:
+                    budget.report({**stats, "frontier": seen.n - head})
+            if short:
+                budget.spend()  # the next configuration is one too many
     except Exhausted as exc:
-        stats["frontier"] = len(queue)
+        stats["frontier"] = seen.n - head
         return finish("unknown", reason=exc.reason.value)
     stats["frontier"] = 0
     certificate = None
     if rejected:
         stats["certificate"] = "escapes rejected"
-    elif len(parent) > CERTIFICATE_LIMIT:
+    elif seen.n > CERTIFICATE_LIMIT:
         stats["certificate"] = "too large"
     else:
-        certificate = _certificate(system, [p for _, p in parent.values()], start, lattice)
+        certificate = _certificate(system, seen.pos[: seen.n], lattice)
     return finish("interlocked", certificate=certificate)
 
 
 def _certificate(
-    system: TranslationalSystem,
-    states: list[tuple[tuple[float, ...], ...]],
-    start: tuple[tuple[float, ...], ...],
-    lattice: int | None,
+    system: TranslationalSystem, states: FloatArray, lattice: int | None
 ) -> dict[str, Any]:
-    """The closed set of configurations in the user's units (whole steps on a lattice)."""
+    """The closed set of configurations in the user's units (whole steps on a lattice); the
+    first one is the start."""
     if lattice is not None:  # positions are already whole numbers of steps
-        configurations: list[Any] = [[list(map(int, p)) for p in q] for q in states]
-        first: Any = [list(map(int, p)) for p in start]
+        configurations: list[Any] = states.astype(np.int64).tolist()
         step: float | None = 1.0 / lattice
     else:
-        scale = system.scale
-        configurations = (np.array(states, dtype=np.float64) * scale).tolist()
-        first = (np.array(start, dtype=np.float64) * scale).tolist()
+        configurations = (states * system.scale).tolist()
         step = None
     return {
         "kind": "closed_moves",
         "parts": list(system.names),
         "base": system.names[system.base],
         "step": step,
-        "start": first,
+        "start": configurations[0],
         "configurations": configurations,
     }
 
@@ -574,22 +596,13 @@ def contact_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
     >>> contact_pairs(compile_translational(make_assembly("row", 3, row)))
     [(0, 1), (1, 2)]
     """
-    boxes = _as_boxes(system)
-    if boxes is None:
-        raise ValueError("contact_pairs needs an orthogonal assembly (axis-aligned boxes)")
-    D, k = system.dimension, len(system.names)
-    lattice = _lattice(system, boxes)
-    unit = _unit(system, lattice)
-    pairs = _Pairs(boxes, k, D, unit, lattice is not None, system.tol)
-    P = _positions(system, system.start) / unit
-    if lattice is not None:
+    frame = _frame(system, "contact_pairs")
+    table, eps = frame.table, frame.eps
+    P = _positions(system, system.start) / frame.unit
+    if frame.exact:
         P = np.round(P)
-    out = []
-    for i, j in sorted(pairs.lo):
-        pi, pj = tuple(P[i].tolist()), tuple(P[j].tolist())
-        if pairs.dist(i, j, pi, pj)[1]:
-            out.append((i, j))
-    return out
+    touching = (table.distances((P[table.pi] - P[table.pj])[None])[0] <= eps).any(axis=1)
+    return [pair for pair, hit in zip(table.pairs, touching.tolist(), strict=True) if hit]
 
 
 def _config(system: TranslationalSystem, P: FloatArray) -> FloatArray:

@@ -13,7 +13,7 @@ draws on the one budget.
 The claims of ``interlocked`` and ``partial`` are certified: every group proved stuck brings
 the search tree of its proof (:mod:`assemblyplan.planners.mhanded`, kind ``"bounded_cells"``),
 and the outcome's certificate is ``{"kind": "bounded_cells", "groups": [one per proved stuck
-group]}``, re-checked by :mod:`assemblyplan.verify.mhanded_certificate`. When a proof has no
+group]}``, re-checked by :mod:`assemblyplan.checker.mhanded_certificate`. When a proof has no
 certificate (its tree is too large), the outcome has none.
 
 Examples
@@ -47,8 +47,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from assemblyplan.budget import Budget, Exhausted
-from assemblyplan.plan import PlanNode, Stats, Verdict
 from assemblyplan.planners.base import Outcome, Problem
+from assemblyplan.plans import PlanNode, Stats, Verdict
 
 __all__ = ["MHandedOptions", "solve_mhanded"]
 

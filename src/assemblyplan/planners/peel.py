@@ -35,8 +35,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from assemblyplan.plan import PlanNode, Vector
 from assemblyplan.planners.components import components
+from assemblyplan.plans import PlanNode, Vector
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import Tolerance
 

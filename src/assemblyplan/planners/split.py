@@ -38,8 +38,8 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from assemblyplan.budget import Budget, Exhausted, Reason
-from assemblyplan.plan import PlanNode, Stats, Verdict
 from assemblyplan.planners.base import Outcome, Problem
+from assemblyplan.plans import PlanNode, Stats, Verdict
 
 __all__ = ["SplitOptions", "plan_split"]
 
@@ -173,7 +173,7 @@ def _peeled(
         "peeled": {"frame": list(frame), "groups": [list(g) for g in peeled], "rest": stay},
         "first_separation": _first_summed([*subs, rest]),
         "groups": tree.groups(),
-        "moves": len(tree.path) - 1,
+        "moves": tree.moves(),
     }
     stats = _summed([*subs, rest]).with_seconds(complete=time.perf_counter() - t0)
     candidate = Outcome(Verdict.DISASSEMBLABLE, tree, stats=stats, details=details)
@@ -275,7 +275,7 @@ def _decoupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outco
     }
     if tree.escape is not None:
         details["groups"] = tree.groups()
-        details["moves"] = len(tree.path) - 1
+        details["moves"] = tree.moves()
     certificate = _certificate(subs)
     stats = _summed(subs).with_seconds(complete=time.perf_counter() - t0)
     candidate = Outcome(
@@ -376,7 +376,7 @@ def coupled(problem: Problem, options: SplitOptions, budget: Budget) -> Outcome:
             details=details,
         )
     details["groups"] = out.node.groups()
-    details["moves"] = len(out.node.path) - 1
+    details["moves"] = out.node.moves()
     reason: str | None = None
     if out.proved:
         verdict, reason = Verdict.PARTIAL, None

@@ -1,4 +1,4 @@
-"""General translational disassembly: search over reduced D-nodes (paper §4.3, DESIGN.md §2).
+"""General translational disassembly: search over reduced D-nodes (paper §4.3).
 
 A **D-node** chooses one facet for each *active* obstacle; its cell is the intersection of the
 chosen half-spaces and lies in free space by the **reduction invariant** (§4.3.5): the cell meets

@@ -1,21 +1,33 @@
-"""Animations and storyboards of a disassembly plan (the paper's Fig. 8, DESIGN.md §4).
+"""Animations and storyboards of a disassembly plan (the paper's Fig. 8).
 
 :func:`animate` plays a plan tree on a planar or 3D assembly and writes a ``.gif`` (Pillow), an
-``.mp4`` (ffmpeg) or a ``.png`` storyboard of 4-8 snapshots along the motion, each titled with
-its time and step. The motion follows :mod:`assemblyplan.viz.timeline`: a node's path, then
-its escape until the groups' bounding boxes are 20% of the assembly size apart, then each
-child in turn, shifted to where its group went; while a child plays, the parts outside it stay
-where they are and are drawn faded. The last picture shows every part where it ended,
-unfaded. Arrows show the motion of each moving group (its displacement along a path segment,
-its escape velocity in an escape; one arrow from each of its parts): in the animation those of
-the motion in progress (in the first frames, the first motion), in the storyboard those of the
-step named in the panel's title, which follows the snapshot. The view is the same for every
-frame: it holds every position visited. A 3D assembly is drawn by
-:class:`assemblyplan.viz.draw3d.Scene3D`: see-through faces with dark edges, seen from a fixed
-camera (``view``, elevation and azimuth in degrees) with equal scale on the three axes; mesh
-parts are drawn from their own triangle surfaces, and when the faces of all parts stand for more
-than ``max_triangles`` triangles (default :data:`~assemblyplan.viz.solids.MAX_TRIANGLES`) the
-large meshes are drawn simplified (:func:`assemblyplan.viz.solids.solids`).
+``.mp4`` (ffmpeg) or a ``.png`` storyboard. The motion follows
+:mod:`assemblyplan.viz.timeline`: the base never moves; a node's path, then its escape until
+each group is clear of the group that stays by 15% of the assembly size, then the groups
+removed are put aside at places of their own around the assembly, in order of removal
+(:mod:`assemblyplan.viz.layout`), where the nodes that take them apart are played; while a
+node plays, the parts outside it are drawn faded. The last picture shows every part where it
+ended, unfaded. Arrows show the motion of each moving group (its displacement along a path
+segment, its escape velocity in an escape; one arrow from each of its parts): in the animation
+those of the motion in progress (in the first frames, the first motion), in the storyboard
+those of the step named in the panel's title, which follows the snapshot. The view is the same
+for every frame: it holds every position visited, which the places keep near the assembly.
+
+A storyboard has one panel per step of the plan and one for the end, or, when that would be
+more than :data:`~assemblyplan.viz.timeline.MAX_PANELS` panels, one per separation with its
+steps listed (:meth:`assemblyplan.viz.timeline.Timeline.key_frames`); each titled with its time
+in the animation, at most :data:`COLUMNS` panels a row. A plan in which nothing moves (an
+interlocked assembly) is one panel naming the verdict and the parts that are stuck.
+
+A 3D assembly is drawn by :class:`assemblyplan.viz.draw3d.Scene3D`: see-through faces with dark
+edges, seen from a fixed camera (``view``, elevation and azimuth in degrees) with equal scale
+on the three axes and an axis triad; removed parts are put aside in the coordinate plane the
+camera faces most (:func:`assemblyplan.viz.draw3d.picture_plane`), apart as the camera sees
+them. Mesh parts are drawn from their own triangle surfaces, and when the faces of all parts
+stand for more than ``max_triangles`` triangles (default
+:data:`~assemblyplan.viz.solids.MAX_TRIANGLES`) the large meshes are drawn simplified
+(:func:`assemblyplan.viz.solids.solids`). Labels that would overlap are moved apart, with a
+thin line to their part.
 
 matplotlib and Pillow are optional (extra ``viz``) and imported inside the functions; the Agg
 canvas is used directly, so no backend or rcParams is changed.
@@ -24,7 +36,7 @@ Examples
 --------
 >>> import pathlib, tempfile
 >>> from assemblyplan.problem import make_assembly, planar_part
->>> from assemblyplan.plan import Plan, PlanNode
+>>> from assemblyplan.plans import Plan, PlanNode
 >>> from assemblyplan.viz import animate
 >>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
 ...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
@@ -66,7 +78,7 @@ from typing import Any, cast
 import numpy as np
 
 from assemblyplan.errors import InputError
-from assemblyplan.plan import Plan
+from assemblyplan.plans import Plan
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 from assemblyplan.viz.draw import Scene
@@ -77,7 +89,9 @@ from assemblyplan.viz.draw3d import (
     check_view,
     content_points,
     fit_limits,
+    picture_plane,
     projected_aspect,
+    screen_axes,
 )
 from assemblyplan.viz.frame import (
     INSTALL_HINT,
@@ -106,6 +120,12 @@ PANEL_WIDTH = 2.4
 
 TITLE_SPACE = 0.6
 """Inches above the drawing for the assembly name and the step."""
+
+COLUMNS = 6
+"""The most panels in a row of a storyboard."""
+
+LINE_HEIGHT = 0.115
+"""Inches per line of a panel's title."""
 
 
 def _check(
@@ -159,6 +179,8 @@ class _View:
 
 def _view(shapes: Shapes, frames: list[Frame], camera: tuple[float, float]) -> _View:
     poses = [(f.offsets, arrow_starts(shapes, f.offsets, f.arrows)) for f in frames]
+    for f in frames:  # the points of the storyboard's trails
+        poses.extend(({n: p}, []) for n, track in f.trails for p in track)
     if all(isinstance(s, Solid) for s in shapes.values()):
         content = content_points(cast("dict[str, Solid]", shapes), poses)
         return _View(fit_limits(content, camera), camera, content)
@@ -172,9 +194,11 @@ def _scene(ax: Any, assembly: Assembly, fontsize: float, shapes: Shapes, view: _
     return Scene(ax, assembly, fontsize, cast("dict[str, Outline]", shapes))
 
 
-def _set_limits(scene: Any, view: _View) -> None:
+def _set_limits(
+    scene: Any, view: _View, region: tuple[float, float, float, float] | None = None
+) -> None:
     if isinstance(scene, Scene3D):
-        scene.set_limits(view.limits, view.content)
+        scene.set_limits(view.limits, view.content, region)
     else:
         scene.set_limits(view.limits)
 
@@ -208,15 +232,17 @@ def _write_animation(
     drawing = width * view.aspect
     height = _even_inches(drawing + TITLE_SPACE, dpi)
     fig = new_figure(width, height, dpi)
+    region = None
     if assembly.dimension == 3:
         top = height - TITLE_SPACE
-        ax = add_axes3d(fig, (0.02, 0.02, width - 0.04, top - 0.02))
+        region = (0.02, 0.02, width - 0.04, top - 0.02)
+        ax = add_axes3d(fig, region)
         title = fig.text(0.5, (top + 0.06) / height, "", ha="center", va="bottom", fontsize=9)
     else:
         ax = fig.add_axes((0.02, 0.02, 0.96, 1 - (TITLE_SPACE + 0.04) / height))
     fig.suptitle(assembly.name, fontsize=11, y=1 - 0.08 / height, va="top")
     scene = _scene(ax, assembly, 8.5, shapes, view)
-    _set_limits(scene, view)
+    _set_limits(scene, view, region)
     if assembly.dimension != 3:
         title = ax.set_title("", fontsize=9)
     with writer.saving(fig, os.fspath(out), dpi):
@@ -224,6 +250,13 @@ def _write_animation(
             scene.update(frame.offsets, frame.faded, frame.arrows)
             title.set_text(frame.label)
             writer.grab_frame()
+
+
+def _grid(n: int) -> tuple[int, int]:
+    """Rows and columns of a storyboard of ``n`` panels: at most :data:`COLUMNS` a row, the
+    rows as even as can be."""
+    rows = math.ceil(n / COLUMNS)
+    return rows, math.ceil(n / rows)
 
 
 def _write_storyboard(
@@ -236,41 +269,35 @@ def _write_storyboard(
 ) -> None:
     keys = timeline.key_frames()
     n = len(keys)
-    ncols = n if n <= 4 else math.ceil(n / 2)
-    nrows = math.ceil(n / ncols)
-    drawing = PANEL_WIDTH * view.aspect
-    panel_h = drawing + 0.45
-    fig = new_figure(ncols * PANEL_WIDTH, nrows * panel_h + 0.4, dpi)
-    if assembly.dimension == 3:  # mplot3d's square boxes: placed by hand, not by a layout
-        fig_w, fig_h = fig.get_figwidth(), fig.get_figheight()
-        fig.suptitle(assembly.name, fontsize=10, y=1 - 0.06 / fig_h, va="top")
-        for k, frame in enumerate(keys):
-            row, col = divmod(k, ncols)
-            left, bottom = col * PANEL_WIDTH, (nrows - 1 - row) * panel_h
-            ax = add_axes3d(fig, (left + 0.05, bottom + 0.03, PANEL_WIDTH - 0.1, drawing))
-            scene = _scene(ax, assembly, 5.5, shapes, view)
-            scene.update(frame.offsets, frame.faded, frame.arrows)
-            _set_limits(scene, view)
-            x, y = (left + PANEL_WIDTH / 2) / fig_w, (bottom + panel_h - 0.05) / fig_h
-            fig.text(x, y, _panel_title(frame), ha="center", va="top", fontsize=6.5)
-        fig.savefig(os.fspath(out), dpi=dpi)
-        return
-    fig.set_layout_engine("constrained")
-    fig.suptitle(assembly.name, fontsize=10)
-    axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
-    for ax, frame in zip(axes, keys, strict=False):
+    nrows, ncols = _grid(n)
+    width = PANEL_WIDTH * (2 if n == 1 else 1)  # a lone panel says why nothing moves
+    titles = [_panel_title(frame, 44 * (2 if n == 1 else 1), timeline.moves) for frame in keys]
+    title_h = LINE_HEIGHT * max(t.count("\n") + 1 for t in titles) + 0.1
+    drawing = width * view.aspect
+    panel_h = drawing + title_h
+    fig = new_figure(ncols * width, nrows * panel_h + 0.4, dpi)
+    fig_w, fig_h = fig.get_figwidth(), fig.get_figheight()
+    fig.suptitle(assembly.name, fontsize=10, y=1 - 0.06 / fig_h, va="top")
+    for k, (frame, title) in enumerate(zip(keys, titles, strict=True)):
+        row, col = divmod(k, ncols)
+        left, bottom = col * width, (nrows - 1 - row) * panel_h
+        region = (left + 0.05, bottom + 0.03, width - 0.1, drawing)
+        if assembly.dimension == 3:  # mplot3d's square boxes: placed by hand
+            ax = add_axes3d(fig, region)
+        else:
+            x, y, w, h = region
+            ax = fig.add_axes((x / fig_w, y / fig_h, w / fig_w, h / fig_h))
         scene = _scene(ax, assembly, 5.5, shapes, view)
-        scene.update(frame.offsets, frame.faded, frame.arrows)
-        _set_limits(scene, view)
-        ax.set_title(_panel_title(frame), fontsize=6.5)
-    for ax in axes[n:]:
-        ax.set_axis_off()
+        _set_limits(scene, view, region)
+        scene.update(frame.offsets, frame.faded, frame.arrows, frame.trails)
+        x, y = (left + width / 2) / fig_w, (bottom + panel_h - 0.05) / fig_h
+        fig.text(x, y, title, ha="center", va="top", fontsize=6.5)
     fig.savefig(os.fspath(out), dpi=dpi)
 
 
-def _panel_title(frame: Frame) -> str:
-    label = "\n".join(textwrap.wrap(frame.label, 44)) or frame.label  # panels sit side by side
-    return f"t = {frame.time:.2f} s\n{label}"
+def _panel_title(frame: Frame, wrap: int = 44, timed: bool = True) -> str:
+    label = "\n".join(textwrap.wrap(frame.label, wrap)) or frame.label  # panels side by side
+    return f"t = {frame.time:.2f} s\n{label}" if timed else label
 
 
 def animate(
@@ -295,18 +322,20 @@ def animate(
         A plan of ``assembly``; one without a tree (nothing separates) gives still pictures.
     out_path : str or path-like
         The file to write; its suffix chooses the format: ``.gif`` (Pillow), ``.mp4``
-        (ffmpeg) or ``.png`` (4-8 snapshots along the motion, each titled with its time in the
-        animation and its step).
+        (ffmpeg) or ``.png`` (a storyboard: a panel per step, or per separation for a long
+        plan, each titled with its time in the animation and its steps; see the module
+        docstring).
     fps : int
         Frames per second of the animation.
     seconds : float
         Length of the animation (a plan of many steps takes longer: every segment gets at least
         three frames); the storyboard's times are those of the same animation.
     dpi : float
-        Pixels per inch. An animation is ``6 * dpi`` pixels wide; a storyboard panel 2.4 inches.
+        Pixels per inch. An animation is ``6 * dpi`` pixels wide; a storyboard panel 2.4 inches
+        (a lone panel twice that).
     view : (float, float)
         Elevation and azimuth of the camera in degrees, for a 3D assembly (checked, but not
-        used, for a planar one).
+        used, for a planar one); it also chooses the plane removed parts are put aside in.
     tol : Tolerance
         Pictures' thresholds: ``tol.render`` (coplanar faces of 3D parts drawn as one),
         ``tol.label`` (precision of planar label points).
@@ -335,7 +364,10 @@ def animate(
     suffix = _check(assembly, out, fps, seconds, dpi, max_triangles)
     camera = check_view(view)
     require_matplotlib()
-    timeline = make_timeline(assembly, plan, fps=fps, seconds=seconds)
+    plane = screen = None
+    if assembly.dimension == 3:  # removed parts beside the assembly as the camera sees it
+        plane, screen = picture_plane(camera), screen_axes(camera)
+    timeline = make_timeline(assembly, plan, fps=fps, seconds=seconds, plane=plane, screen=screen)
     shapes: Shapes
     if assembly.dimension == 3:
         shapes = solids(assembly.parts, tol, max_triangles)

@@ -6,9 +6,11 @@ positions) is in :mod:`assemblyplan.viz.frame`, and :func:`draw_assembly` picks 
 assembly's dimension. Each planar part is one
 ``PathPatch`` (its polygons and their holes in one compound path), coloured from the
 ``tab20`` cycle (dark shades first, so neighbours in the input differ strongly), with its name
-at its label point. The base (the part held fixed) is drawn with a dark hatch and
-labelled ``"<name> (base)"``. A :class:`Scene` keeps the artists so that an animation moves
-them by changing their transforms instead of redrawing the figure from scratch.
+at its label point; labels that would overlap are moved apart (the base's first, then those of
+the parts not faded: :func:`assemblyplan.viz.frame.spread_labels`). The base (the part held
+fixed) is drawn with a dark hatch and labelled ``"<name> (base)"``. A :class:`Scene` keeps the
+artists so that an animation moves them by changing their transforms instead of redrawing the
+figure from scratch; dashed lines trace the motion of parts over several steps (``trails``).
 
 matplotlib is an optional dependency (extra ``viz``); it is imported inside the functions and
 only the Agg canvas is used, so nothing here touches the global backend or rcParams.
@@ -50,6 +52,7 @@ from assemblyplan.viz.frame import (
     check_dimension,
     new_figure,
     part_colours,
+    place_labels,
     require_matplotlib,
     scene_limits,
 )
@@ -130,6 +133,11 @@ class Scene:
         self.patches: dict[str, Any] = {}
         self.labels: dict[str, Any] = {}
         self._arrows: list[Any] = []
+        self._trails: list[Any] = []
+        self._moved: dict[str, FloatArray] = {}
+        self._faded: frozenset[str] = frozenset()
+        self._leaders: list[Any] = []
+        self._limited = False
         colours = part_colours(len(assembly.parts))
         for colour, part in zip(colours, assembly.parts, strict=True):
             o = self.outlines[part.name]
@@ -160,9 +168,27 @@ class Scene:
         ax.set_yticks([])
 
     def set_limits(self, limits: FloatArray) -> None:
-        """Fix the view to the ``(2, 2)`` box ``limits``."""
+        """Fix the view to the ``(2, 2)`` box ``limits`` (and keep the labels apart in it)."""
         self.ax.set_xlim(limits[0, 0], limits[1, 0])
         self.ax.set_ylim(limits[0, 1], limits[1, 1])
+        self._limited = True
+        self.label_boxes()
+
+    def label_boxes(self) -> dict[str, FloatArray]:
+        """Move overlapping labels apart; each label's box in pixels (``x0, y0, x1, y1``).
+
+        The base's label is placed first, then those of the parts not faded, then the faded
+        ones, each in the assembly's order (:func:`assemblyplan.viz.frame.spread_labels`).
+        """
+        base = self.assembly.base
+        names = sorted(self.labels, key=lambda n: (n != base, n in self._faded))
+        self.ax.apply_aspect()  # the Axes' final box, as drawn
+        points = self.ax.transData.transform(
+            [self.outlines[n].label_point + self._moved.get(n, 0.0) for n in names]
+        )
+        texts = [self.labels[n] for n in names]
+        boxes = place_labels(texts, points, self.ax.transData, self.ax, self._leaders)
+        return dict(zip(names, boxes, strict=True))
 
     def arrow_starts(
         self, offsets: Mapping[str, FloatArray], arrows: Sequence[tuple[Sequence[str], FloatArray]]
@@ -175,13 +201,17 @@ class Scene:
         offsets: Mapping[str, Any] | None = None,
         faded: Collection[str] = (),
         arrows: Sequence[tuple[Sequence[str], FloatArray]] = (),
+        trails: Sequence[tuple[str, FloatArray]] = (),
     ) -> None:
-        """Move every part to its offset, fade ``faded`` and draw ``arrows`` (group, vector)."""
+        """Move every part to its offset, fade ``faded``, draw ``arrows`` (group, vector) and
+        ``trails`` (part, ``(k, 2)`` offsets it passes through)."""
+        from matplotlib.lines import Line2D
         from matplotlib.patches import FancyArrowPatch
         from matplotlib.transforms import Affine2D
 
         offsets = offsets or {}
         moved = {n: np.asarray(offsets.get(n, (0.0, 0.0)), dtype=np.float64) for n in self.outlines}
+        self._moved, self._faded = moved, frozenset(faded)
         for name, patch in self.patches.items():
             off = moved[name]
             patch.set_transform(Affine2D().translate(off[0], off[1]) + self.ax.transData)
@@ -207,6 +237,16 @@ class Scene:
             )
             self.ax.add_patch(arrow)
             self._arrows.append(arrow)
+        for line in self._trails:
+            line.remove()
+        self._trails = []
+        for name, track in trails:
+            xy = self.outlines[name].label_point + np.asarray(track, dtype=np.float64)
+            line = Line2D(*xy.T, color=DARK, linewidth=1.0, linestyle="--", marker=".", zorder=5)
+            self.ax.add_line(line)
+            self._trails.append(line)
+        if self._limited:
+            self.label_boxes()
 
 
 def draw_assembly(
@@ -272,15 +312,15 @@ def draw_assembly(
             ax = new_figure(5.0, 4.0, 100).add_subplot(projection="3d")
             assert ax is not None
         scene3d = Scene3D(ax, assembly, view=camera, tol=tol, max_triangles=max_triangles)
-        scene3d.update(moved, faded)
         content = content_points(scene3d.solids, [(moved, [])])
         scene3d.set_limits(fit_limits(content, camera), content)
+        scene3d.update(moved, faded)
     else:
         if ax is None:
             ax = new_figure(5.0, 4.0, 100).add_subplot()
             assert ax is not None
         scene = Scene(ax, assembly, tol=tol)
-        scene.update(moved, faded)
         scene.set_limits(scene_limits(scene.outlines, [(moved, [])]))
+        scene.update(moved, faded)
     ax.set_title(assembly.name)
     return ax

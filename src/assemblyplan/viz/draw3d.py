@@ -12,9 +12,13 @@ part inside another). Colours come from the same ``tab20`` cycle as the planar p
 by a fixed light so that the sides of a box differ; the base (the part held fixed) is a darker
 shade of its colour with near-black edges and labelled ``"<name> (base)"``. Labels are written
 at the parts' label points on top of the faces, arrows (``Axes3D.quiver``) above the faces and
-below the labels. The camera is orthographic at a fixed elevation and azimuth (:data:`VIEW`),
-with equal scale on the three axes (``set_box_aspect`` from the limits), no axes, and the
-drawing zoomed to fill its Axes (:meth:`Scene3D.set_limits`, :func:`fit_limits`).
+below the labels; labels that would overlap on the screen are moved apart
+(:func:`assemblyplan.viz.frame.spread_labels`), and dashed lines trace the motion of parts over
+several steps (``trails``). The camera is orthographic at a fixed elevation and azimuth
+(:data:`VIEW`), with equal scale on the three axes (``set_box_aspect`` from the limits), and the
+drawing zoomed to fill its Axes (:meth:`Scene3D.set_limits`, :func:`fit_limits`). Instead of
+mplot3d's axes, a small triad in a corner of the drawing (the emptiest) shows the directions of
+x, y and z as the camera sees them (:data:`TRIAD`).
 
 matplotlib is an optional dependency (extra ``viz``), imported inside the functions; only the
 Agg canvas is used.
@@ -28,7 +32,7 @@ Examples
 >>> asm = make_assembly("cubes", 3, [Part("A", 3, (cube,)), Part("B", 3, (cube + [1, 0, 0],))])
 >>> ax = draw_assembly(asm, offsets={"B": (0.5, 0.0, 0.0)})
 >>> ax.name, [t.get_text() for t in ax.texts]
-('3d', ['A (base)', 'B'])
+('3d', ['A (base)', 'B', 'x', 'y', 'z'])
 >>> ax.figure.canvas.draw()  # mplot3d projects the faces when drawing
 >>> len(ax.collections[0].get_paths())  # six quadrilaterals per cube
 12
@@ -48,7 +52,7 @@ from numpy.typing import NDArray
 from assemblyplan.errors import InputError
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
-from assemblyplan.viz.frame import DARK, arrow_starts, part_colours
+from assemblyplan.viz.frame import DARK, arrow_starts, part_colours, place_labels
 from assemblyplan.viz.solids import MAX_TRIANGLES, Solid
 from assemblyplan.viz.solids import solids as solids_of
 
@@ -63,7 +67,9 @@ __all__ = [
     "content_points",
     "face_widths",
     "fit_limits",
+    "picture_plane",
     "projected_aspect",
+    "screen_axes",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -86,6 +92,15 @@ BASE_EDGE = (0.0, 0.0, 0.0)
 EDGE = (0.2, 0.2, 0.2)
 LIGHT = np.array([-0.2, -0.5, 0.85]) / math.sqrt(1.0125)
 """Direction towards the light that shades the faces: brightness ``0.7 + 0.3 cos``."""
+
+TRIAD = 0.1
+"""Length of the axis triad's arms, as a fraction of the longer side of the drawing."""
+
+TRIAD_LEAST = 12.0
+"""The shortest the triad's arms are, in pixels."""
+
+LETTER = 1.35
+"""Where the triad's letters are: this many arm lengths from its origin."""
 
 FILL = 0.92
 """Fraction of its square Axes that the drawing fills (in its longer direction)."""
@@ -161,6 +176,34 @@ def _screen(view: tuple[float, float]) -> FloatArray:
             [np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)],
         ]
     )
+
+
+def picture_plane(view: tuple[float, float]) -> tuple[int, int]:
+    """The two axes of the coordinate plane the camera looks at most directly.
+
+    Removed parts are laid out in it (:func:`assemblyplan.viz.layout.layout`), so that on the
+    screen they stand beside the assembly rather than in front of it or behind it.
+
+    Examples
+    --------
+    >>> picture_plane(VIEW), picture_plane((90.0, 0.0)), picture_plane((0.0, 0.0))
+    ((0, 2), (0, 1), (1, 2))
+    """
+    depth = int(np.argmax(np.abs(_screen(view)[2])))
+    first, second = (a for a in range(3) if a != depth)
+    return first, second
+
+
+def screen_axes(view: tuple[float, float]) -> FloatArray:
+    """``(2, 3)``: the world directions of the screen's right and up as seen from ``view``.
+
+    Examples
+    --------
+    >>> (screen_axes((0.0, -90.0)).round(6) + 0.0).tolist()  # from the front: x right, z up
+    [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+    """
+    out: FloatArray = _screen(view)[:2]
+    return out
 
 
 def projected_aspect(points: FloatArray, view: tuple[float, float]) -> float:
@@ -244,6 +287,14 @@ def add_axes3d(fig: Any, region: tuple[float, float, float, float]) -> Any:
     return ax
 
 
+def _projected(ax: Any, points: FloatArray) -> FloatArray:
+    """``(n, 2)``: the ``(n, 3)`` ``points`` in the 2D data coordinates of a 3D Axes."""
+    from mpl_toolkits.mplot3d import proj3d  # type: ignore[import-untyped]
+
+    xs, ys, _ = proj3d.proj_transform(*np.asarray(points, dtype=np.float64).T, ax.get_proj())
+    return np.column_stack([xs, ys])
+
+
 def _codes(face: tuple[FloatArray, ...]) -> tuple[FloatArray, NDArray[np.uint8]]:
     """A face's rings as one vertex array (each ring closed) and its path codes."""
     from matplotlib.path import Path
@@ -298,6 +349,13 @@ class Scene3D:
         self.solids = dict(solids) if solids else solids_of(assembly.parts, tol, max_triangles)
         self.labels: dict[str, Any] = {}
         self._arrows: Any = None
+        self._trails: list[Any] = []
+        self._moved: dict[str, FloatArray] = {}
+        self._faded: frozenset[str] = frozenset()
+        self._leaders: list[Any] = []
+        self._limited = False
+        self._region: tuple[float, float, float, float] | None = None
+        self._view = view
         owner, faces, codes, faces_rgb, edges_rgb, alphas = [], [], [], [], [], []
         colours = part_colours(len(assembly.parts))
         eye = _screen(view)[2]
@@ -342,17 +400,78 @@ class Scene3D:
         self.ax.set_proj_type("ortho")
         self.ax.view_init(elev=view[0], azim=view[1])
         self.ax.set_axis_off()
+        self.triad = self._add_triad(fontsize)
         self.update()
 
-    def set_limits(self, limits: FloatArray, content: FloatArray | None = None) -> None:
+    def _add_triad(self, fontsize: float) -> list[Any]:
+        """Three short lines and their letters, drawn in the Axes' own coordinates."""
+        from matplotlib.lines import Line2D
+
+        artists: list[Any] = []
+        for letter in "xyz":
+            line = Line2D([0, 0], [0, 0], color="0.3", linewidth=1.1, transform=self.ax.transAxes)
+            self.ax.add_line(line)
+            text = self.ax.text2D(
+                0, 0, letter, transform=self.ax.transAxes, fontsize=fontsize, color="0.2",
+                ha="center", va="center", zorder=6,
+                bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.75},
+            )  # fmt: skip
+            artists.append((line, text))
+        return artists
+
+    def _area(self) -> FloatArray:
+        """The drawing's region in pixels (``x0, y0, x1, y1``): the one given to
+        :meth:`set_limits`, else the part of the Axes inside the figure."""
+        if self._region is not None:
+            left, bottom, width, height = self._region
+            return np.array([left, bottom, left + width, bottom + height]) * self.ax.figure.dpi
+        box, page = self.ax.bbox.extents, self.ax.figure.bbox.extents
+        return np.array([*np.maximum(box[:2], page[:2]), *np.minimum(box[2:], page[2:])])
+
+    def _place_triad(self, content: FloatArray) -> None:
+        """Put the triad in the corner of the drawing's region, or else of ``content`` (as
+        drawn), in which it covers the fewest of its points (lower left first), arms along x, y
+        and z as the camera sees them."""
+        pixels = self.ax.transData.transform(_projected(self.ax, content))
+        lo, hi = pixels.min(axis=0), pixels.max(axis=0)
+        arm = max(TRIAD * float(max(hi - lo)), TRIAD_LEAST)
+        screen = _screen(self._view)[:2]  # rows: right and up, in world coordinates
+        ends = np.vstack([np.zeros(2), LETTER * arm * screen.T])  # origin, letters
+        pad = arm * 0.25  # room for the letters around their points
+        low, high = ends.min(axis=0) - pad, ends.max(axis=0) + pad
+        area = self._area()
+        best: tuple[int, FloatArray] | None = None
+        for box_lo, box_hi in ((area[:2], area[2:]), (lo, hi)):
+            for corner in ((0, 0), (1, 0), (0, 1), (1, 1)):  # lower left, lower right, ...
+                origin = np.where(corner, box_hi - high, box_lo - low)
+                inside = np.all((pixels >= origin + low) & (pixels <= origin + high), axis=1)
+                if best is None or int(inside.sum()) < best[0]:
+                    best = (int(inside.sum()), origin)
+        assert best is not None
+        origin = best[1]
+        to_axes = self.ax.transAxes.inverted()
+        for k, (line, text) in enumerate(self.triad):
+            tip = origin + arm * screen[:, k]
+            label = origin + LETTER * arm * screen[:, k]
+            (x0, y0), (x1, y1), (lx, ly) = to_axes.transform([origin, tip, label])
+            line.set_data([x0, x1], [y0, y1])
+            text.set_position((lx, ly))
+
+    def set_limits(
+        self,
+        limits: FloatArray,
+        content: FloatArray | None = None,
+        region: tuple[float, float, float, float] | None = None,
+    ) -> None:
         """Fix the view to the ``(2, 3)`` box ``limits``, with equal scale on every axis.
 
         The drawing is zoomed so that ``content`` (``(n, 3)`` points; the corners of
         ``limits`` when ``None``), as the camera sees it, fills :data:`FILL` of the Axes'
         square in its longer direction (see :func:`fit_limits` for limits centred on it).
+        ``region`` (left, bottom, width, height in inches, as for :func:`add_axes3d`) is where
+        the drawing may be: the triad and the labels stay in it (``None``: the Axes).
         """
-        from mpl_toolkits.mplot3d import proj3d  # type: ignore[import-untyped]
-
+        self._region = region
         self.ax.set_xlim3d(limits[0, 0], limits[1, 0])
         self.ax.set_ylim3d(limits[0, 1], limits[1, 1])
         self.ax.set_zlim3d(limits[0, 2], limits[1, 2])
@@ -362,12 +481,30 @@ class Scene3D:
             content = np.array(
                 [[x, y, z] for x in limits[:, 0] for y in limits[:, 1] for z in limits[:, 2]]
             )
-        xs, ys, _ = proj3d.proj_transform(*np.asarray(content).T, self.ax.get_proj())
+        xs, ys = _projected(self.ax, content).T
         (x0, y0), (x1, y1) = self.ax.viewLim.get_points()
         reach_x = float(np.max(np.abs(xs))) or 1.0
         reach_y = float(np.max(np.abs(ys))) or 1.0
         zoom = FILL * min(min(-x0, x1) / reach_x, min(-y0, y1) / reach_y)
         self.ax.set_box_aspect(aspect, zoom=zoom)
+        self._limited = True
+        self._place_triad(content)
+        self.label_boxes()
+
+    def label_boxes(self) -> dict[str, FloatArray]:
+        """Move overlapping labels apart; each label's box in pixels (``x0, y0, x1, y1``).
+
+        Labels are projected as the camera sees them; the base's is placed first, then those
+        of the parts not faded, then the faded ones (:func:`~.frame.spread_labels`).
+        """
+        base = self.assembly.base
+        names = sorted(self.labels, key=lambda n: (n != base, n in self._faded))
+        at = np.array([self.solids[n].label_point + self._moved.get(n, 0.0) for n in names])
+        points = self.ax.transData.transform(_projected(self.ax, at))
+        texts = [self.labels[n] for n in names]
+        area = self._area().tolist()
+        boxes = place_labels(texts, points, self.ax.transData, self.ax, self._leaders, area)
+        return dict(zip(names, boxes, strict=True))
 
     def arrow_starts(
         self, offsets: Mapping[str, FloatArray], arrows: Sequence[tuple[Sequence[str], FloatArray]]
@@ -380,10 +517,13 @@ class Scene3D:
         offsets: Mapping[str, Any] | None = None,
         faded: Collection[str] = (),
         arrows: Sequence[tuple[Sequence[str], FloatArray]] = (),
+        trails: Sequence[tuple[str, FloatArray]] = (),
     ) -> None:
-        """Move every part to its offset, fade ``faded`` and draw ``arrows`` (group, vector)."""
+        """Move every part to its offset, fade ``faded``, draw ``arrows`` (group, vector) and
+        ``trails`` (part, ``(k, 3)`` offsets it passes through)."""
         offsets = offsets or {}
         moved = {n: np.asarray(offsets.get(n, np.zeros(3)), dtype=np.float64) for n in self.solids}
+        self._moved, self._faded = moved, frozenset(faded)
         shifted = [v + moved[n] for v, n in zip(self._faces, self._owner, strict=True)]
         self.faces.set_verts_and_codes(shifted, self._codes)
         dimmed = np.array([n in faded for n in self._owner], dtype=bool)
@@ -409,3 +549,14 @@ class Scene3D:
                 linewidth=1.6,
                 zorder=5,
             )
+        for line in self._trails:
+            line.remove()
+        self._trails = []
+        for name, track in trails:
+            xyz = self.solids[name].label_point + np.asarray(track, dtype=np.float64)
+            (line,) = self.ax.plot(
+                *xyz.T, color=DARK, linewidth=1.0, linestyle="--", marker=".", zorder=5
+            )
+            self._trails.append(line)
+        if self._limited:
+            self.label_boxes()

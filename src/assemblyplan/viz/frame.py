@@ -1,5 +1,5 @@
 """What every picture shares, planar or 3D: the matplotlib check, figures, colours, limits,
-arrow positions.
+arrow positions, and labels kept apart.
 
 :mod:`assemblyplan.viz.draw` (planar scenes), :mod:`assemblyplan.viz.draw3d` (3D scenes) and
 :mod:`assemblyplan.viz.animate` all build on this module, which imports none of them.
@@ -16,6 +16,9 @@ Examples
 [[0.5, -0.5], [2.5, 1.5]]
 >>> [(s.tolist(), v.tolist()) for s, v in arrow_starts(o, {}, [(["A"], np.array([0.0, 1.0]))])]
 [([0.5, 0.5], [0.0, 1.0])]
+>>> two = np.array([[10.0, 6.0], [10.0, 6.0]])  # labels 10 x 6 pixels, 4 apart: one moves up
+>>> spread_labels(np.array([[0.0, 0.0], [4.0, 0.0]]), two).tolist()
+[[0.0, 0.0], [0.0, 10.0]]
 """
 
 from __future__ import annotations
@@ -40,8 +43,10 @@ __all__ = [
     "check_dimension",
     "new_figure",
     "part_colours",
+    "place_labels",
     "require_matplotlib",
     "scene_limits",
+    "spread_labels",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -49,6 +54,18 @@ FloatArray = NDArray[np.float64]
 INSTALL_HINT = "install the viz extra: pip install 'assemblyplan[viz]'"
 DARK = "0.12"
 """Grey level of the arrows and of the base's edges."""
+
+LABEL_PAD = 2.0
+"""Pixels kept free around a label (its white box) when labels are kept apart."""
+
+LABEL_TRIES = tuple(
+    sorted(
+        ((x, y) for x in range(-2, 3) for y in range(-4, 5)),
+        key=lambda step: (4 * step[0] ** 2 + step[1] ** 2, step[0] != 0, -step[1]),
+    )
+)
+"""Where a label may go, in label widths and heights from its point: up to 2 widths and 4
+heights away, nearest first (a width counting as 2 heights; ties: above first)."""
 
 
 def require_matplotlib() -> None:
@@ -138,3 +155,99 @@ def arrow_starts(
             off = np.asarray(offsets.get(name, np.zeros_like(point)), dtype=np.float64)
             out.append((point + off, vec))
     return out
+
+
+def spread_labels(
+    points: FloatArray, sizes: FloatArray, area: Sequence[float] | None = None
+) -> FloatArray:
+    """Shifts that keep labels apart: each label, in order, goes to the first place of
+    :data:`LABEL_TRIES` (steps of its width and height, plus :data:`LABEL_PAD`) where it
+    overlaps no label placed before it and stays inside ``area``; where there is none, it stays
+    at its point.
+
+    Parameters
+    ----------
+    points : (n, 2) float array
+        Where each label is centred, in pixels.
+    sizes : (n, 2) float array
+        Width and height of each label in pixels.
+    area : (x0, y0, x1, y1) or None
+        The region the labels must stay in (``None``: anywhere).
+
+    Returns
+    -------
+    (n, 2) float array
+        Each label's shift in pixels.
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    dims = np.asarray(sizes, dtype=np.float64).reshape(-1, 2) + 2 * LABEL_PAD
+    shifts = np.zeros_like(pts)
+    placed: list[tuple[FloatArray, FloatArray]] = []
+    tries = np.array(LABEL_TRIES, dtype=np.float64)
+    for i in range(len(pts)):
+        half = dims[i] / 2
+        for step in tries:
+            centre = pts[i] + step * dims[i]
+            lo, hi = centre - half, centre + half
+            if area is not None and (
+                lo[0] < area[0] or lo[1] < area[1] or hi[0] > area[2] or hi[1] > area[3]
+            ):
+                continue
+            if all(np.any(lo >= q_hi) or np.any(hi <= q_lo) for q_lo, q_hi in placed):
+                shifts[i] = step * dims[i]
+                break
+        placed.append((pts[i] + shifts[i] - half, pts[i] + shifts[i] + half))
+    return shifts
+
+
+def place_labels(
+    texts: Sequence[Any],
+    points: FloatArray,
+    transform: Any,
+    ax: Any,
+    leaders: list[Any],
+    area: Sequence[float] | None = None,
+) -> FloatArray:
+    """Shift matplotlib ``texts`` (in order of priority) apart by :func:`spread_labels`.
+
+    ``points`` are their anchors in pixels, ``transform`` the transform of their positions
+    (the Axes' data transform); each text's transform becomes ``transform`` offset by its
+    shift, and a thin line leads from the anchor of each shifted label to it (the lines of
+    ``leaders`` are removed, the new ones put in it). Labels stay in ``area`` (pixels ``x0, y0,
+    x1, y1``; ``None``: the part of the Axes inside the figure). Returns the label boxes,
+    ``(n, 4)`` pixels ``x0, y0, x1, y1``.
+    """
+    from matplotlib.lines import Line2D
+    from matplotlib.transforms import IdentityTransform, offset_copy
+
+    renderer = ax.figure.canvas.get_renderer()
+    sizes = np.array([t.get_window_extent(renderer).size for t in texts]).reshape(-1, 2)
+    if area is None:  # within the Axes and the figure
+        box, page = ax.bbox.extents, ax.figure.bbox.extents
+        area = (
+            max(box[0], page[0]),
+            max(box[1], page[1]),
+            min(box[2], page[2]),
+            min(box[3], page[3]),
+        )
+    shifts = spread_labels(points, sizes, area)
+    for text, (dx, dy) in zip(texts, shifts, strict=True):
+        text.set_transform(offset_copy(transform, x=float(dx), y=float(dy), units="dots"))
+    anchors = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    centres = anchors + shifts
+    boxes = np.hstack([centres - sizes / 2, centres + sizes / 2])
+    for line in leaders:
+        line.remove()
+    leaders.clear()
+    for anchor, box, shift, text in zip(anchors, boxes, shifts, texts, strict=True):
+        if not np.any(shift):
+            continue
+        end = np.clip(anchor, box[:2], box[2:])  # the nearest point of the label's box
+        line = Line2D(
+            [anchor[0], end[0]], [anchor[1], end[1]], transform=IdentityTransform(),
+            color="0.3", linewidth=0.6, alpha=text.get_alpha(), zorder=5.5,
+        )  # fmt: skip
+        line.set_clip_on(False)
+        ax.add_artist(line)
+        leaders.append(line)
+    return boxes

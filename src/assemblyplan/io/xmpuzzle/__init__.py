@@ -1,7 +1,7 @@
 """BurrTools puzzle files (``.xmpuzzle``, cube grid): reading them, and writing a plan back.
 
 The format is BurrTools' XML puzzle file, version 2 (BurrTools by Andreas Röver,
-https://burrtools.sourceforge.net), as the team describes it in ``shared/formats/xmpuzzle.md``:
+https://burrtools.sourceforge.net), as ``docs/formats.md`` describes it:
 gzip-compressed (or plain) XML, decoded as UTF-8 with a latin-1 fallback; ``<shapes>`` holds one
 ``<voxel>`` per shape (ids from 0 in file order; text of ``X*Y*Z`` cells in the order
 ``i = x + X*(y + Y*z)``, ``_`` empty, ``#`` filled, ``+`` optional, a filled cell optionally
@@ -17,7 +17,7 @@ is an :class:`~assemblyplan.errors.InputError` whose message starts with the fil
 shape, problem, solution or piece and the fault. :func:`solution_assembly` turns a stored solution
 into a 3D :class:`~assemblyplan.problem.Assembly` of unit-voxel boxes (merged by
 :func:`voxel_boxes`); :func:`separation_from_plan` turns a plan tree of
-:class:`~assemblyplan.plan.PlanNode` into BurrTools' binary separation tree, and
+:class:`~assemblyplan.plans.PlanNode` into BurrTools' binary separation tree, and
 :func:`write_xmpuzzle` stores it in a copy of the original file.
 
 The package's modules, each importing only those before it:

@@ -1,6 +1,6 @@
 """Writing a plan back: a plan tree as a BurrTools separation, stored in a copy of the file.
 
-:func:`separation_from_plan` turns a plan tree of :class:`~assemblyplan.plan.PlanNode` (for
+:func:`separation_from_plan` turns a plan tree of :class:`~assemblyplan.plans.PlanNode` (for
 :func:`~assemblyplan.io.xmpuzzle.assembly.solution_assembly`'s assembly) into BurrTools' binary
 separation tree, snapping the plan's positions to whole voxels within ``tol.integral`` of a
 :class:`~assemblyplan.tolerance.Tolerance`; :func:`separation_xml` gives its ``<separation>``
@@ -33,7 +33,7 @@ from assemblyplan.io.xmpuzzle.assembly import get_solution, piece_names, problem
 from assemblyplan.io.xmpuzzle.model import IntArray, Puzzle, Separation, fail
 from assemblyplan.io.xmpuzzle.read import decode_text, parse_xmpuzzle
 from assemblyplan.io.xmpuzzle.separation import separation_faults
-from assemblyplan.plan import PlanNode
+from assemblyplan.plans import PlanNode
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
@@ -174,7 +174,7 @@ def separation_from_plan(
     relative to the rest (a segment in which all parts move together adds no state). At the end
     of a node's path the escape groups leave one at a time: the group of zero velocity (else the
     one holding the node's first piece) is what is "left"; every other group, in the order of
-    :meth:`~assemblyplan.plan.PlanNode.groups`, is "removed" in turn by shifting it
+    :meth:`~assemblyplan.plans.PlanNode.groups`, is "removed" in turn by shifting it
     :data:`REMOVAL_SHIFT` along the dominant axis of its velocity relative to the left group (the
     lowest axis on a tie; a voxel plan escapes along one axis anyway),
     the remaining groups nesting as "left" nodes of two states. A child of the plan node becomes

@@ -1,10 +1,10 @@
 """The verifier's thresholds, derived from the one :class:`~assemblyplan.tolerance.Tolerance`.
 
-The verifier (DESIGN.md §6) decides a few kinds of question numerically: is an overlap of two
+The verifier decides a few kinds of question numerically: is an overlap of two
 parts a contact or a collision, do two waypoints agree, is a number too large for float
 geometry, and is a computed direction or face normal degenerate. Every answer is **relative to
 the parts involved, never to the whole assembly**: adding a part far away, translating the
-assembly or scaling it changes no decision (issue 12). The unit is a part's **size**, the
+assembly or scaling it changes no decision. The unit is a part's **size**, the
 diagonal of its own bounding box (``size_i``); a pair of parts ``i, j`` is measured by
 ``s_ij = max(size_i, size_j)``. :class:`VerifyTolerance` holds the relative factors, read from
 two fields of the Tolerance object, and turns them into thresholds for given parts:

@@ -1,4 +1,4 @@
-"""Spatial swept-volume check of the verifier (DESIGN.md §6): convex polytopes, no LP.
+"""Spatial swept-volume check of the verifier: convex polytopes, no LP.
 
 For a straight-line step the motion of part ``i`` relative to part ``j`` is a translation from
 ``r0`` to ``r1``, so the region a convex piece of ``i`` sweeps relative to ``j`` is the convex
@@ -13,7 +13,7 @@ the piece), and its edges are the piece's and ``d``. Projected on those, on the 
 face normals and on the cross products of the two edge sets, the least overlap of the two
 intervals is the penetration depth (positive exactly when the interiors meet). A pair of parts
 collides when some pair of pieces penetrates by more than the pair's contact depth
-(:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.depth`, ``tol.contact`` times the
+(:meth:`~assemblyplan.checker.thresholds.VerifyTolerance.depth`, ``tol.contact`` times the
 larger of the two parts' sizes, each the diagonal of the part's own bounding box); touching and
 sliding contact have depth 0. Every pair is decided **in its own frame**: the pieces of each
 part are kept relative to the centre of the part's bounding box, and part ``i`` is placed in
@@ -28,7 +28,7 @@ Examples
 --------
 >>> import numpy as np
 >>> from assemblyplan.problem import spatial_part
->>> from assemblyplan.verify.thresholds import VerifyTolerance
+>>> from assemblyplan.checker.thresholds import VerifyTolerance
 >>> parts = [spatial_part("A", boxes=[[0, 0, 0, 1, 1, 1]]),
 ...          spatial_part("B", boxes=[[1, 0, 0, 2, 1, 1]])]
 >>> vt = VerifyTolerance.of()
@@ -50,10 +50,10 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.checker.depth import with_allowance
+from assemblyplan.checker.thresholds import VerifyTolerance
 from assemblyplan.problem import Part
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
-from assemblyplan.verify.depth import with_allowance
-from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["SpatialGeometry", "swept_depth"]
 
@@ -284,7 +284,7 @@ def swept_depth(a: Any, b: Any, r0: Any, r1: Any, tol: Tolerance = DEFAULT_TOLER
         Offsets of ``a`` at both ends of its straight-line motion (``b`` stays put).
     tol : Tolerance
         Its ``roundoff`` decides which hull triangles are coplanar and which edge directions
-        are parallel (see :class:`~assemblyplan.verify.thresholds.VerifyTolerance`).
+        are parallel (see :class:`~assemblyplan.checker.thresholds.VerifyTolerance`).
 
     Returns
     -------
@@ -579,7 +579,7 @@ class SpatialGeometry:
         penetrates by more than the pair's contact depth ``vt.depth(size_i, size_j)``. A pair
         with an overlap allowance ``allowed[p] > 0`` (paper §6) collides when a piece of one
         is ever deeper inside a piece of the other than that plus the contact depth
-        (:func:`~assemblyplan.verify.depth.deepest_along`)."""
+        (:func:`~assemblyplan.checker.depth.deepest_along`)."""
         limit = vt.depth(self.size[pi], self.size[pj])
         if allowed is not None and np.any(allowed > 0):
             return with_allowance(

@@ -1,22 +1,22 @@
-"""Independent verification of disassembly plans in 2D and 3D (DESIGN.md §6).
+"""Independent verification of disassembly plans in 2D and 3D.
 
-The verifier re-checks a plan (DESIGN.md §4) from the input geometry alone: it never uses the
-constraint or planner code (DESIGN.md §3: it imports only geometry, problem, plan, tolerance
+The verifier re-checks a plan (``docs/formats.md``, "Plan files") from the input geometry alone: it never uses the
+constraint or planner code (``docs/design.md``, "The house as it stands": it imports only geometry, problem, plan, tolerance
 and errors). It checks that
 
 - the plan belongs to the assembly: ``plan.assembly``'s :func:`fingerprint`, the root's parts,
-  the names in ``plan.stuck`` (:mod:`~assemblyplan.verify.walk`);
+  the names in ``plan.stuck`` (:mod:`~assemblyplan.checker.walk`);
 - the tree is well formed and every straight-line step of every node, escapes included, is
   free of collisions: the swept region of each moving piece overlaps no other part by more
-  than the contact tolerance (:mod:`~assemblyplan.verify.walk`, with the kernels
-  :mod:`~assemblyplan.verify.planar`, triangles and shapely, and
-  :mod:`~assemblyplan.verify.spatial`, convex polytopes and separating axes); for 3D parts
+  than the contact tolerance (:mod:`~assemblyplan.checker.walk`, with the kernels
+  :mod:`~assemblyplan.checker.planar`, triangles and shapely, and
+  :mod:`~assemblyplan.checker.spatial`, convex polytopes and separating axes); for 3D parts
   that keep the triangle surface they were read from (mesh parts), every step is swept
   against the two surfaces as well, a cross-check that does not trust their convex pieces
-  (:mod:`~assemblyplan.verify.surface`: surfaces alone miss flush coincident overlaps,
-  DESIGN.md §2b, so both must pass);
+  (:mod:`~assemblyplan.checker.surface`: surfaces alone miss flush coincident overlaps,
+  coincident faces defeat one of them alone, so both must pass);
 - the verdict agrees with the tree, and every negative claim (parts claimed interlocked) is
-  re-checked by the plan's certificate when it has one (:mod:`~assemblyplan.verify.claims`).
+  re-checked by the plan's certificate when it has one (:mod:`~assemblyplan.checker.claims`).
 
 Its thresholds come from the one :class:`~assemblyplan.tolerance.Tolerance`
 (:class:`VerifyTolerance`).
@@ -24,8 +24,8 @@ Its thresholds come from the one :class:`~assemblyplan.tolerance.Tolerance`
 Examples
 --------
 >>> from assemblyplan.problem import make_assembly, planar_part
->>> from assemblyplan.plan import Plan, PlanNode
->>> from assemblyplan.verify import fingerprint, verify
+>>> from assemblyplan.plans import Plan, PlanNode
+>>> from assemblyplan.checker import fingerprint, verify
 >>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
 ...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
 >>> start = {"A": (0.0, 0.0), "B": (0.0, 0.0)}
@@ -42,12 +42,12 @@ Examples
 
 from __future__ import annotations
 
-from assemblyplan.verify.fingerprint import fingerprint
-from assemblyplan.verify.planar import part_triangles
-from assemblyplan.verify.spatial import swept_depth
-from assemblyplan.verify.surface import surface_depth, swept_triangle_depths
-from assemblyplan.verify.thresholds import VerifyTolerance
-from assemblyplan.verify.walk import VerifyReport, clear_time, verify
+from assemblyplan.checker.fingerprint import fingerprint
+from assemblyplan.checker.planar import part_triangles
+from assemblyplan.checker.spatial import swept_depth
+from assemblyplan.checker.surface import surface_depth, swept_triangle_depths
+from assemblyplan.checker.thresholds import VerifyTolerance
+from assemblyplan.checker.walk import VerifyReport, clear_time, verify
 
 __all__ = [
     "VerifyReport",

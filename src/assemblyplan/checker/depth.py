@@ -14,7 +14,7 @@ independently of the planners' obstacles.
 Examples
 --------
 >>> import numpy as np
->>> from assemblyplan.verify.depth import deepest_along
+>>> from assemblyplan.checker.depth import deepest_along
 >>> sq = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
 >>> deepest_along((sq,), (sq,), np.array([-2.0, 0.0]), np.array([2.0, 0.0]))  # right through
 1.0

@@ -1,4 +1,4 @@
-"""A plan's verdict and negative claims, and the certificates that re-check them (DESIGN.md §4, §6).
+"""A plan's verdict and negative claims, and the certificates that re-check them (``docs/formats.md``, "Plan files").
 
 The motions of a plan prove what they show: the parts they take apart come apart. The verdicts
 ``interlocked`` and ``partial`` also claim something no motion can show: that some set of parts
@@ -15,16 +15,16 @@ re-checks it when the plan carries a certificate, without the planners:
 ``plan.certificate`` is ``{"kind": ..., "groups": [...]}``; every group names its ``parts`` and
 carries the evidence of its kind (a group's own ``kind``, if given, must be the certificate's).
 Kind ``"closed_moves"`` (the closed set of configurations of the group-move search) is checked
-by :func:`assemblyplan.verify.moves_certificate.check_closed_moves`, kind ``"bounded_cells"``
+by :func:`assemblyplan.checker.moves_certificate.check_closed_moves`, kind ``"bounded_cells"``
 (the search tree of the m-handed one-shot planner, whose leaves are cells without a direction)
-by :func:`assemblyplan.verify.mhanded_certificate.check_bounded_cells`. A claim is re-checked when
+by :func:`assemblyplan.checker.mhanded_certificate.check_bounded_cells`. A claim is re-checked when
 a group with exactly its parts holds; a group that does not hold, or a certificate of an
 unknown kind, is a failure.
 
 Examples
 --------
 >>> from assemblyplan.problem import make_assembly, planar_part
->>> from assemblyplan.plan import Plan
+>>> from assemblyplan.plans import Plan
 >>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
 ...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
 >>> checked = check_claims(asm, Plan("interlocked", None))
@@ -40,7 +40,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from assemblyplan.plan import Plan, Verdict
+from assemblyplan.plans import Plan, Verdict
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -51,14 +51,14 @@ Checker = Callable[[Assembly, Mapping[str, Any], Tolerance], list[str]]
 
 def _closed_moves(assembly: Assembly, group: Mapping[str, Any], tol: Tolerance) -> list[str]:
     """Kind ``"closed_moves"``: the group-move search's closed set of configurations."""
-    from assemblyplan.verify.moves_certificate import check_closed_moves
+    from assemblyplan.checker.moves_certificate import check_closed_moves
 
     return list(check_closed_moves(assembly, group, tol))
 
 
 def _bounded_cells(assembly: Assembly, group: Mapping[str, Any], tol: Tolerance) -> list[str]:
     """Kind ``"bounded_cells"``: the m-handed search tree, every leaf a cell without direction."""
-    from assemblyplan.verify.mhanded_certificate import check_bounded_cells
+    from assemblyplan.checker.mhanded_certificate import check_bounded_cells
 
     return list(check_bounded_cells(assembly, group, tol))
 

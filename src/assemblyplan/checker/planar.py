@@ -1,4 +1,4 @@
-"""Planar swept-area check of the verifier (DESIGN.md §6): triangles and shapely.
+"""Planar swept-area check of the verifier: triangles and shapely.
 
 For a straight-line step the motion of part ``i`` relative to part ``j`` is a translation from
 ``r0`` to ``r1``, so the region a convex piece of ``i`` sweeps relative to ``j`` is the convex
@@ -12,7 +12,7 @@ part ``j`` by the difference of the two centres plus the relative offset, so the
 shapely sees are of the size of the two parts and their relative motion, however far the
 assembly lies from the origin or from its other parts. The step is collision-free for the pair
 when the total area of the intersections of the swept hulls with the triangles of ``j`` is at
-most the pair's contact area (:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.area`,
+most the pair's contact area (:meth:`~assemblyplan.checker.thresholds.VerifyTolerance.area`,
 ``tol.contact`` times the product of the two parts' sizes, each the diagonal of the part's own
 bounding box): touching and sliding contact are legal. That sum (bounding boxes and an STRtree
 skip far pairs; all hulls of a step are built and intersected in a few vectorised shapely
@@ -22,7 +22,7 @@ union of those intersections) before it is reported.
 shapely is not trusted where edges nearly coincide: a separating-axis test gives every swept
 hull and triangle their exact penetration depth first. Pairs apart or touching (depth ``<= 0``)
 are dropped; pairs that touch up to the pair's round-off
-(:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.roundoff_bound`) are not intersected
+(:meth:`~assemblyplan.checker.thresholds.VerifyTolerance.roundoff_bound`) are not intersected
 and count with their bound, the depth times the smaller diameter (their intersection lies in a
 strip that wide); every area shapely returns is capped by that bound too. (GEOS was seen to
 return a whole triangle for a hull whose edge lay two ulps from the triangle's.)
@@ -31,7 +31,7 @@ Examples
 --------
 >>> import numpy as np
 >>> from assemblyplan.problem import planar_part
->>> from assemblyplan.verify.thresholds import VerifyTolerance
+>>> from assemblyplan.checker.thresholds import VerifyTolerance
 >>> parts = [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
 ...          planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])]
 >>> geo = PlanarGeometry.build(parts)
@@ -51,9 +51,9 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.checker.depth import with_allowance
+from assemblyplan.checker.thresholds import VerifyTolerance
 from assemblyplan.problem import Part
-from assemblyplan.verify.depth import with_allowance
-from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["PlanarGeometry", "part_triangles"]
 
@@ -358,11 +358,11 @@ class PlanarGeometry:
         from ``r0[p]`` to ``r1[p]`` relative to part ``pj[p]``: overlap area above the pair's
         contact area ``vt.area(size_i, size_j)``, measured without double counting. Triangle
         pairs that touch up to the pair's round-off
-        (:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.roundoff_bound`) count as
+        (:meth:`~assemblyplan.checker.thresholds.VerifyTolerance.roundoff_bound`) count as
         touching. A pair with an overlap allowance (``allowed[p] > 0``, paper §6) is measured
         by depth instead: it collides when a convex piece of one is ever deeper inside a piece
         of the other than ``allowed[p]`` plus the contact depth
-        (:func:`~assemblyplan.verify.depth.deepest_along`; reported with that depth)."""
+        (:func:`~assemblyplan.checker.depth.deepest_along`; reported with that depth)."""
         if allowed is not None and np.any(allowed > 0):
             return with_allowance(
                 lambda rows: self.collisions(pi[rows], pj[rows], r0[rows], r1[rows], vt),

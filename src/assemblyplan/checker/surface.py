@@ -1,7 +1,7 @@
-"""Surface cross-check of the verifier (DESIGN.md §2b, §6): triangles swept against triangles.
+"""Surface cross-check of the verifier (coincident faces are where a check of the convex pieces alone is weakest): triangles swept against triangles.
 
 Mesh parts are cut into exact convex pieces when they are loaded, and both the planners and
-the spatial kernel (:mod:`~assemblyplan.verify.spatial`) work on those pieces, so a fault of
+the spatial kernel (:mod:`~assemblyplan.checker.spatial`) work on those pieces, so a fault of
 the decomposition (a piece missing, a piece too small) would fool both. A mesh part keeps the
 closed triangle surface it was read from (``Part.surface``); this module checks a step against
 the two parts' surfaces, without using their pieces.
@@ -23,18 +23,18 @@ at once in numpy. The tree is the verifier's own, not the one the planner's loca
 walk (:mod:`assemblyplan.geometry.bvh`): a pair one of them missed would not be missed by both.
 
 **Why it is a cross-check, not a replacement.** Surfaces alone miss solids that overlap with
-coincident features (DESIGN.md §2b): a cube put down exactly into another of the same footprint
+coincident features : a cube put down exactly into another of the same footprint
 crosses no triangle by a positive depth. So the piece kernel stays, and a step must pass both;
 what the surfaces add is independence from the decomposition: a region of a part that its
 pieces leave out is still on its surface, and a part moved through it is caught.
 
-**Thresholds.** The same :class:`~assemblyplan.verify.thresholds.VerifyTolerance` as the piece
+**Thresholds.** The same :class:`~assemblyplan.checker.thresholds.VerifyTolerance` as the piece
 kernel, per pair of parts and in the pair's frame (each part's triangles relative to the centre
 of its pieces' bounding box, as the kernel keeps them): a step collides when some pair of
 triangles crosses by more than ``vt.depth(size_i, size_j)`` (``tol.contact`` times the larger
 of the two parts' sizes) plus the pair's overlap allowance ``eps`` (paper §6). Nothing depends
 on the assembly's extent, its number of parts or the number of triangles. With ``eps > 0`` the
-triangles may cross, and as in the kernel (:mod:`~assemblyplan.verify.depth`) the deepest
+triangles may cross, and as in the kernel (:mod:`~assemblyplan.checker.depth`) the deepest
 instant of the motion counts, not the swept region: a triangle pair whose swept depth exceeds
 its allowance is measured again at its deepest instant, the largest depth of a point of the
 segment inside ``P`` (the lower envelope of the overlaps on ``P``'s facet normals, each
@@ -72,8 +72,8 @@ Examples
 >>> import numpy as np
 >>> from assemblyplan.problem import Surface, spatial_part
 >>> from dataclasses import replace
->>> from assemblyplan.verify.spatial import SpatialGeometry
->>> from assemblyplan.verify.thresholds import VerifyTolerance
+>>> from assemblyplan.checker.spatial import SpatialGeometry
+>>> from assemblyplan.checker.thresholds import VerifyTolerance
 >>> corners = [[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]
 >>> faces = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
 ...          [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
@@ -100,11 +100,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.checker.spatial import SpatialGeometry
+from assemblyplan.checker.thresholds import VerifyTolerance
 from assemblyplan.overlap import NO_OVERLAP, Overlap
 from assemblyplan.problem import Part, Surface
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
-from assemblyplan.verify.spatial import SpatialGeometry
-from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["SurfaceGeometry", "surface_depth", "swept_triangle_depths"]
 
@@ -532,7 +532,7 @@ def surface_depth(a: Any, b: Any, r0: Any, r1: Any, tol: Tolerance = DEFAULT_TOL
     Every triangle of ``a``, translated from ``r0`` to ``r1``, is swept against every
     triangle of ``b`` whose box its swept box overlaps (:func:`swept_triangle_depths`); the
     answer is the largest depth. It does not see which side of a surface is solid, so solids
-    that overlap only where their features coincide give 0 (DESIGN.md §2b; the flush example).
+    that overlap only where their features coincide give 0 (the flush example).
 
     Parameters
     ----------

@@ -13,6 +13,12 @@ and walks the tree:
   relative velocities ``v_i - v_j`` of a union of convex cones ``{w : R w >= 0}`` (in space
   ``{w : R w >= 0, Q w = 0}``; its *alternatives*); a pair allowing only ``v_i = v_j`` has the
   one alternative of the ``D`` equalities, a pair allowing everything has none;
+* in space, the certificate's optional ``within`` list names pairs, in order, with orthonormal
+  rows ``Q``: such a pair's alternatives are its allowed directions in the subspace
+  ``Q (v_i - v_j) = 0`` only (:func:`assemblyplan.geometry.cones_within.directions_within`),
+  and the rows ``Q (v_i - v_j)`` must lie in the span of the equality rows of the pairs with one
+  alternative that are not listed or listed before it: those equalities hold for every allowed
+  velocity, so the pair loses nothing outside the subspace;
 * the root's cell is the conjunction of every pair with exactly one alternative, in pair order
   (``(0, 1), (0, 2), ..., (1, 2), ...``); child ``k`` of a branch on a pair with several
   alternatives adds that pair's alternative ``k`` to its parent's cell, and a branch must have
@@ -94,9 +100,15 @@ def _unit(rows: FloatArray) -> FloatArray:
 
 
 def _pairs(
-    assembly: Assembly, names: Sequence[str], base: int, tol: Tolerance
+    assembly: Assembly,
+    names: Sequence[str],
+    base: int,
+    tol: Tolerance,
+    within: Sequence[tuple[int, int, FloatArray]] = (),
 ) -> list[_Pair] | str:
-    """Every pair's alternatives, rebuilt from the pieces (or what is wrong)."""
+    """Every pair's alternatives, rebuilt from the pieces (or what is wrong); the pairs of
+    ``within`` (in that order) only in their subspace, once it is shown to follow from the
+    equalities of the pairs with one alternative rebuilt before them."""
     parts = [assembly.part(n) for n in names]
     bounds = np.array([p.bounds for p in parts])
     lo, hi = bounds[:, 0].min(axis=0), bounds[:, 1].max(axis=0)
@@ -119,27 +131,99 @@ def _pairs(
         return _unit(out) if len(out) else out
 
     none = np.zeros((0, d))
-    out = []
+    restricted = {(i, j): Q for i, j, Q in within}
+    found: dict[tuple[int, int], _Pair] = {}
+
+    def build(i: int, j: int, Q: FloatArray | None) -> str | None:
+        alts: tuple[Block, ...]
+        try:
+            if D == 2:
+                pd = pair_directions(pieces[i], pieces[j], tol=tol)
+                free, blocked = pd.free, pd.blocked
+                cones = [(np.asarray(c, dtype=np.float64), np.zeros((0, 2))) for c in pd.cones]
+            else:
+                sd = spatial_directions(pieces[i], pieces[j], within=Q, tol=tol)
+                free, blocked, cones = sd.free, sd.blocked, list(sd.cones)
+        except OverlapError:
+            return f"parts {names[i]} and {names[j]} overlap"
+        if free:
+            alts = ()
+        elif blocked:
+            alts = ((none, embed(i, j, np.eye(D))),)
+        else:
+            alts = tuple((embed(i, j, A), embed(i, j, E)) for A, E in cones)
+        found[(i, j)] = _Pair(i, j, alts)
+        return None
+
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
-            alts: tuple[Block, ...]
-            try:
-                if D == 2:
-                    pd = pair_directions(pieces[i], pieces[j], tol=tol)
-                    free, blocked = pd.free, pd.blocked
-                    cones = [(np.asarray(c, dtype=np.float64), np.zeros((0, 2))) for c in pd.cones]
-                else:
-                    sd = spatial_directions(pieces[i], pieces[j], tol=tol)
-                    free, blocked, cones = sd.free, sd.blocked, list(sd.cones)
-            except OverlapError:
-                return f"parts {names[i]} and {names[j]} overlap"
-            if free:
-                alts = ()
-            elif blocked:
-                alts = ((none, embed(i, j, np.eye(D))),)
-            else:
-                alts = tuple((embed(i, j, A), embed(i, j, E)) for A, E in cones)
-            out.append(_Pair(i, j, alts))
+            if (i, j) not in restricted:
+                fault = build(i, j, None)
+                if fault is not None:
+                    return fault
+    for i, j, Q in within:
+        known = [p.alternatives[0][1] for p in found.values() if len(p.alternatives) == 1]
+        if not _implied(embed(i, j, Q), np.vstack([none, *known]), tol):
+            return (
+                f"within: the subspace of ({names[i]}, {names[j]}) does not follow from the "
+                "equalities of the pairs before it"
+            )
+        fault = build(i, j, Q)
+        if fault is not None:
+            return fault
+    return [found[(i, j)] for i in range(len(names)) for j in range(i + 1, len(names))]
+
+
+def _implied(rows: FloatArray, E: FloatArray, tol: Tolerance) -> bool:
+    """Whether every (unit) row of ``rows`` lies in the row space of ``E`` (within
+    ``tol.rank``)."""
+    if len(E) == 0:
+        return len(rows) == 0
+    _, s, vt = np.linalg.svd(E, full_matrices=False)
+    basis = vt[s > tol.rank * float(s[0])]
+    resid = rows - (rows @ basis.T) @ basis
+    return bool(np.all(np.linalg.norm(resid, axis=1) <= tol.rank))
+
+
+def _within(
+    value: Any, index: Mapping[str, int], dimension: int, tol: Tolerance
+) -> list[tuple[int, int, FloatArray]] | str:
+    """The certificate's ``within`` list as ``(i, j, Q)`` with ``i < j`` (or what is wrong)."""
+    if value is None:
+        return []
+    if dimension != 3:
+        return "certificate: within is for spatial assemblies only"
+    if not isinstance(value, Sequence) or isinstance(value, str):
+        return "certificate: within must be a list"
+    if len(value) > MAX_NODES:
+        return f"certificate: within lists more than {MAX_NODES} pairs"
+    out: list[tuple[int, int, FloatArray]] = []
+    seen: set[tuple[int, int]] = set()
+    for k, entry in enumerate(value):
+        where = f"certificate: within[{k}]"
+        pair = entry.get("pair") if isinstance(entry, Mapping) else None
+        if (
+            not isinstance(pair, Sequence)
+            or isinstance(pair, str)
+            or len(pair) != 2
+            or not all(isinstance(n, str) and n in index for n in pair)
+            or pair[0] == pair[1]
+        ):
+            return f"{where}: pair must name two different parts of the certificate"
+        i, j = sorted(index[n] for n in pair)
+        if (i, j) in seen:
+            return f"{where}: the pair is listed twice"
+        seen.add((i, j))
+        rows = entry.get("rows")
+        if not isinstance(rows, Sequence) or isinstance(rows, str) or not 1 <= len(rows) <= 3:
+            return f"{where}: rows must be a list of 1 to 3 rows"
+        got = [_numbers(r) for r in rows]
+        if any(r is None or len(r) != 3 for r in got):
+            return f"{where}: every row must be 3 finite numbers"
+        Q = np.array(got, dtype=np.float64)
+        if not np.allclose(Q @ Q.T, np.eye(len(Q)), rtol=0.0, atol=tol.rank):
+            return f"{where}: the rows must be orthonormal"
+        out.append((i, j, Q))
     return out
 
 
@@ -240,10 +324,13 @@ def check_bounded_cells(
         return _fail(f"certificate: base {base_name!r} is not one of its parts")
     base = names.index(base_name)
     d = assembly.dimension * (len(names) - 1)
-    pairs = _pairs(assembly, names, base, tol)
+    index = {n: k for k, n in enumerate(names)}
+    within = _within(group.get("within"), index, assembly.dimension, tol)
+    if isinstance(within, str):
+        return _fail(within)
+    pairs = _pairs(assembly, names, base, tol, within)
     if isinstance(pairs, str):
         return _fail(pairs)
-    index = {n: k for k, n in enumerate(names)}
     by_parts = {(p.i, p.j): p for p in pairs}
     root = [p.alternatives[0] for p in pairs if len(p.alternatives) == 1]
 

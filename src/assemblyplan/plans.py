@@ -1,6 +1,6 @@
 """Plans: trees of straight-line coordinated moves and separations, with a JSON round trip.
 
-The form is DESIGN.md §4, chosen so that anyone can re-check a plan from the assembly file alone:
+The form is that of the plan files of ``docs/formats.md``, chosen so that anyone can re-check a plan from the assembly file alone:
 a node takes apart the subassembly ``parts``; ``path`` lists waypoints (each part's offset from
 its placement in the input file; consecutive waypoints joined by straight-line simultaneous
 motion); from the last waypoint every part moves on forever with its ``escape`` velocity (equal
@@ -10,7 +10,7 @@ in ``stuck``. The m-handed plan is a tree with a one-waypoint path and one escap
 
 Examples
 --------
->>> from assemblyplan.plan import Plan, PlanNode
+>>> from assemblyplan.plans import Plan, PlanNode
 >>> node = PlanNode(("A", "B"), ({"A": (0.0, 0.0), "B": (0.0, 0.0)},),
 ...                 {"A": (0.0, 0.0), "B": (1.0, 0.0)})
 >>> plan = Plan("disassemblable", node, verified=True)
@@ -36,6 +36,7 @@ from assemblyplan.errors import InputError
 
 if TYPE_CHECKING:
     from assemblyplan.limits import Limits
+    from assemblyplan.steps import Step
 
 __all__ = [
     "VERDICTS",
@@ -52,7 +53,7 @@ Vector = tuple[float, ...]
 
 
 class Verdict(StrEnum):
-    """What a planner proved (DESIGN.md §4); each has its own exit code."""
+    """What a planner proved (``docs/design.md``, "The house as it stands", "Verdicts"); each has its own exit code."""
 
     DISASSEMBLABLE = "disassemblable"
     """Taken apart completely (or as far as the file's ``groups`` allow)."""
@@ -79,7 +80,7 @@ _EXIT = {
 VERDICTS = tuple(v.value for v in Verdict)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Stats:
     """What a planner did, with one name per counter.
 
@@ -103,6 +104,13 @@ class Stats:
     seconds : mapping of str to float
         Seconds per phase (``load``, ``compile``, ``first_separation``, ``search``,
         ``verify``, ``total``).
+
+    Examples
+    --------
+    >>> Stats(cells=12, lp_calls=40, seconds={"search": 0.25, "total": 0.5})
+    Stats(cells=12, lp_calls=40, 0.5 s)
+    >>> Stats()
+    Stats()
     """
 
     cells: int = 0
@@ -113,6 +121,18 @@ class Stats:
     searches: int = 0
     utest_seconds: float = 0.0
     seconds: Mapping[str, float] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        """The counters that are not zero, and the total seconds when known."""
+        shown = [
+            f"{f.name}={getattr(self, f.name):g}"
+            for f in fields(self)
+            if f.name not in ("seconds", "utest_seconds") and getattr(self, f.name)
+        ]
+        total = self.seconds.get("total")
+        if total is not None:
+            shown.append(f"{total:.3g} s")
+        return f"Stats({', '.join(shown)})"
 
     def __add__(self, other: Stats) -> Stats:
         """Counters added up; seconds added per phase."""
@@ -168,14 +188,32 @@ class Stats:
         return Stats(**kw)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class PlanNode:
-    """One node of a plan tree (see the module docstring)."""
+    """One node of a plan tree (see the module docstring).
+
+    Examples
+    --------
+    >>> o = (0.0, 0.0)
+    >>> PlanNode(("A", "B"), ({"A": o, "B": o},), {"A": o, "B": (1.0, 0.0)})
+    PlanNode(A, B; 1 waypoint, escape: A | B)
+    """
 
     parts: tuple[str, ...]
     path: tuple[Mapping[str, Vector], ...]
     escape: Mapping[str, Vector] | None = None
     children: tuple[PlanNode, ...] = ()
+
+    def __repr__(self) -> str:
+        """The parts, the waypoints counted, the groups the escape makes, the children."""
+        out = f"PlanNode({', '.join(self.parts)}; {_count(len(self.path), 'waypoint')}"
+        if self.escape is None:
+            out += ", no escape"
+        else:
+            out += ", escape: " + " | ".join(" ".join(g) for g in self.groups())
+        if self.children:
+            out += f", {_count(len(self.children), 'child', 'children')}"
+        return out + ")"
 
     def groups(self) -> list[list[str]]:
         """Parts of equal escape velocity, in order of first appearance (``[]`` if no escape).
@@ -190,17 +228,45 @@ class PlanNode:
             out.setdefault(tuple(self.escape[name]), []).append(name)
         return list(out.values())
 
-    def to_dict(self) -> dict[str, Any]:
+    def moves(self) -> int:
+        """Moves of this node's separation in BurrTools' level convention, the removing move
+        counted (:func:`assemblyplan.steps.node_moves`; its children not counted).
+
+        >>> o = (0.0, 0.0)
+        >>> PlanNode(("A", "B"), ({"A": o, "B": o},), {"A": o, "B": (1.0, 0.0)}).moves()
+        1
+        """
+        from assemblyplan.steps import node_moves
+
+        return node_moves(self)
+
+    def to_dict(self, *, integral: float | None = None) -> dict[str, Any]:
         """JSON-ready dict of this node and its children (built without recursion, so a tree
-        of any depth converts)."""
+        of any depth converts).
+
+        ``integral``: when given, a coordinate within it of a whole number is written as that
+        whole number (a JSON integer); the caller says when that is right
+        (:func:`assemblyplan.io.plan_file.plan_json`: only for an input on the integer grid).
+
+        >>> o = (0.0, 0.0)
+        >>> node = PlanNode(("A",), ({"A": (3.9999999999999996, 0.5)},), {"A": o})
+        >>> node.to_dict()["path"], node.to_dict(integral=1e-9)["path"]
+        ([{'A': [3.9999999999999996, 0.5]}], [{'A': [4, 0.5]}])
+        """
+
+        def vec(v: Vector) -> list[float]:
+            if integral is None:
+                return list(v)
+            return [round(x) if abs(x - round(x)) <= integral else x for x in v]
+
         done: dict[int, dict[str, Any]] = {}
         for node in reversed(_preorder(self)):  # children before their parents
             d: dict[str, Any] = {
                 "parts": list(node.parts),
-                "path": [{k: list(v) for k, v in w.items()} for w in node.path],
+                "path": [{k: vec(v) for k, v in w.items()} for w in node.path],
             }
             if node.escape is not None:
-                d["escape"] = {k: list(v) for k, v in node.escape.items()}
+                d["escape"] = {k: vec(v) for k, v in node.escape.items()}
             if node.children:
                 d["children"] = [done[id(c)] for c in node.children]
             done[id(node)] = d
@@ -355,7 +421,7 @@ def _offsets(
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Plan:
     """A planner's answer.
 
@@ -385,6 +451,16 @@ class Plan:
     assembly : mapping or None
         Which assembly the plan belongs to: ``name``, ``parts`` and ``fingerprint`` (a
         digest of the geometry), checked by the verifier.
+
+    Examples
+    --------
+    >>> o = (0.0, 0.0)
+    >>> tree = PlanNode(("A", "B"), ({"A": o, "B": o}, {"A": o, "B": (-2.0, 0.0)}),
+    ...                 {"A": o, "B": (0.0, 1.0)})
+    >>> Plan("disassemblable", tree, verified=True)
+    Plan(disassemblable, verified, 2 parts, 1 separation, 2 moves)
+    >>> Plan("unknown", None, reason="time_limit")
+    Plan(unknown (time_limit), not verified)
     """
 
     verdict: Verdict
@@ -407,8 +483,39 @@ class Plan:
         if (self.verdict is Verdict.UNKNOWN) != (self.reason is not None):
             raise ValueError("an unknown verdict needs a reason, and only it has one")
 
-    def to_dict(self) -> dict[str, Any]:
-        """The plan file's JSON object."""
+    def __repr__(self) -> str:
+        """The verdict, whether it is verified, and the plan's size."""
+        from assemblyplan.steps import node_moves, separations
+
+        verdict = self.verdict.value
+        if self.reason is not None:
+            verdict += f" ({self.reason})"
+        out = [verdict, "verified" if self.verified else "not verified"]
+        if self.tree is not None:
+            split = [node for k, _, node in separations(self.tree) if k]
+            out.append(_count(len(self.tree.parts), "part"))
+            out.append(_count(len(split), "separation"))
+            out.append(_count(sum(node_moves(n) for n in split), "move"))
+        if self.stuck:
+            out.append(f"{_count(len(self.stuck), 'group')} stuck")
+        return f"Plan({', '.join(out)})"
+
+    def steps(self, base: str | None = None) -> tuple[Step, ...]:
+        """Every move of the plan, numbered per separation, in one notation
+        (:func:`assemblyplan.steps.plan_steps`; ``base``: the part held still wherever it is).
+
+        >>> o = (0.0, 0.0)
+        >>> tree = PlanNode(("A", "B"), ({"A": o, "B": o}, {"A": o, "B": (-2.0, 0.0)}),
+        ...                 {"A": o, "B": (0.0, 1.0)})
+        >>> [s.text for s in Plan("disassemblable", tree).steps()]
+        ['B -x 2', 'B out +y']
+        """
+        from assemblyplan.steps import plan_steps
+
+        return plan_steps(self.tree, base)
+
+    def to_dict(self, *, integral: float | None = None) -> dict[str, Any]:
+        """The plan file's JSON object (``integral``: as for :meth:`PlanNode.to_dict`)."""
         d: dict[str, Any] = {"verdict": self.verdict.value, "verified": self.verified}
         if self.reason is not None:
             d["reason"] = self.reason
@@ -417,7 +524,7 @@ class Plan:
         d.update(self.extra)
         d["stats"] = self.stats.to_dict()
         if self.tree is not None:
-            d["tree"] = self.tree.to_dict()
+            d["tree"] = self.tree.to_dict(integral=integral)
         d["stuck"] = [list(s) for s in self.stuck]
         if self.certificate is not None:
             d["certificate"] = dict(self.certificate)
@@ -466,6 +573,11 @@ class Plan:
             certificate,
             assembly,
         )
+
+
+def _count(n: int, word: str, words: str | None = None) -> str:
+    """``1 move``, ``2 moves``."""
+    return f"{n} {word if n == 1 else (words or word + 's')}"
 
 
 def tree_depth(node: PlanNode | None) -> int:

@@ -1,6 +1,6 @@
-"""The verifier's tree walk: the structure of a plan and the motions of its nodes (DESIGN.md §6).
+"""The verifier's tree walk: the structure of a plan and the motions of its nodes.
 
-A plan (DESIGN.md §4) is a tree of nodes; a node takes apart its ``parts`` along a path of
+A plan (``docs/formats.md``, "Plan files") is a tree of nodes; a node takes apart its ``parts`` along a path of
 waypoints (each part's offset from its input placement, consecutive waypoints joined by
 straight-line simultaneous motion) and then lets every part move on forever with its ``escape``
 velocity; parts of exactly equal velocity form the groups that come apart, and every group of
@@ -10,10 +10,10 @@ the assembly's ``groups``, the sets of parts that may stay together).
 :func:`verify` re-checks all of it from the input geometry alone. It first checks that the plan
 belongs to the assembly (``plan.assembly``'s fingerprint, the root's parts, the names in
 ``plan.stuck``), then walks the tree: every straight-line step of every node is swept by the
-planar (:mod:`assemblyplan.verify.planar`) or spatial (:mod:`assemblyplan.verify.spatial`)
+planar (:mod:`assemblyplan.checker.planar`) or spatial (:mod:`assemblyplan.checker.spatial`)
 kernel, for all pairs of the node's parts (waypoints may move parts of one group relative to
 each other); a pair of 3D parts that both keep their triangle surface (mesh parts) and that the
-pieces pass is swept against the two surfaces as well (:mod:`assemblyplan.verify.surface`, a
+pieces pass is swept against the two surfaces as well (:mod:`assemblyplan.checker.surface`, a
 cross-check that does not trust the convex decomposition; its collisions say that "their
 surfaces cross"). The escape is checked as one more straight-line step for every pair of parts
 in different groups, from the last waypoint to the time after which the bounding boxes of
@@ -21,10 +21,10 @@ in different groups, from the last waypoint to the time after which the bounding
 some axis on which they move apart or not at all (so they stay disjoint for ever); the node's
 clear time ``T`` (:func:`clear_time`, over the groups' boxes) is reported and bounds every
 pair's. Last, the verdict's negative claims are listed and re-checked by the plan's
-certificate (:mod:`assemblyplan.verify.claims`).
+certificate (:mod:`assemblyplan.checker.claims`).
 
 Every decision is made per pair of parts in that pair's own frame, with thresholds relative to
-the two parts (:mod:`assemblyplan.verify.thresholds`): overlap area at most ``tol.contact``
+the two parts (:mod:`assemblyplan.checker.thresholds`): overlap area at most ``tol.contact``
 times the product of the parts' sizes (2D), penetration depth at most ``tol.contact`` times
 the larger size (3D), waypoints that must agree within ``tol.roundoff`` times the part's size
 and the numbers' magnitude. Nothing depends on the assembly's extent, its placement or its
@@ -37,7 +37,7 @@ beyond ``1 / tol.roundoff`` times the part's size, escape velocities that are al
 groups whose velocities differ by round-off only (at most ``tol.roundoff`` times the node's
 largest speed), and a step whose relative positions are so large that their round-off exceeds
 the pair's contact depth where the two parts come close
-(:meth:`~assemblyplan.verify.thresholds.VerifyTolerance.roundoff_bound`).
+(:meth:`~assemblyplan.checker.thresholds.VerifyTolerance.roundoff_bound`).
 
 Every fault is a failure message, never an exception: a plan made for another assembly,
 unknown or missing parts, vectors of the wrong dimension, not finite or too large, a root that
@@ -52,7 +52,7 @@ and not swept.
 Examples
 --------
 >>> from assemblyplan.problem import make_assembly, planar_part
->>> from assemblyplan.plan import Plan, PlanNode
+>>> from assemblyplan.plans import Plan, PlanNode
 >>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
 ...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
 >>> start = {"A": (0.0, 0.0), "B": (0.0, 0.0)}
@@ -76,15 +76,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from assemblyplan.plan import Plan, recursion_room
+from assemblyplan.checker.claims import check_claims, verdict_failures
+from assemblyplan.checker.fingerprint import fingerprint
+from assemblyplan.checker.planar import PlanarGeometry
+from assemblyplan.checker.spatial import SpatialGeometry
+from assemblyplan.checker.surface import SurfaceGeometry
+from assemblyplan.checker.thresholds import VerifyTolerance
+from assemblyplan.plans import Plan, recursion_room
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
-from assemblyplan.verify.claims import check_claims, verdict_failures
-from assemblyplan.verify.fingerprint import fingerprint
-from assemblyplan.verify.planar import PlanarGeometry
-from assemblyplan.verify.spatial import SpatialGeometry
-from assemblyplan.verify.surface import SurfaceGeometry
-from assemblyplan.verify.thresholds import VerifyTolerance
 
 __all__ = ["VerifyReport", "clear_time", "verify"]
 
@@ -674,7 +674,7 @@ def _short(digest: str) -> str:
 
 
 def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> VerifyReport:
-    """Check a plan against an assembly, independently of the planners (DESIGN.md §6).
+    """Check a plan against an assembly, independently of the planners.
 
     Parameters
     ----------
@@ -686,7 +686,7 @@ def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -
         ``assembly`` record against the assembly's :func:`fingerprint`, its verdict against
         the tree and its ``certificate`` (if any) by the certificate's checker.
     tol : Tolerance
-        Thresholds (:class:`~assemblyplan.verify.thresholds.VerifyTolerance`), all relative to
+        Thresholds (:class:`~assemblyplan.checker.thresholds.VerifyTolerance`), all relative to
         the parts involved (a part's size is its own bounding-box diagonal): ``tol.contact``
         times the larger size of a pair of parts is the largest penetration depth (3D), times
         the product of their sizes the largest overlap area (2D), accepted as contact in one
@@ -709,7 +709,7 @@ def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -
     (through ``A``):
 
     >>> from assemblyplan.problem import make_assembly, planar_part
-    >>> from assemblyplan.plan import Plan, PlanNode
+    >>> from assemblyplan.plans import Plan, PlanNode
     >>> asm = make_assembly("two", 2, [planar_part("A", [[0, 0], [1, 0], [1, 1], [0, 1]]),
     ...                                planar_part("B", [[1, 0], [2, 0], [2, 1], [1, 1]])])
     >>> start = ({"A": (0.0, 0.0), "B": (0.0, 0.0)},)

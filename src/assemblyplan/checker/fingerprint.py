@@ -1,4 +1,4 @@
-"""Which assembly a plan belongs to: a digest of the geometry (DESIGN.md §4, §6).
+"""Which assembly a plan belongs to: a digest of the geometry (``docs/formats.md``, "Plan files").
 
 A plan is only meaningful for the assembly it was made for. Plans record the assembly's
 ``name``, ``parts`` and :func:`fingerprint` (``plan.assembly``), and the verifier rejects a
