@@ -11,6 +11,7 @@ the planner must take it apart completely, verified, with the BurrTools move cou
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from dataclasses import replace
@@ -33,7 +34,7 @@ from assemblyplan.puzzles import plan_puzzle
 ROOT = Path(__file__).resolve().parent.parent
 BURR = ROOT / "examples" / "burr"
 VOXEL = ROOT / "examples" / "voxel"
-ORIENTATIONS_JSON = Path("/work/shared/formats/burrtools-orientations.json")
+ORIENTATIONS_JSON = Path(os.environ.get("ASSEMBLYPLAN_BURR_ORIENTATIONS", "/nonexistent"))
 
 FILES = sorted(BURR.glob("*.xmpuzzle"))
 SPLIT_FILE = BURR / "cage-3p-5m-split.xmpuzzle"
@@ -156,7 +157,10 @@ def test_split_cage_halves_never_come_apart():
     assert result.stuck == (("cage-lower", "cage-lid"),)
 
 
-@pytest.mark.skipif(not ORIENTATIONS_JSON.exists(), reason="shared orientation table absent")
+@pytest.mark.skipif(
+    not ORIENTATIONS_JSON.exists(),
+    reason="BurrTools' orientation table absent ($ASSEMBLYPLAN_BURR_ORIENTATIONS)",
+)
 def test_make_burr_reproduces_the_files(tmp_path):
     subprocess.run(
         [sys.executable, str(BURR / "make_burr.py"), "--out", str(tmp_path)],

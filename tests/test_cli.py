@@ -724,6 +724,9 @@ def test_summary_words(tmp_path, capsys):
     assert "U-tests" not in text and "1 configurations" not in text and " 1 cells" not in text
     assert "first searches of the problems split off" not in text
     assert "verified: yes" in text
+    # the work in words: the search by what it does, no engine jargon, no zero counts
+    assert "  work (group moves along the axes): " in text
+    assert "engine" not in text and " 0 LPs" not in text and " 0 unboundedness" not in text
 
 
 def test_verify_rejects_a_plan_of_another_assembly(tmp_path, capsys):

@@ -1,4 +1,5 @@
-"""The import directions of ``docs/design.md``, "The house as it stands", checked on the source tree.
+"""The import directions of ``docs/design.md``, "The house as it stands", checked on the source
+tree.
 
 ``lp`` knows nothing about parts; ``verify`` never imports the planners or the constraints;
 ``io`` and ``viz`` are leaves; only ``cli`` sees everything. Top-level helper modules

@@ -1,4 +1,5 @@
-"""Exact convex pieces of closed triangle meshes (``docs/design.md``, "The house as it stands", "Meshes"): ``mesh_pieces``.
+"""Exact convex pieces of closed triangle meshes (``docs/design.md``, "The house as it stands",
+"Meshes"): ``mesh_pieces``.
 
 Every decomposition is checked independently of how it was made: the pieces' volumes add up to
 the mesh's volume, no two pieces overlap (their intersection volume, by clipping, is 0), and

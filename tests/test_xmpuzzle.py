@@ -1,6 +1,6 @@
 """BurrTools ``.xmpuzzle`` files: reading, assemblies of solutions, separation trees, export.
 
-The small files are written here; the three real samples in ``/work/shared/data/burr`` are read
+The small files are written here; the three real samples in ``$ASSEMBLYPLAN_BURR_SAMPLES`` are read
 in place (never copied) and their tests skip when that directory is absent.
 """
 
@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -39,9 +40,10 @@ from assemblyplan.io.xmpuzzle import (
 )
 from assemblyplan.plans import PlanNode
 
-SHARED = Path("/work/shared")
-ORIENTATION_JSON = SHARED / "formats" / "burrtools-orientations.json"
-SAMPLES = SHARED / "data" / "burr"
+# BurrTools' own files, when the machine has them (not in the repository): its orientation
+# table as JSON and a folder of its sample puzzles; the tests that read them skip otherwise.
+ORIENTATION_JSON = Path(os.environ.get("ASSEMBLYPLAN_BURR_ORIENTATIONS", "/nonexistent"))
+SAMPLES = Path(os.environ.get("ASSEMBLYPLAN_BURR_SAMPLES", "/nonexistent"))
 
 
 def puzzle_text(shapes: str, problem: str, grid: str = '<gridType type="0"/>', comment="") -> str:

@@ -16,8 +16,8 @@ Besides one such file per voxel puzzle (``NAME.xmpuzzle``) it writes:
 
 * ``NAME-rotated.xmpuzzle`` for a few puzzles: every piece is placed in a different rotation
   ``t`` (1..23) and some have a hotspot; the shape stores ``R[t]^-1`` applied to the voxels
-  (``R`` from ``shared/formats/burrtools-orientations.json``, read at generation time only) so
-  that ``R[t] @ (v - hotspot) + (x, y, z)`` gives back the original cells;
+  (``R`` from BurrTools' orientation table, ``$ASSEMBLYPLAN_BURR_ORIENTATIONS``, read at
+  generation time only) so that ``R[t] @ (v - hotspot) + (x, y, z)`` gives back the original cells;
 * ``two-problems.xmpuzzle``: two voxel puzzles in one file, each a problem with its own shapes;
 * ``cage-3p-5m-split.xmpuzzle``: the cage of ``cage-3p-5m`` cut into two pieces of piece group
   1, which need not be separated; the cut is chosen so that each half touches the other in all
@@ -36,6 +36,7 @@ from __future__ import annotations
 import argparse
 import gzip
 import json
+import os
 from collections import deque
 from pathlib import Path
 
@@ -43,7 +44,9 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 VOXEL_DIR = HERE.parent / "voxel"
-ORIENTATIONS_JSON = Path("/work/shared/formats/burrtools-orientations.json")
+ORIENTATIONS_JSON = Path(
+    os.environ.get("ASSEMBLYPLAN_BURR_ORIENTATIONS", "burrtools-orientations.json")
+)
 
 # Puzzles written a second time with rotated pieces: name -> one orientation per piece, and
 # the pieces (by index) that get a hotspot (the centre of their stored box, rounded up).

@@ -25,6 +25,7 @@ import argparse
 import contextlib
 import gzip
 import json
+import os
 import random
 import sys
 import time
@@ -454,7 +455,9 @@ def merge_boxes(vox: set[Voxel]) -> list[list[int]]:
 # BurrTools files (for checking the move count against BurrTools' stored disassemblies)
 
 
-ORIENTATIONS = Path("/work/shared/formats/burrtools-orientations.json")
+ORIENTATIONS = Path(
+    os.environ.get("ASSEMBLYPLAN_BURR_ORIENTATIONS", "burrtools-orientations.json")
+)
 
 
 def read_xmpuzzle(path: str | Path, orientations: Path = ORIENTATIONS):

@@ -1,6 +1,7 @@
 """Plans: trees of straight-line coordinated moves and separations, with a JSON round trip.
 
-The form is that of the plan files of ``docs/formats.md``, chosen so that anyone can re-check a plan from the assembly file alone:
+The form is that of the plan files of ``docs/formats.md``, chosen so that anyone can re-check a plan
+from the assembly file alone:
 a node takes apart the subassembly ``parts``; ``path`` lists waypoints (each part's offset from
 its placement in the input file; consecutive waypoints joined by straight-line simultaneous
 motion); from the last waypoint every part moves on forever with its ``escape`` velocity (equal
@@ -53,7 +54,8 @@ Vector = tuple[float, ...]
 
 
 class Verdict(StrEnum):
-    """What a planner proved (``docs/design.md``, "The house as it stands", "Verdicts"); each has its own exit code."""
+    """What a planner proved (``docs/design.md``, "The house as it stands", "Verdicts"); each has
+    its own exit code."""
 
     DISASSEMBLABLE = "disassemblable"
     """Taken apart completely (or as far as the file's ``groups`` allow)."""

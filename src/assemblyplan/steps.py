@@ -1,6 +1,7 @@
 """Steps for people: every move of a plan tree, numbered per separation, in one notation.
 
-A plan node (``docs/formats.md``, "Plan files") follows its ``path`` and then its groups come apart along their
+A plan node (``docs/formats.md``, "Plan files") follows its ``path`` and then its groups come apart
+along their
 ``escape`` velocities. A *move* is one straight-line motion in which some parts move relative
 to the others:
 

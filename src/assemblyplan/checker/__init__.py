@@ -1,7 +1,9 @@
 """Independent verification of disassembly plans in 2D and 3D.
 
-The verifier re-checks a plan (``docs/formats.md``, "Plan files") from the input geometry alone: it never uses the
-constraint or planner code (``docs/design.md``, "The house as it stands": it imports only geometry, problem, plan, tolerance
+The verifier re-checks a plan (``docs/formats.md``, "Plan files") from the input geometry alone: it
+never uses the
+constraint or planner code (``docs/design.md``, "The house as it stands": it imports only geometry,
+problem, plan, tolerance
 and errors). It checks that
 
 - the plan belongs to the assembly: ``plan.assembly``'s :func:`fingerprint`, the root's parts,

@@ -1,4 +1,5 @@
-"""A plan's verdict and negative claims, and the certificates that re-check them (``docs/formats.md``, "Plan files").
+"""A plan's verdict and negative claims, and the certificates that re-check them
+(``docs/formats.md``, "Plan files").
 
 The motions of a plan prove what they show: the parts they take apart come apart. The verdicts
 ``interlocked`` and ``partial`` also claim something no motion can show: that some set of parts

@@ -1,4 +1,5 @@
-"""Surface cross-check of the verifier (coincident faces are where a check of the convex pieces alone is weakest): triangles swept against triangles.
+"""Surface cross-check of the verifier (coincident faces are where a check of the convex pieces
+alone is weakest): triangles swept against triangles.
 
 Mesh parts are cut into exact convex pieces when they are loaded, and both the planners and
 the spatial kernel (:mod:`~assemblyplan.checker.spatial`) work on those pieces, so a fault of

@@ -1,6 +1,7 @@
 """The verifier's tree walk: the structure of a plan and the motions of its nodes.
 
-A plan (``docs/formats.md``, "Plan files") is a tree of nodes; a node takes apart its ``parts`` along a path of
+A plan (``docs/formats.md``, "Plan files") is a tree of nodes; a node takes apart its ``parts``
+along a path of
 waypoints (each part's offset from its input placement, consecutive waypoints joined by
 straight-line simultaneous motion) and then lets every part move on forever with its ``escape``
 velocity; parts of exactly equal velocity form the groups that come apart, and every group of

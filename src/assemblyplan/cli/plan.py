@@ -501,32 +501,59 @@ def _verdict_lines(plan: Any, oneshot: bool) -> list[str]:
     return lines
 
 
+ENGINE_WORDS = {
+    "moves": "group moves along the axes",
+    "dnodes": "D-node search",
+    "floorgraph": "D-node search, floorgraph cells",
+}
+"""How the summary names the search that ran (``extra["engine"]``)."""
+
+
+def _counts(*counts: tuple[int, str]) -> str:
+    """``"3 cells, 2 LPs"``: the counts that are not zero (all of them when every one is)."""
+    shown = [plural(n, word) for n, word in counts if n] or [plural(counts[0][0], counts[0][1])]
+    return ", ".join(shown)
+
+
 def _count_lines(plan: Any, oneshot: bool) -> list[str]:
+    """The work done, in words: what was searched, how much, and how long it took.
+
+    Examples
+    --------
+    >>> _counts((0, "cell"), (2, "LP")), _counts((0, "configuration"), (0, "LP"))
+    ('2 LPs', '0 configurations')
+    """
     s, extra = plan.stats, plan.extra
     total = float(s.seconds.get("total", 0.0))
     if oneshot:
-        return [
-            f"  searched: {plural(s.cells, 'cell')} tested, {s.heuristic_settled} settled by the "
-            f"heuristic, {plural(s.unboundedness_tests, 'unboundedness test')}, "
-            f"{plural(s.lp_calls, 'LP')}; {total:.3f} s in all"
-        ]
+        settled = (
+            f", {s.heuristic_settled} pairs settled by the projection heuristic"
+            if s.heuristic_settled
+            else ""
+        )
+        work = _counts(
+            (s.cells, "cell"), (s.unboundedness_tests, "unboundedness test"), (s.lp_calls, "LP")
+        )
+        return [f"  work: {work}{settled}; {total:.3f} s in all"]
     engine = extra.get("engine")
     unit = "configuration" if engine == "moves" else "cell"
-    graph = f", {plural(s.graph_calls, 'graph call')}" if s.graph_calls else ""
-    searches = f"{plural(s.searches, 'search', 'searches')}, " if s.searches else ""
-    lines = [
-        f"  searched{f' ({engine} engine)' if engine else ''}: {searches}{plural(s.cells, unit)}, "
-        f"{plural(s.unboundedness_tests, 'unboundedness test')}, {plural(s.lp_calls, 'LP')}"
-        f"{graph}; {total:.3f} s in all"
-    ]
+    how = f" ({ENGINE_WORDS.get(engine, engine)})" if engine else ""
+    searches = f"{plural(s.searches, 'search', 'searches')} " if s.searches else ""
+    work = _counts(
+        (s.cells, unit),
+        (s.unboundedness_tests, "unboundedness test"),
+        (s.lp_calls, "LP"),
+        (s.graph_calls, "graph call"),
+    )
+    lines = [f"  work{how}: {searches}over {work}; {total:.3f} s in all"]
     first = extra.get("first_separation")
     if isinstance(first, dict):
         split = extra.get("decoupled") or extra.get("peeled")
-        what = "first separations of the split problems" if split else "first separation"
-        lines.append(
-            f"  {what}: {plural(int(first.get('cells') or 0), unit)}, "
-            f"{plural(int(first.get('unboundedness_tests') or 0), 'unboundedness test')}, "
-            f"{plural(int(first.get('lp_calls') or 0), 'LP')}; "
-            f"{float(first.get('seconds') or 0.0):.3f} s"
+        what = "first separation of each group split off" if split else "first separation"
+        work = _counts(
+            (int(first.get("cells") or 0), unit),
+            (int(first.get("unboundedness_tests") or 0), "unboundedness test"),
+            (int(first.get("lp_calls") or 0), "LP"),
         )
+        lines.append(f"  {what}: {work}; {float(first.get('seconds') or 0.0):.3f} s")
     return lines

@@ -1,4 +1,5 @@
-"""Exact box decomposition of an orthogonal closed mesh (``docs/design.md``, "The house as it stands", "Meshes").
+"""Exact box decomposition of an orthogonal closed mesh (``docs/design.md``, "The house as it
+stands", "Meshes").
 
 A mesh is orthogonal when every face is perpendicular to an axis (:func:`is_orthogonal`):
 voxel-style solids, which may have non-manifold edges where two cubes of a part meet along an

@@ -1,7 +1,8 @@
 """Closed triangle meshes as solids: validation, enclosed volume, generalised winding numbers.
 
 A closed, consistently oriented triangle mesh is the boundary of a solid (``docs/design.md``,
-"The house as it stands", "Meshes"). This module holds what every decomposition of such a solid shares:
+"The house as it stands", "Meshes"). This module holds what every decomposition of such a solid
+shares:
 
 - :func:`clean_mesh` turns the caller's arrays into clean ``(n, 3)`` floats and ``(m, 3)``
   indices, with errors that name the array and the fault;

@@ -1,4 +1,5 @@
-"""Reading and writing assemblies (layers: ``docs/design.md``, "The house as it stands"; assembly files: ``docs/formats.md``).
+"""Reading and writing assemblies (layers: ``docs/design.md``, "The house as it stands"; assembly
+files: ``docs/formats.md``).
 
 :func:`load` picks the reader by the file's suffix: ``.json`` (format-1 assembly files,
 :mod:`assemblyplan.io.assembly_json`), ``.svg`` (drawings, :mod:`assemblyplan.io.svg`; y is

@@ -19,7 +19,8 @@ its points), ``boxes`` (axis-aligned, ``[xmin, ymin, zmin, xmax, ymax, zmax]`` e
 or absolute), with an optional ``transform`` (4x4, row-major), read by
 :func:`assemblyplan.io.mesh.mesh_part`. ``name`` (default: the file's stem), ``base`` (the part
 held fixed; default: the first part), ``groups`` (parts that may stay together) and a part's
-``holes`` are optional. The remaining fields of ``docs/formats.md`` (``voxels``, ``overlap``, ``eps``,
+``holes`` are optional. The remaining fields of ``docs/formats.md`` (``voxels``, ``overlap``,
+``eps``,
 ``placement``) are refused with a message saying they are not supported yet, and so are
 ``convex_pieces``, ``boxes`` and ``mesh`` in a 2D file; a ``polygon`` in a 3D file is refused
 as a 2D field. A document read from text (:func:`loads_json`) has no folder to resolve a

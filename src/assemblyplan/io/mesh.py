@@ -1,4 +1,5 @@
-"""Mesh files as spatial parts: STL (ascii and binary), OBJ, PLY, OFF (``docs/formats.md``, "Mesh parts").
+"""Mesh files as spatial parts: STL (ascii and binary), OBJ, PLY, OFF (``docs/formats.md``, "Mesh
+parts").
 
 A mesh file is the boundary of one solid part. Reading it (:func:`mesh_part`) takes five steps:
 

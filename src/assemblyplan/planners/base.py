@@ -55,7 +55,8 @@ class Problem:
     tol : Tolerance
     check : callable
         ``check(assembly, plan) -> bool``: does the plan hold? The front door passes the
-        independent verifier; the planners never import it (``docs/design.md``, "The house as it stands"). Without one,
+        independent verifier; the planners never import it (``docs/design.md``, "The house as it
+        stands"). Without one,
         every combined plan is refused and the split strategies plan together.
     offsets : mapping or None
         Where the parts are now (user units), for a sub-problem in a displaced placement.

@@ -7,7 +7,8 @@ one floorgraph cell per pair. :mod:`assemblyplan.planners.translational` picks o
 *obstacle* instead (one obstacle per pair of convex pieces), which is the same for single
 convex pieces but explodes on contact-rich assemblies: a pair of polycubes has dozens of box
 obstacles, a pinned configuration lies on many of their facets at once, and leaving it means
-switching them one at a time through every combination (``docs/design.md``, "Orthogonal assemblies").
+switching them one at a time through every combination (``docs/design.md``, "Orthogonal
+assemblies").
 
 Here, for orthogonal parts, a pair's floorgraph cells are the **maximal free boxes** of its
 relative offset: the axis-parallel boxes (unbounded ones included) that meet no obstacle

@@ -1,4 +1,5 @@
-"""How far a part can slide along each axis before it meets another (``docs/design.md``, "Orthogonal assemblies").
+"""How far a part can slide along each axis before it meets another (``docs/design.md``, "Orthogonal
+assemblies").
 
 The group-move search (:mod:`assemblyplan.planners.moves`) asks, at every configuration and for
 every pair of parts ``i, j`` with obstacles, how far the relative offset ``y = p_i - p_j`` can

@@ -1,4 +1,5 @@
-"""The groups of parts that can slide together along one axis (``docs/design.md``, "Orthogonal assemblies").
+"""The groups of parts that can slide together along one axis (``docs/design.md``, "Orthogonal
+assemblies").
 
 At a configuration and along one direction, part ``i`` *pushes* part ``j`` when ``i`` cannot
 move at all without ``j`` (face contact ahead). A set of parts can slide as one exactly when

@@ -1,4 +1,5 @@
-"""Orthogonal assemblies: breadth-first search over group moves along the axes (``docs/design.md``, "Orthogonal assemblies").
+"""Orthogonal assemblies: breadth-first search over group moves along the axes (``docs/design.md``,
+"Orthogonal assemblies").
 
 When every obstacle is an axis-aligned box (the parts are unions of axis-aligned boxes), every
 constraint of the configuration space is a bound on a difference of two coordinates along one

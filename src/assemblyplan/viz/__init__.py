@@ -12,7 +12,8 @@
   surface, simplified for large meshes by :mod:`assemblyplan.viz.mesh_faces`; all without
   matplotlib).
 
-This is a leaf layer (``docs/design.md``, "The house as it stands"): it imports only ``geometry``, ``problem``, ``plan`` and
+This is a leaf layer (``docs/design.md``, "The house as it stands"): it imports only ``geometry``,
+``problem``, ``plan`` and
 ``errors``. matplotlib and Pillow are optional (``pip install 'assemblyplan[viz]'``) and are
 imported only when a picture is made, so importing this package is cheap.
 

@@ -1,6 +1,7 @@
 """Where the pictures of a plan put removed parts: the base stays, the rest is laid out around it.
 
-A plan (``docs/formats.md``, "Plan files") takes groups of parts out of the assembly one separation at a time. Its
+A plan (``docs/formats.md``, "Plan files") takes groups of parts out of the assembly one separation
+at a time. Its
 pictures hold the base fixed and play every node of the plan relative to the node's *anchor*:
 the base when the node has it, else its parent's anchor when the node has that part, else its
 first part in the assembly's order (as :meth:`assemblyplan.problem.Assembly.subassembly` picks a

@@ -4,7 +4,8 @@ The viewer (:mod:`assemblyplan.viz.html`) shows one pose per step of
 :meth:`~assemblyplan.plans.Plan.steps`: pose 0 is the assembly as placed, pose ``k`` is where
 every part is after step ``k``. A path move ends at its waypoint (a segment that is no move is
 taken with the next step). A child's waypoints are in the frame of the input file "as if the
-other groups were gone" (the plan files of ``docs/formats.md``); it is shown where its group went, shifted by the
+other groups were gone" (the plan files of ``docs/formats.md``); it is shown where its group went,
+shifted by the
 group's displacement in the moves out of its ancestors.
 
 The move out runs each group along its escape velocity for one time ``t``, long enough that

@@ -1,4 +1,5 @@
-"""A plan tree (``docs/formats.md``, "Plan files") flattened into straight-line segments, frames and storyboard panels.
+"""A plan tree (``docs/formats.md``, "Plan files") flattened into straight-line segments, frames and
+storyboard panels.
 
 The base never moves. Every node of the plan is played relative to its anchor, and the groups
 its escape removes are put aside at places of their own beside the assembly
