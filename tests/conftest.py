@@ -26,7 +26,20 @@ SCHEMA_MAX_DEPTH = 100
 """Plan trees deeper than this are not checked against the schema (the deep trees of the
 limit tests: jsonschema recurses per level)."""
 
+SCHEMA_MAX_CONFIGURATIONS = 1000
+"""Certificates listing more configurations than this are not checked against the schema
+(jsonschema takes seconds over the 15,000 of a fuzzed grid, inside the fuzz tests' timings)."""
+
 _PLAN_FAULTS: list[str] = []
+
+
+def _configurations(d: dict[str, Any]) -> int:
+    """How many configurations the plan dict's certificate lists."""
+    cert = d.get("certificate")
+    groups = cert.get("groups") if isinstance(cert, dict) else None
+    if not isinstance(groups, list):
+        return 0
+    return sum(len(g.get("configurations") or ()) for g in groups if isinstance(g, dict))
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -49,7 +62,7 @@ def _plans_checked_against_schema() -> Iterator[None]:
     def to_dict(self: Plan, *, integral: float | None = None) -> dict[str, Any]:
         d = original(self, integral=integral)
         depth = tree_depth(self.tree)
-        if depth <= SCHEMA_MAX_DEPTH:
+        if depth <= SCHEMA_MAX_DEPTH and _configurations(d) <= SCHEMA_MAX_CONFIGURATIONS:
             with recursion_limit(FRAMES_PER_LEVEL * (2 * depth + 16)):
                 if not checker.is_valid(d):
                     error = best_match(checker.iter_errors(d))
