@@ -333,6 +333,7 @@ def test_the_checker_imports_no_planner() -> None:
         "assemblyplan.plans",
         "assemblyplan.tolerance",
         "assemblyplan.errors",
+        "assemblyplan.checker.clock",  # the deadline of the re-check, nothing of the planners
     }
     stdlib = {
         "__future__",

@@ -244,7 +244,7 @@ def fake_checker(monkeypatch: pytest.MonkeyPatch) -> list[Mapping[str, Any]]:
     seen: list[Mapping[str, Any]] = []
 
     def check_closed_moves(
-        assembly: Assembly, group: Mapping[str, Any], tol: Tolerance
+        assembly: Assembly, group: Mapping[str, Any], tol: Tolerance, deadline: Any = None
     ) -> list[str]:
         seen.append(group)
         return ["configuration 0: parts (C) escape along +y"] if group.get("bad") else []
@@ -352,3 +352,23 @@ def test_reports_compare_and_default():
     r = VerifyReport(True, ())
     assert r.claims == () and r.certified is None
     assert r.summary() == "the plan holds (0 steps checked)"
+
+
+def test_a_certificate_not_rechecked_in_time_is_reported_so_not_as_failed():
+    """The command's budget bounds the re-check of a certificate: out of time, the claim is
+    "not re-checked" (its verdict rests on the exhaustive search), never a failure."""
+    from assemblyplan.api import plan as make_plan
+
+    ring = planar_part("ring", [[0, 0], [3, 0], [3, 3], [0, 3]], [[[1, 1], [2, 1], [2, 2], [1, 2]]])
+    peg = planar_part("peg", [[1, 1], [2, 1], [2, 2], [1, 2]])
+    asm = make_assembly("ring", 2, [ring, peg])
+    p = make_plan(asm)
+    assert p.verdict == "interlocked" and p.certificate is not None
+    full = verify(asm, p)
+    assert full.ok and full.certified is True
+    late = verify(asm, p, time_left=0.0)
+    assert late.ok and late.certified is False
+    assert late.claims == (
+        "interlocked claim for (ring, peg) not re-checked: the time limit ran out before its "
+        "certificate was re-checked",
+    )

@@ -107,11 +107,18 @@ def load(
     return replace(asm, base=base)
 
 
-def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> Any:
-    """Check a plan with the independent verifier (:func:`assemblyplan.checker.verify`)."""
+def verify(
+    assembly: Assembly,
+    plan: Plan,
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    *,
+    time_left: float | None = None,
+) -> Any:
+    """Check a plan with the independent verifier (:func:`assemblyplan.checker.verify`);
+    ``time_left`` bounds the re-check of a certificate, never that of a motion."""
     from assemblyplan.checker import verify as _verify
 
-    return _verify(assembly, plan, tol=tol)
+    return _verify(assembly, plan, tol=tol, time_left=time_left)
 
 
 def plan(
@@ -223,7 +230,7 @@ def run(
         seconds["compile"] = problem.timing["compile"]
     if result.tree is not None and not result.verified:
         t = time.perf_counter()
-        report = verify(assembly, result, tol)
+        report = verify(assembly, result, tol, time_left=budget.time_left())
         seconds["verify"] = time.perf_counter() - t
         if not report.ok:
             raise VerificationError(

@@ -41,32 +41,38 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from assemblyplan.checker.clock import OutOfTime
 from assemblyplan.plans import Plan, Verdict
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = ["ClaimCheck", "check_claims", "claimed_groups", "verdict_failures"]
 
-Checker = Callable[[Assembly, Mapping[str, Any], Tolerance], list[str]]
+Checker = Callable[[Assembly, Mapping[str, Any], Tolerance, float | None], list[str]]
 
 
-def _closed_moves(assembly: Assembly, group: Mapping[str, Any], tol: Tolerance) -> list[str]:
+def _closed_moves(
+    assembly: Assembly, group: Mapping[str, Any], tol: Tolerance, deadline: float | None
+) -> list[str]:
     """Kind ``"closed_moves"``: the group-move search's closed set of configurations."""
     from assemblyplan.checker.moves_certificate import check_closed_moves
 
-    return list(check_closed_moves(assembly, group, tol))
+    return list(check_closed_moves(assembly, group, tol, deadline=deadline))
 
 
-def _bounded_cells(assembly: Assembly, group: Mapping[str, Any], tol: Tolerance) -> list[str]:
+def _bounded_cells(
+    assembly: Assembly, group: Mapping[str, Any], tol: Tolerance, deadline: float | None
+) -> list[str]:
     """Kind ``"bounded_cells"``: the m-handed search tree, every leaf a cell without direction."""
     from assemblyplan.checker.mhanded_certificate import check_bounded_cells
 
-    return list(check_bounded_cells(assembly, group, tol))
+    return list(check_bounded_cells(assembly, group, tol, deadline=deadline))
 
 
 CHECKERS: dict[str, Checker] = {"closed_moves": _closed_moves, "bounded_cells": _bounded_cells}
-"""Certificate kinds and their checkers: ``checker(assembly, group, tol)`` returns one failure
-message per fault of the group's evidence (empty when the group is proved interlocked)."""
+"""Certificate kinds and their checkers: ``checker(assembly, group, tol, deadline)`` returns one
+failure message per fault of the group's evidence (empty when the group is proved interlocked),
+or raises :class:`~assemblyplan.checker.clock.OutOfTime` once ``deadline`` has passed."""
 
 
 @dataclass(frozen=True)
@@ -162,7 +168,12 @@ def _group_parts(assembly: Assembly, i: int, group: Any) -> tuple[str, ...] | st
     return names
 
 
-def check_claims(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> ClaimCheck:
+def check_claims(
+    assembly: Assembly,
+    plan: Plan,
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    deadline: float | None = None,
+) -> ClaimCheck:
     """List the plan's negative claims and re-check them with its certificate.
 
     Parameters
@@ -171,6 +182,9 @@ def check_claims(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERA
     plan : Plan
     tol : Tolerance
         Passed on to the certificate's checker.
+    deadline : float or None
+        A ``time.perf_counter`` reading: a group whose re-check has not ended by then is
+        reported as not re-checked (:mod:`~assemblyplan.checker.clock`), not as failed.
 
     Returns
     -------
@@ -221,7 +235,10 @@ def check_claims(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERA
                     )
                     continue
                 try:
-                    faults = checker(assembly, {**group, "kind": kind}, tol)
+                    faults = checker(assembly, {**group, "kind": kind}, tol, deadline)
+                except OutOfTime:
+                    missing = "the time limit ran out before its certificate was re-checked"
+                    continue
                 except (TypeError, ValueError, KeyError, IndexError) as exc:
                     faults = [f"is malformed ({type(exc).__name__}: {exc})"]
                 failures.extend(f"certificate for {_label(parts)}: {f}" for f in faults)

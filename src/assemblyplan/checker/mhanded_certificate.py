@@ -63,6 +63,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.checker.clock import check_time
 from assemblyplan.geometry.cones import OverlapError, pair_directions
 from assemblyplan.geometry.cones3d import spatial_directions
 from assemblyplan.problem import Assembly
@@ -105,6 +106,7 @@ def _pairs(
     base: int,
     tol: Tolerance,
     within: Sequence[tuple[int, int, FloatArray]] = (),
+    deadline: float | None = None,
 ) -> list[_Pair] | str:
     """Every pair's alternatives, rebuilt from the pieces (or what is wrong); the pairs of
     ``within`` (in that order) only in their subspace, once it is shown to follow from the
@@ -136,6 +138,7 @@ def _pairs(
 
     def build(i: int, j: int, Q: FloatArray | None) -> str | None:
         alts: tuple[Block, ...]
+        check_time(deadline)
         try:
             if D == 2:
                 pd = pair_directions(pieces[i], pieces[j], tol=tol)
@@ -278,7 +281,11 @@ def _leaf_fault(A: FloatArray, E: FloatArray, evidence: Any, d: int, tol: Tolera
 
 
 def check_bounded_cells(
-    assembly: Assembly, group: Mapping[str, Any], tol: Tolerance = DEFAULT_TOLERANCE
+    assembly: Assembly,
+    group: Mapping[str, Any],
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    *,
+    deadline: float | None = None,
 ) -> list[str]:
     """Check one ``bounded_cells`` certificate entry against the assembly.
 
@@ -328,7 +335,7 @@ def check_bounded_cells(
     within = _within(group.get("within"), index, assembly.dimension, tol)
     if isinstance(within, str):
         return _fail(within)
-    pairs = _pairs(assembly, names, base, tol, within)
+    pairs = _pairs(assembly, names, base, tol, within, deadline)
     if isinstance(pairs, str):
         return _fail(pairs)
     by_parts = {(p.i, p.j): p for p in pairs}
@@ -342,6 +349,8 @@ def check_bounded_cells(
     while stack and len(failures) < MAX_FAILURES:
         node, path, where = stack.pop()
         seen += 1
+        if seen % 64 == 0:
+            check_time(deadline)
         if seen > MAX_NODES:
             failures.append(f"the tree has more than {MAX_NODES} nodes")
             break

@@ -51,6 +51,7 @@ from typing import Any, TypeGuard
 import numpy as np
 from numpy.typing import NDArray
 
+from assemblyplan.checker.clock import check_time
 from assemblyplan.problem import Assembly
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
@@ -201,7 +202,11 @@ def _is_names(value: Any) -> TypeGuard[Sequence[str]]:
 
 
 def check_closed_moves(
-    assembly: Assembly, group: Mapping[str, Any], tol: Tolerance = DEFAULT_TOLERANCE
+    assembly: Assembly,
+    group: Mapping[str, Any],
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    *,
+    deadline: float | None = None,
 ) -> list[str]:
     """Check one ``closed_moves`` certificate entry against the assembly.
 
@@ -410,6 +415,8 @@ def check_closed_moves(
 
     failures: list[str] = []
     for n, conf in enumerate(configurations):
+        if n % 64 == 0:
+            check_time(deadline)
         fault = first_fault(n, conf)
         if fault is not None:
             failures.append(fault)

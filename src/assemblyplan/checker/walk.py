@@ -78,6 +78,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from assemblyplan.checker.claims import check_claims, verdict_failures
+from assemblyplan.checker.clock import deadline_after
 from assemblyplan.checker.fingerprint import fingerprint
 from assemblyplan.checker.planar import PlanarGeometry
 from assemblyplan.checker.spatial import SpatialGeometry
@@ -674,7 +675,13 @@ def _short(digest: str) -> str:
     return digest if len(digest) <= 23 else digest[:23] + "..."
 
 
-def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -> VerifyReport:
+def verify(
+    assembly: Assembly,
+    plan: Plan,
+    tol: Tolerance = DEFAULT_TOLERANCE,
+    *,
+    time_left: float | None = None,
+) -> VerifyReport:
     """Check a plan against an assembly, independently of the planners.
 
     Parameters
@@ -696,6 +703,10 @@ def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -
         times the part's size the largest waypoint coordinate, times the node's largest speed
         the smallest difference of two groups' velocities (and ``tol.roundoff`` the cutoff of
         the spatial kernel's degenerate normals and axes).
+    time_left : float or None
+        Seconds the certificate re-check may take (the command's budget): a claim whose
+        certificate is not re-checked by then is reported as not re-checked (its verdict
+        rests on the planner's exhaustive search). The motion is always checked in full.
 
     Returns
     -------
@@ -756,7 +767,7 @@ def verify(assembly: Assembly, plan: Plan, tol: Tolerance = DEFAULT_TOLERANCE) -
         walked, steps, times, clear = _walk(assembly, plan.tree, stuck, tol)
         failures.extend(walked)
         clear_times = tuple(times)
-    checked = check_claims(assembly, plan, tol)
+    checked = check_claims(assembly, plan, tol, deadline_after(time_left))
     failures.extend(checked.failures)
     return VerifyReport(
         ok=not failures,

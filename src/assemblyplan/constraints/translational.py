@@ -322,8 +322,8 @@ def compile_translational(
     box_hi: list[FloatArray] = []
     all_boxes = all(bx is not None for p in boxes for bx in p)
     if local is None:  # meshes, or many pairs of pieces, that are not all boxes
-        counts = [len(p) for p in pieces]
-        many = sum(counts[i] * counts[j] for i in range(k) for j in range(i + 1, k))
+        counts = np.array([len(p) for p in pieces], dtype=np.int64)
+        many = int((counts.sum() ** 2 - (counts**2).sum()) // 2)  # pairs of pieces of two parts
         meshes = any(part.surface is not None for part in assembly.parts)
         local = not all_boxes and (meshes or many > LOCAL_PAIRS)
 
@@ -378,7 +378,7 @@ def compile_translational(
             eps_of,
             normals_of,
         )
-    eager = [] if lazy is not None else [(i, j) for i in range(k) for j in range(i + 1, k)]
+    eager = () if lazy is not None else ((i, j) for i in range(k) for j in range(i + 1, k))
     for i, j in eager:
         if budget is not None:
             budget.check()
