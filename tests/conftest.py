@@ -82,3 +82,21 @@ def _plan_schema_faults(_plans_checked_against_schema: None) -> Iterator[None]:
     faults = _PLAN_FAULTS[start:]
     del _PLAN_FAULTS[start:]
     assert not faults, "plan(s) not matching plan.schema.json:\n" + "\n".join(faults[:5])
+
+
+@pytest.fixture
+def figures(monkeypatch):
+    """Every figure that :func:`assemblyplan.viz.animate` makes, in order (the picture tests)."""
+    import importlib
+
+    module = importlib.import_module("assemblyplan.viz.animate")  # the package names a function
+    made = []
+    real = module.new_figure
+
+    def recording(*args):
+        fig = real(*args)
+        made.append(fig)
+        return fig
+
+    monkeypatch.setattr(module, "new_figure", recording)
+    return made

@@ -35,24 +35,6 @@ NAMES = ("frame", "peg", "side")
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-@pytest.fixture
-def figures(monkeypatch):
-    """Every figure that :func:`animate` makes, in order."""
-    import importlib
-
-    module = importlib.import_module("assemblyplan.viz.animate")  # the package names a function
-    made = []
-    real = module.new_figure
-
-    def recording(*args):
-        fig = real(*args)
-        made.append(fig)
-        return fig
-
-    monkeypatch.setattr(module, "new_figure", recording)
-    return made
-
-
 def example(name, method="translational"):
     """An example assembly and its plan (planned here)."""
     asm = load(EXAMPLES / name)

@@ -33,24 +33,6 @@ NAMES = ("box", "peg", "side")
 TRIAD = ["x", "y", "z"]
 
 
-@pytest.fixture
-def figures(monkeypatch):
-    """Every figure that :func:`animate` makes, in order."""
-    import importlib
-
-    module = importlib.import_module("assemblyplan.viz.animate")  # the package names a function
-    made = []
-    real = module.new_figure
-
-    def recording(*args):
-        fig = real(*args)
-        made.append(fig)
-        return fig
-
-    monkeypatch.setattr(module, "new_figure", recording)
-    return made
-
-
 def block(lo, hi):
     """The 8 corners of the axis-aligned box ``lo``-``hi``."""
     return np.array(

@@ -302,6 +302,9 @@ def check_bounded_cells(
     tol : Tolerance
         ``roundoff``, ``contact`` and ``angle`` rebuild the pairs' cones (normalised
         coordinates); ``positive``, ``dual`` and ``rank`` check the multipliers (unit rows).
+    deadline : float or None
+        A ``time.perf_counter`` reading; past it the check stops with
+        :class:`~assemblyplan.checker.clock.OutOfTime` (the claim is then not re-checked).
 
     Returns
     -------

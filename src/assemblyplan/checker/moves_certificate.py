@@ -223,6 +223,9 @@ def check_closed_moves(
     tol : Tolerance
         ``integral`` reads box coordinates as whole steps; ``length`` (relative to the parts'
         size) equates lengths without a lattice.
+    deadline : float or None
+        A ``time.perf_counter`` reading; past it the check stops with
+        :class:`~assemblyplan.checker.clock.OutOfTime` (the claim is then not re-checked).
 
     Returns
     -------
