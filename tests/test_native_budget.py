@@ -61,14 +61,18 @@ def assert_tiles(pieces, poly: PolygonWithHoles) -> None:
 # --- decomposition --------------------------------------------------------------------------
 
 
+# The sweep runs in the main thread: the tests below time it with the main thread's CPU clock,
+# so that a loaded machine (CI shares its cores) does not stretch the slices they measure.
+
+
 def test_a_large_polygon_stops_within_the_time_limit():
-    poly = make_polygon(comb(10_000))  # 40,002 vertices
-    budget = Budget(time_limit=0.3)
-    t0 = time.perf_counter()
+    poly = make_polygon(comb(10_000))  # 40,002 vertices: 2.5 s of work
+    budget = Budget(time_limit=0.3, clock=time.thread_time)
+    t0 = time.thread_time()
     with pytest.raises(Exhausted) as exc:
         convex_pieces(poly, budget=budget)
     assert exc.value.reason is Reason.TIME_LIMIT
-    assert time.perf_counter() - t0 < 1.5
+    assert time.thread_time() - t0 < 1.0  # 0.37 s measured
 
 
 class _CtrlC(Budget):
@@ -81,7 +85,7 @@ class _CtrlC(Budget):
     __slots__ = ("after",)
 
     def __init__(self, after: float) -> None:
-        super().__init__()
+        super().__init__(clock=time.thread_time)
         self.after = after
 
     def check(self) -> None:
@@ -91,11 +95,11 @@ class _CtrlC(Budget):
 
 
 def test_ctrl_c_stops_the_decomposition_of_a_large_polygon():
-    poly = make_polygon(comb(10_000))  # 40,002 vertices: several seconds of work
-    t0 = time.perf_counter()
+    poly = make_polygon(comb(10_000))  # 40,002 vertices: 2.5 s of work
+    t0 = time.thread_time()
     with pytest.raises(KeyboardInterrupt):
         convex_pieces(poly, budget=_CtrlC(0.3))
-    assert time.perf_counter() - t0 < 1.5
+    assert time.thread_time() - t0 < 1.0  # 0.38 s measured
 
 
 def test_validating_a_spiky_polygon_stops_within_the_time_limit():
