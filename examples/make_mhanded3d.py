@@ -12,13 +12,19 @@ expected answer ``mhanded3d-*.expected.json``; ``examples/README.md`` explains t
 * ``mhanded3d-fig8-16-extruded``: ``fig8-16-parts.json`` extruded the same way.
 * ``mhanded3d-two-pegs``: a holder with two pockets, each under a lip, holding the two pegs of
   one staple.
+* ``mhanded3d-six-struts``: six convex struts in three perpendicular pairs, their contact faces
+  tilted so that no proper subset comes out alone (Snoeyink and Stolfi 1994); the vertices
+  are computed exactly, with fractions, and scaled to integers.
 """
 
 from __future__ import annotations
 
+import itertools
 import json
+import math
 import sys
 from collections.abc import Sequence
+from fractions import Fraction
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -145,6 +151,71 @@ def two_pegs() -> Parts3:
     return [("holder", holder), ("staple", staple)]
 
 
+Exact3 = tuple[Fraction, Fraction, Fraction]
+
+
+def _det(m: Sequence[Sequence[Fraction]]) -> Fraction:
+    return (
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    )
+
+
+def exact_vertices(halfspaces: Sequence[tuple[Sequence[int], int]]) -> list[Exact3]:
+    """The vertices of ``{p : n . p <= h}`` for bounded ``(n, h)``, exactly: every triple of
+    planes solved by Cramer's rule, kept when it satisfies all the inequalities."""
+    found: set[Exact3] = set()
+    for rows in itertools.combinations(halfspaces, 3):
+        m = [[Fraction(c) for c in n] for n, _ in rows]
+        d = _det(m)
+        if d == 0:
+            continue
+        p = []
+        for k in range(3):
+            mk = [
+                [*row[:k], Fraction(h), *row[k + 1 :]] for row, (_, h) in zip(m, rows, strict=True)
+            ]
+            p.append(_det(mk) / d)
+        if all(sum(c * x for c, x in zip(n, p, strict=True)) <= h for n, h in halfspaces):
+            found.add((p[0], p[1], p[2]))
+    return sorted(found)
+
+
+STRUT = [
+    ((-2, -5, -6), -9),  # underside over the strut y+ (at x = +2, below)
+    ((2, 5, -6), -9),  # underside over y- (at x = -2)
+    ((5, 6, 2), 9),  # side against z+ (at y = +2)
+    ((-5, -6, 2), 9),  # side against z- (at y = -2)
+    ((0, 0, 1), 3),  # top
+    ((1, 0, 0), 3),  # the two ends
+    ((-1, 0, 0), 3),
+]
+"""The strut ``x+``: nominally the bar ``[-3, 3] x [-1, 1] x [1, 3]`` along x over the origin,
+its underside and sides tilted (a third, five sixths) so that its four contact normals
+positively span space."""
+
+
+def six_struts() -> Parts3:
+    """Six copies of :data:`STRUT` under the rotations of the tetrahedron (chiral, like the
+    tilts): ``x+`` and ``x-`` along x above and below the origin, ``y+``/``y-`` along y at
+    ``x = +-2``, ``z+``/``z-`` along z at ``y = +-2``. Each strut rests on the two struts of one
+    pair and is held at its sides by the other pair; opposite struts do not touch. The
+    coordinates are scaled by the common denominator of the vertices, so they are integers."""
+    strut = exact_vertices(STRUT)
+    scale = math.lcm(*(c.denominator for p in strut for c in p))
+    lower = [(x, -y, -z) for x, y, z in strut]  # a half turn about x
+    copies = {"x+": strut, "x-": lower}
+    for axis in "yz":
+        strut = [(z, x, y) for x, y, z in strut]  # a third of a turn: x -> y -> z -> x
+        lower = [(z, x, y) for x, y, z in lower]
+        copies[f"{axis}+"], copies[f"{axis}-"] = strut, lower
+    return [
+        (name, [[(float(x * scale), float(y * scale), float(z * scale)) for x, y, z in pts]])
+        for name, pts in copies.items()
+    ]
+
+
 def main() -> None:
     write(
         "mhanded3d-six-pyramids",
@@ -221,6 +292,29 @@ def main() -> None:
             "notes": "A staple with two pegs in two pockets of a holder, each pocket under a "
             "lip that touches its peg along an edge: the touching pair's allowed set is two "
             "rays, up and along +x, not convex (paper §4.2.2).",
+        },
+    )
+    write(
+        "mhanded3d-six-struts",
+        "x-",
+        six_struts(),
+        {
+            "method": "mhanded",
+            "parts": 6,
+            "verdict": "disassemblable",
+            "hands": 2,
+            "min_hands": 2,
+            "min_hands_proved": True,
+            "separated_pairs": 3,
+            "nonseparated_pairs": 12,
+            "disjunctive_pairs": 3,
+            "notes": "Six convex struts in three perpendicular pairs, each resting on one pair "
+            "and held at its sides by the other, the contact faces tilted: every proper "
+            "subset is blocked in every direction by its contacts with the rest, so no part "
+            "or group comes out alone (two hands in Snoeyink and Stolfi's count, one moving "
+            "and one holding, do not suffice). Convex parts always come apart in one shot "
+            "with each moving away from the others (5 hands); two moving groups beside the "
+            "base suffice, and the min-hands search proves they are needed.",
         },
     )
 

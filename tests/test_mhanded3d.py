@@ -3,6 +3,9 @@ per-direction brute force, extruded planar examples, separated convex polyhedra,
 
 from __future__ import annotations
 
+import itertools
+import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -312,6 +315,84 @@ def test_touching_tetrahedra_of_a_cube_come_apart():
         parts.append(spatial_part(f"T{k}", convex_pieces=[np.array(pts)]))
     p = plan(make_assembly("kuhn", 3, parts), "mhanded")
     assert p.verdict == "disassemblable" and p.verified is True
+
+
+def _facets(points: list[tuple[int, ...]]):
+    """The facet planes ``(n, h)`` of the hull of integer ``points`` (``n . p <= h`` inside),
+    exactly: every plane through three of them with all on one side."""
+    out = set()
+    for a, b, c in itertools.combinations(points, 3):
+        u = [b[k] - a[k] for k in range(3)]
+        v = [c[k] - a[k] for k in range(3)]
+        n = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+        if n == (0, 0, 0):
+            continue
+        h = sum(n[k] * a[k] for k in range(3))
+        side = {
+            (sum(n[k] * p[k] for k in range(3)) > h) - (sum(n[k] * p[k] for k in range(3)) < h)
+            for p in points
+        }
+        if side <= {0, -1}:
+            g = math.gcd(*n, h)
+            out.add((tuple(x // g for x in n), h // g))
+        elif side <= {0, 1}:
+            g = math.gcd(*n, h)
+            out.add((tuple(-x // g for x in n), -h // g))
+    return out
+
+
+def _blocked(rows: list[tuple[int, ...]]) -> bool:
+    """Whether no direction ``d != 0`` has ``m . d <= 0`` for every row ``m``, exactly: the rows
+    span space, and no edge ``+-(m_i x m_j)`` of the cone they bound satisfies them all (a
+    pointed cone in space other than {0} has such an edge)."""
+    M = np.array(rows, dtype=object)
+    if np.linalg.matrix_rank(np.array(rows, dtype=np.float64)) < 3:
+        return False
+    for a, b in itertools.combinations(rows, 2):
+        c = np.cross(np.array(a, dtype=object), np.array(b, dtype=object))
+        if any(c):
+            for s in (1, -1):
+                if all(x <= 0 for x in M.dot(s * c)):
+                    return False
+    return True
+
+
+def test_six_struts_no_proper_subset_comes_out_alone():
+    """The Snoeyink-Stolfi-type example, checked exactly on its integer vertices: every pair
+    of struts is separated by a facet plane of one of them, twelve pairs touch along a face,
+    and every proper subset is blocked in every direction by its contacts with the rest (so
+    one moving group is never enough; the example's expected file has the planner prove 2)."""
+    doc = json.loads((EXAMPLES / "mhanded3d-six-struts.json").read_text())
+    pts = {
+        p["name"]: [tuple(int(c) for c in q) for q in p["convex_pieces"][0]] for p in doc["parts"]
+    }
+    assert all(
+        float(c).is_integer() for p in doc["parts"] for q in p["convex_pieces"][0] for c in q
+    )
+    names = list(pts)
+    contacts = {}  # (i, j) -> outward normal of i's face on j
+    for i, j in itertools.combinations(names, 2):
+        found = None
+        for mover, other, sign in ((i, j, 1), (j, i, -1)):
+            for n, h in _facets(pts[mover]):
+                dots = [sum(n[k] * q[k] for k in range(3)) for q in pts[other]]
+                if min(dots) >= h:
+                    found = found or (min(dots) > h)
+                    if sum(d == h for d in dots) >= 3:
+                        contacts[(i, j)] = tuple(sign * x for x in n)
+        assert found is not None, (i, j)  # a separating facet plane: interiors disjoint
+    assert len(contacts) == 12
+    assert all(sum(n in pair for pair in contacts) == 4 for n in names)  # all but its twin
+    base = doc["base"]
+    movers = [n for n in names if n != base]
+    for r in range(1, len(movers) + 1):
+        for group in itertools.combinations(movers, r):
+            rows = [
+                m if i in group else tuple(-x for x in m)
+                for (i, j), m in contacts.items()
+                if (i in group) != (j in group)
+            ]
+            assert _blocked(rows), group
 
 
 def test_a_cube_in_a_closed_box_is_interlocked_with_a_checked_certificate():

@@ -30,7 +30,8 @@ stopped by it ends the search with "unknown" for reason ``time_limit``, never
 
 The answer is a velocity per part; parts of equal velocity form groups, and the number of hands
 is the number of groups that move relative to the base (groups minus one). ``min_hands``
-searches for the fewest hands of any one-shot separating motion (:func:`min_hands_search`).
+searches for the fewest hands of any one-shot separating motion (:func:`min_hands_search`);
+when it finds fewer than the first answer's, its motion becomes the answer.
 
 **Certificate.** An ``interlocked`` answer comes with the search tree as its proof (kind
 ``"bounded_cells"``, :attr:`MHandedResult.certificate`), which
@@ -564,7 +565,8 @@ def plan_mhanded(
     search : {"backtrack", "dnf"}
         How the disjunctive normal form is explored.
     min_hands : bool
-        Also search for the fewest hands (:func:`min_hands_search`).
+        Also search for the fewest hands (:func:`min_hands_search`); the answer's motion is
+        then one with the fewest hands found.
     unbounded_test : {"new", "simple"}
         The unboundedness test (§3.3 or §3.2).
     extra_equalities : (e, d) float array or None
@@ -604,7 +606,7 @@ def plan_mhanded(
         res = MHandedResult("unknown", stats=stats, reason=exc.reason.value)
     if min_hands and res.verdict == "disassemblable":
         t = time.perf_counter()
-        best, proved, explored = min_hands_search(
+        best, proved, explored, fewer = min_hands_search(
             system,
             res,
             budget=budget,
@@ -613,6 +615,8 @@ def plan_mhanded(
             unbounded_test=unbounded_test,
             backend=be,
         )
+        if fewer is not None:  # the answer's motion is the one with the fewest hands
+            res.velocities, res.groups, res.hands = fewer.velocities, fewer.groups, fewer.hands
         res.min_hands, res.min_hands_proved = best, proved
         res.stats["min_hands_assignments"] = explored
         res.stats["seconds"]["min_hands"] = time.perf_counter() - t
@@ -762,8 +766,10 @@ def min_hands_search(
     search: str = "backtrack",
     unbounded_test: str = "new",
     backend: HighsBackend | None = None,
-) -> tuple[int, bool, int]:
-    """Fewest hands of a one-shot separating motion: ``(hands, proved, assignments tried)``.
+) -> tuple[int, bool, int, MHandedResult | None]:
+    """Fewest hands of a one-shot separating motion: ``(hands, proved, assignments tried,
+    motion)``, the last the answer with that many hands when it is fewer than ``found``'s
+    (``None`` otherwise).
 
     For ``h = 1, 2, ...`` below the hands of the motion already found, the non-base parts are
     assigned labels ``0..h`` (0: moves with the base) part by part, in canonical order; a partial
@@ -780,12 +786,11 @@ def min_hands_search(
     explored = 0
     proved = True
     for h in range(1, best):
-        feasible_h = False
         stack: list[tuple[int, ...]] = [()]
         complete = True
-        while stack and not feasible_h:
+        while stack:
             if budget.expired() is not None:
-                return best, False, explored
+                return best, False, explored, None
             labels = stack.pop()
             explored += 1
             E = _merge_rows(system, labels, movable)
@@ -803,17 +808,14 @@ def min_hands_search(
             if r.verdict == "unknown":
                 complete = False
                 continue
-            if len(labels) == len(movable):
-                feasible_h = True
-                break
+            if len(labels) == len(movable):  # r.hands <= h: labels may meet in one velocity
+                return min(h, r.hands or h), proved, explored, r
             top = max(labels, default=0)
             for lab in range(min(top + 1, h), -1, -1):
                 stack.append((*labels, lab))
-        if feasible_h:
-            return h, proved, explored
         if not complete:
             proved = False
-    return best, proved, explored
+    return best, proved, explored, None
 
 
 def to_node(system: MHandedSystem, result: MHandedResult) -> PlanNode:
