@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,7 +21,7 @@ from assemblyplan.errors import InputError
 from assemblyplan.geometry.cones3d import allowed_cones, spatial_directions
 from assemblyplan.geometry.obstacles import obstacle_halfspaces
 from assemblyplan.planners.mhanded import plan_mhanded
-from assemblyplan.problem import make_assembly, spatial_part
+from assemblyplan.problem import make_assembly, planar_part, spatial_part
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -220,6 +221,11 @@ def test_allowed_cones_of_simple_cone_sets():
 def extrude(name: str, height: float = 2.0):
     """A planar example's convex pieces as prisms between two plates of the base."""
     asm = load(str(EXAMPLES / f"{name}.json"))
+    return asm, extruded(asm, height)
+
+
+def extruded(asm, height: float = 2.0):
+    """The planar assembly's convex pieces as prisms between two plates of its base."""
     (x0, y0), (x1, y1) = asm.bounds
     parts = []
     for part in asm.parts:
@@ -228,7 +234,7 @@ def extrude(name: str, height: float = 2.0):
         if part.name == asm.base:
             solid += [box(x0, y0, -1, x1, y1, 0), box(x0, y0, height, x1, y1, height + 1)]
         parts.append(spatial_part(part.name, convex_pieces=solid))
-    return asm, make_assembly(f"{name}-extruded", 3, parts, base=asm.base)
+    return make_assembly(f"{asm.name}-extruded", 3, parts, base=asm.base)
 
 
 EXTRUDED = [
@@ -275,6 +281,74 @@ def test_extruded_interlocked_examples_are_certified_within_the_plane(name):
 
     forged = {**group, "within": [{**group["within"][0], "rows": [[1.0, 0.0, 0.0]]}]}
     assert any("does not follow" in f for f in check_bounded_cells(solid, forged))
+
+
+def polyominoes(seed: int, width: int, height: int, n: int):
+    """A ``width`` x ``height`` grid of unit squares grown into ``n`` connected parts from
+    random seeds (nonconvex parts, often hooked into one another), in a tray open at the
+    top (the base)."""
+    rng = np.random.default_rng(seed)
+    cells = [(x, y) for x in range(width) for y in range(height)]
+    label = dict.fromkeys(cells, -1)
+    for k, c in enumerate(rng.permutation(len(cells))[:n]):
+        label[cells[c]] = k
+    while -1 in label.values():
+        free = [c for c in cells if label[c] == -1]
+        x, y = free[rng.integers(len(free))]
+        near = [label[(x + dx, y + dy)] for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1))
+                if label.get((x + dx, y + dy), -1) != -1]  # fmt: skip
+        if near:
+            label[(x, y)] = near[rng.integers(len(near))]
+    parts = []
+    for k in range(n):
+        union = shapely.union_all(
+            [shapely.box(x, y, x + 1, y + 1) for (x, y), v in label.items() if v == k]
+        )
+        shell = np.asarray(union.exterior.coords)[:-1]
+        holes = [np.asarray(r.coords)[:-1] for r in union.interiors]
+        parts.append(planar_part(f"P{k}", shell, holes))
+    w, h = width, height  # the base: a tray around the grid, open at the top
+    tray = [[-1, -1], [w + 1, -1], [w + 1, h], [w, h], [w, 0], [0, 0], [0, h], [-1, h]]
+    parts.append(planar_part("tray", tray))
+    return make_assembly(f"polyominoes-{seed}", 2, parts, base="tray")
+
+
+def shifted(asm, dx: float, dy: float):
+    """The planar assembly translated by ``(dx, dy)`` (its pieces rebuilt as parts)."""
+    parts = []
+    for part in asm.parts:
+        pieces = [np.add(p, (dx, dy)) for p in part.pieces]
+        union = shapely.union_all([shapely.Polygon(p) for p in pieces])
+        shell = np.asarray(union.exterior.coords)[:-1]
+        holes = [np.asarray(r.coords)[:-1] for r in union.interiors]
+        parts.append(planar_part(part.name, shell, holes))
+    return make_assembly(asm.name, 2, parts, base=asm.base)
+
+
+PLANAR = st.one_of(
+    st.builds(polyominoes, st.integers(0, 10**6), st.just(4), st.just(3), st.integers(2, 5)),
+    st.builds(
+        shifted,
+        st.sampled_from(EXTRUDED).map(lambda name: load(str(EXAMPLES / f"{name}.json"))),
+        st.integers(-20, 20).map(lambda k: k / 4),
+        st.integers(-20, 20).map(lambda k: k / 4),
+    ),
+)
+"""Random planar assemblies: polyominoes in a tray, and the planar examples moved about."""
+
+
+@settings(max_examples=10, derandomize=True, deadline=None)
+@given(PLANAR, st.sampled_from([0.5, 1.0, 3.0]))
+def test_extruding_random_planar_assemblies_keeps_the_verdict_and_the_hands(flat, height):
+    """Hypothesis, fixed seeds: a random planar assembly and its extrusion between plates of
+    the base get the same verdict and the same fewest hands."""
+    p2 = plan(flat, "mhanded", min_hands=True)
+    p3 = plan(extruded(flat, height), "mhanded", min_hands=True)
+    assert p3.verdict == p2.verdict
+    if p3.verdict == "disassemblable":
+        assert p3.verified is True
+        assert p3.extra["min_hands"] == p2.extra["min_hands"]
+        assert p3.extra["min_hands_proved"] == p2.extra["min_hands_proved"]
 
 
 def separated_polyhedra(seed: int, n: int):
