@@ -181,11 +181,14 @@ class Part:
         """The part piece ``piece`` came from (this part, unless parts were held as one)."""
         return self.owners[piece] if self.owners else self.name
 
-    @property
+    @functools.cached_property
     def bounds(self) -> FloatArray:
-        """``(2, D)`` array: lower and upper corner of the bounding box."""
+        """``(2, D)`` array: lower and upper corner of the bounding box (read-only, computed
+        once: every subassembly's compilation asks again)."""
         pts = np.vstack(self.pieces)
-        return np.array([pts.min(axis=0), pts.max(axis=0)])
+        out = np.array([pts.min(axis=0), pts.max(axis=0)])
+        out.setflags(write=False)
+        return out
 
     @functools.cached_property
     def boxes(self) -> tuple[tuple[FloatArray, FloatArray] | None, ...]:

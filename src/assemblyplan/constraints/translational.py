@@ -29,7 +29,9 @@ Examples
 from __future__ import annotations
 
 import bisect
-from collections.abc import Iterator, Mapping, Sequence
+import functools
+import itertools
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import overload
 
@@ -109,7 +111,15 @@ class Obstacles(Sequence[Obstacle]):
     def __init__(self) -> None:
         self._items: list[Obstacle | None] = []
         self._blocks: list[
-            tuple[int, int, int, FloatArray, FloatArray, FloatArray, FloatArray]
+            tuple[
+                int,
+                int,
+                int,
+                FloatArray,
+                FloatArray,
+                FloatArray | Callable[[], FloatArray],
+                FloatArray,
+            ]
         ] = []
         self._starts: list[int] = []  # where each block begins
         self._i: list[int] = []
@@ -128,11 +138,12 @@ class Obstacles(Sequence[Obstacle]):
         j: int,
         normals: FloatArray,
         offsets: FloatArray,
-        rows: FloatArray,
+        rows: FloatArray | Callable[[], FloatArray],
         rhs: FloatArray,
     ) -> None:
         """Append the obstacles of pieces ``a`` of ``i`` against pieces ``b`` of ``j``
-        (``offsets[a, b]``, ``rhs[a, b]``), all with the facets ``normals`` and ``rows``."""
+        (``offsets[a, b]``, ``rhs[a, b]``), all with the facets ``normals`` and ``rows``
+        (or a function making them, called when an obstacle of the block is first read)."""
         n0, count = len(self._items), offsets.shape[0] * offsets.shape[1]
         self._starts.append(n0)
         self._blocks.append((n0, i, j, normals, offsets, rows, rhs))
@@ -156,7 +167,11 @@ class Obstacles(Sequence[Obstacle]):
             index += len(self._items)
         ob = self._items[index]
         if ob is None:
-            n0, i, j, N, cf, rows, rhs = self._blocks[bisect.bisect_right(self._starts, index) - 1]
+            at = bisect.bisect_right(self._starts, index) - 1
+            n0, i, j, N, cf, rows, rhs = self._blocks[at]
+            if callable(rows):
+                rows = rows()
+                self._blocks[at] = (n0, i, j, N, cf, rows, rhs)
             a, b = divmod(index - n0, cf.shape[1])
             ob = self._items[index] = Obstacle(index, i, j, a, b, N, cf[a, b], rows, rhs[a, b])
         return ob
@@ -379,30 +394,27 @@ def compile_translational(
             normals_of,
         )
     eager = () if lazy is not None else ((i, j) for i in range(k) for j in range(i + 1, k))
+    boxed = [all(bx is not None for bx in p) for p in boxes]
+    table = _BoxTable.of(boxes, boxed, D) if lazy is None and any(boxed) else None
+    N_box, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
     for i, j in eager:
         if budget is not None:
             budget.check()
         shift = shift_of(i, j)
-        if all(bx is not None for bx in boxes[i]) and all(bx is not None for bx in boxes[j]):
+        if table is not None and boxed[i] and boxed[j]:
             # boxes: every obstacle [lo_B - hi_A, hi_B - lo_A] at once, facets +-e_a
-            alo = np.array([bx[0] for bx in boxes[i]])  # type: ignore[index]
-            ahi = np.array([bx[1] for bx in boxes[i]])  # type: ignore[index]
-            blo = np.array([bx[0] for bx in boxes[j]])  # type: ignore[index]
-            bhi = np.array([bx[1] for bx in boxes[j]])  # type: ignore[index]
-            klo = blo[None, :, :] - ahi[:, None, :]
-            khi = bhi[None, :, :] - alo[:, None, :]
+            klo, khi = table.pair(i, j)
             if overlap:  # paper §6: every facet moves in by the pair's eps
-                eps = _eps(assembly, i, j, len(alo), len(blo), scale)[:, :, None]
+                eps = _eps(assembly, i, j, klo.shape[0], klo.shape[1], scale)[:, :, None]
                 klo, khi = klo + eps, khi - eps
-            N, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
             cf_all = np.empty((*klo.shape[:2], 2 * D))
             cf_all[..., 0::2] = khi
             cf_all[..., 1::2] = -klo
-            rhs_all = cf_all + (N @ shift)
+            rhs_all = cf_all + (N_box @ shift) if shift.any() else cf_all
             cf_all.setflags(write=False)
             rhs_all.setflags(write=False)
-            rows = _pair_rows(N, i, j, columns, d, D)
-            obstacles.add_boxes(i, j, N, cf_all, rows, rhs_all)
+            rows = functools.partial(_pair_rows, N_box, i, j, columns, d, D)
+            obstacles.add_boxes(i, j, N_box, cf_all, rows, rhs_all)
             box_lo.append(klo.reshape(-1, D))
             box_hi.append(khi.reshape(-1, D))
             continue
@@ -433,6 +445,37 @@ def compile_translational(
         overlap,
         lazy,
     )
+
+
+@dataclass(frozen=True)
+class _BoxTable:
+    """The boxes of every part that is a union of boxes, stacked: ``lo``, ``hi`` of shape
+    ``(P, D)`` and each part's slice, so a pair's obstacles are two broadcasts."""
+
+    lo: FloatArray
+    hi: FloatArray
+    start: tuple[int, ...]
+
+    @staticmethod
+    def of(
+        boxes: Sequence[Sequence[tuple[FloatArray, FloatArray] | None]],
+        boxed: Sequence[bool],
+        D: int,
+    ) -> _BoxTable:
+        corners = [bx for p, ok in zip(boxes, boxed, strict=True) if ok for bx in p]
+        counts = [len(p) if ok else 0 for p, ok in zip(boxes, boxed, strict=True)]
+        lo = np.array([c[0] for c in corners], dtype=np.float64).reshape(-1, D)  # type: ignore[index]
+        hi = np.array([c[1] for c in corners], dtype=np.float64).reshape(-1, D)  # type: ignore[index]
+        return _BoxTable(lo, hi, (0, *itertools.accumulate(counts)))
+
+    def pair(self, i: int, j: int) -> tuple[FloatArray, FloatArray]:
+        """``(na, nb, D)`` lower and upper corners of the obstacles of ``i``'s boxes against
+        ``j``'s: ``[lo_B - hi_A, hi_B - lo_A]``."""
+        a = slice(self.start[i], self.start[i + 1])
+        b = slice(self.start[j], self.start[j + 1])
+        klo = self.lo[b][None, :, :] - self.hi[a][:, None, :]
+        khi = self.hi[b][None, :, :] - self.lo[a][:, None, :]
+        return klo, khi
 
 
 def _piece_boxes(pieces: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray]:
