@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -18,7 +19,8 @@ from assemblyplan.io.xmpuzzle import (
 )
 from assemblyplan.puzzles import plan_puzzle, plan_solution
 
-SAMPLES = Path(__file__).resolve().parents[2] / "shared" / "data" / "burr"
+SAMPLES = Path(os.environ.get("ASSEMBLYPLAN_BURR_SAMPLES", "/nonexistent"))
+"""A folder with BurrTools' sample files AlPackino, CubeInCage and PelikanBurr (not shipped)."""
 
 # A 3 x 1 x 2 base with a notch on top, a peg in the notch, and a lid on the peg that must go
 # first (it holds the peg down). Solution 0: as described; solution 1: the lid beside the base.
@@ -160,7 +162,7 @@ def test_broken_puzzle_is_a_clear_error(tmp_path, capsys):
     assert str(bad) in err and "Traceback" not in err
 
 
-@pytest.mark.skipif(not SAMPLES.is_dir(), reason="the shared BurrTools samples are absent")
+@pytest.mark.skipif(not SAMPLES.is_dir(), reason="BurrTools' sample files absent ($ASSEMBLYPLAN_BURR_SAMPLES)")
 @pytest.mark.parametrize(
     ("name", "level"),
     [

@@ -80,6 +80,23 @@ def test_show_writes_one_page_with_plotly_inline_and_the_moves(cube_page):
     assert f'"label":"{len(steps)}"' in text.replace(" ", "")  # a slider step per move
 
 
+def test_the_3d_camera_frames_the_start_not_the_whole_scene(cube_page):
+    """The scene's range holds every pose (parts laid out far apart), so plotly's default
+    camera would show the assembly small: the page's camera looks at the start from closer."""
+    page, _, _ = cube_page
+    text = page.read_text(encoding="utf-8")
+    at = text.index('"camera":')
+    camera, _ = json.JSONDecoder().raw_decode(text, at + len('"camera":'))
+    at = text.index('"aspectratio":')
+    ratio, _ = json.JSONDecoder().raw_decode(text, at + len('"aspectratio":'))
+    centre = np.array([camera["center"][a] for a in "xyz"])
+    eye = np.array([camera["eye"][a] for a in "xyz"])
+    half = np.array([ratio[a] for a in "xyz"]) / 2
+    assert np.all(np.abs(centre) <= half)  # inside the scene box
+    assert 0.3 <= np.linalg.norm(eye - centre) < np.linalg.norm([1.25, 1.25, 1.25])
+    assert camera["up"] == {"x": 0, "y": 0, "z": 1}
+
+
 def test_show_draws_planar_plans_too(tmp_path, capsys):
     path, plan_file = _planned(tmp_path, capsys, "maze-three-turns")
     out = tmp_path / "maze.html"

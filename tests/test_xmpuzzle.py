@@ -115,9 +115,9 @@ def test_orientation_table_is_the_48_signed_permutations():
     assert not orientation(3).flags.writeable
 
 
-def test_orientation_table_equals_the_shared_json():
+def test_orientation_table_equals_burrtools_json():
     if not ORIENTATION_JSON.exists():
-        pytest.skip("shared orientation table absent")
+        pytest.skip("BurrTools' orientation table absent ($ASSEMBLYPLAN_BURR_ORIENTATIONS)")
     table = json.loads(ORIENTATION_JSON.read_text(encoding="utf-8"))["matrices"]
     assert [[list(r) for r in m] for m in ORIENTATIONS] == table
 

@@ -10,7 +10,8 @@ than ``max_triangles`` triangles) with their face edges drawn. One plotly frame 
 picks a step, the play button runs them in turn with a few frames between two steps
 (:func:`between_frames`). The parts of the separation under way are drawn solid, the others
 faded. 3D scenes orbit and zoom with the mouse (plotly's scene); the axes are shown with equal
-scale, their ranges fixed to hold every pose. Beside the plot the move list (one notation,
+scale, their ranges fixed to hold every pose, and the camera starts close on the assembly as
+it is at the start (zoom out to follow the parts laid out apart). Beside the plot the move list (one notation,
 numbered per separation): clicking a move shows it, the current one is marked, and the page's
 address may name a step to open at (``plan.html#step=3``).
 
@@ -73,6 +74,14 @@ MAX_BETWEEN = 6
 
 FRAME_MS = 60
 """Milliseconds per frame when playing."""
+
+CAMERA_EYE = (1.25, 1.25, 1.25)
+"""Direction of the 3D camera from what it looks at (plotly's default)."""
+CAMERA_FILL = 2.0
+"""The 3D camera's distance in sizes of the assembly at the start (plotly's default camera
+frames a box of size 1 from :data:`CAMERA_EYE`)."""
+CAMERA_CLOSEST = 0.3
+"""The nearest the 3D camera comes (in the scene's camera units)."""
 
 DIGITS = 7
 """Significant digits of the coordinates written, relative to the assembly's size."""
@@ -353,16 +362,34 @@ class _Figure:
             out.append(self.frame(str(k), after, poses.active[k], titles[k]))
         return out
 
-    def ranges(self) -> FloatArray:
-        """``(2, D)``: a box holding every part at every pose, with a margin."""
+    def ranges(self, poses: slice = slice(None)) -> FloatArray:
+        """``(2, D)``: a box holding every part at every pose (or at the ``poses`` chosen),
+        with a margin."""
         lows, highs = [], []
-        for off in self.poses.offsets:
+        for off in self.poses.offsets[poses]:
             for s in self.shapes:
                 lows.append(s.bounds[0] + off[s.name])
                 highs.append(s.bounds[1] + off[s.name])
         lo, hi = np.min(lows, axis=0), np.max(highs, axis=0)
         pad = 0.05 * float(np.max(hi - lo))
         return np.array([lo - pad, hi + pad])
+
+    def camera(self, box: FloatArray, ratio: FloatArray) -> dict[str, Any]:
+        """A 3D camera on the assembly at the start: looking at its centre from plotly's
+        default direction, as close as makes it fill the view (the scene's range holds every
+        pose, parts laid out far apart included, so the default camera shows the start
+        small). Plotly's camera coordinates put the scene box, ``ratio`` in size, about 0."""
+        start = self.ranges(slice(0, 1))
+        scaled = (start - box[0]) / (box[1] - box[0]) * ratio - ratio / 2  # camera coordinates
+        centre = scaled.mean(axis=0)
+        size = float(np.max(scaled[1] - scaled[0]))
+        dist = min(1.0, max(CAMERA_FILL * size, CAMERA_CLOSEST))
+        eye = centre + dist * np.array(CAMERA_EYE)
+        return {
+            "center": dict(zip("xyz", centre.tolist(), strict=True)),
+            "eye": dict(zip("xyz", eye.tolist(), strict=True)),
+            "up": {"x": 0, "y": 0, "z": 1},
+        }
 
     def layout(self) -> dict[str, Any]:
         """Axes of equal scale holding every pose, the slider and the play button."""
@@ -454,6 +481,7 @@ class _Figure:
                 },
                 "aspectmode": "manual",
                 "aspectratio": {a: float(r) for a, r in zip("xyz", ratio, strict=True)},
+                "camera": self.camera(box, ratio),
             }
         return layout
 
