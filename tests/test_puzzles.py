@@ -162,7 +162,9 @@ def test_broken_puzzle_is_a_clear_error(tmp_path, capsys):
     assert str(bad) in err and "Traceback" not in err
 
 
-@pytest.mark.skipif(not SAMPLES.is_dir(), reason="BurrTools' sample files absent ($ASSEMBLYPLAN_BURR_SAMPLES)")
+@pytest.mark.skipif(
+    not SAMPLES.is_dir(), reason="BurrTools' sample files absent ($ASSEMBLYPLAN_BURR_SAMPLES)"
+)
 @pytest.mark.parametrize(
     ("name", "level"),
     [
