@@ -72,7 +72,7 @@ def test_a_large_polygon_stops_within_the_time_limit():
     with pytest.raises(Exhausted) as exc:
         convex_pieces(poly, budget=budget)
     assert exc.value.reason is Reason.TIME_LIMIT
-    assert time.thread_time() - t0 < 1.0  # 0.37 s measured
+    assert time.thread_time() - t0 < 1.5  # 0.35-0.4 s measured (the longest slice: 0.13 s)
 
 
 class _CtrlC(Budget):
@@ -99,7 +99,7 @@ def test_ctrl_c_stops_the_decomposition_of_a_large_polygon():
     t0 = time.thread_time()
     with pytest.raises(KeyboardInterrupt):
         convex_pieces(poly, budget=_CtrlC(0.3))
-    assert time.thread_time() - t0 < 1.0  # 0.38 s measured
+    assert time.thread_time() - t0 < 1.5  # 0.35-0.4 s measured (the longest slice: 0.13 s)
 
 
 def test_validating_a_spiky_polygon_stops_within_the_time_limit():

@@ -74,7 +74,9 @@ GEOS_VERTICES = 4000
 """Polygons with at most this many vertices are triangulated by GEOS (about 0.02 to 0.05 s
 there), larger ones by the plane sweep (``method="auto"``)."""
 CHECK_EVERY = 4096
-"""Steps (sweep events, merges, slabs, pieces) between two looks at the budget."""
+"""Steps (sweep events, merges, slabs) between two looks at the budget."""
+PIECES_EVERY = 256
+"""Convex pieces simplified between two looks at the budget."""
 METHODS = ("auto", "geos", "sweep")
 """Triangulation methods of :func:`triangulate` and :func:`convex_pieces`."""
 
@@ -581,19 +583,25 @@ def _merge_triangles(
     H = len(orig)
     nxt = [h - h % 3 + (h % 3 + 1) % 3 for h in range(H)]
     prv = [h - h % 3 + (h % 3 + 2) % 3 for h in range(H)]
+    _check(budget, 0)  # each stage of the set-up is a pass over all half-edges
     where = {(orig[h], orig[nxt[h]]): h for h in range(H)}
     twin = [where.get((orig[nxt[h]], orig[h]), -1) for h in range(H)]
+    _check(budget, 0)
     alive = [True] * H
     parent = list(range(k))
     rep = [3 * t for t in range(k)]  # a live half-edge of each piece (valid at its root)
     count = [3] * k
-    sx = [xs[a] + xs[b] + xs[c] for a, b, c in T.tolist()]
-    sy = [ys[a] + ys[b] + ys[c] for a, b, c in T.tolist()]
-    tx = [[xs[v] for v in tri] for tri in T.tolist()]
-    ty = [[ys[v] for v in tri] for tri in T.tolist()]
+    tris = T.tolist()
+    sx = [xs[a] + xs[b] + xs[c] for a, b, c in tris]
+    sy = [ys[a] + ys[b] + ys[c] for a, b, c in tris]
+    _check(budget, 0)
+    tx = [[xs[v] for v in tri] for tri in tris]
     lox, hix = [min(t) for t in tx], [max(t) for t in tx]
+    _check(budget, 0)
+    ty = [[ys[v] for v in tri] for tri in tris]
     loy, hiy = [min(t) for t in ty], [max(t) for t in ty]
     rtol = tol.roundoff
+    _check(budget, 0)
 
     def find(t: int) -> int:
         root = t
@@ -633,7 +641,11 @@ def _merge_triangles(
         lo, hi = (fa, fb) if fa < fb else (fb, fa)
         return lo, hi, min(h, t)
 
-    heap = [e for h in range(H) if twin[h] > h and (e := key(h)) is not None]
+    heap = []
+    for h in range(H):
+        _check(budget, h + 1)
+        if twin[h] > h and (e := key(h)) is not None:
+            heap.append(e)
     heapq.heapify(heap)
     step = 0
     while heap:
@@ -721,6 +733,7 @@ def convex_pieces(
     cycles = _merge_triangles(T, xs, ys, tol, budget)
     out = []
     for step, cycle in enumerate(cycles):
-        _check(budget, step + 1)
+        if step % PIECES_EVERY == 0:  # a piece costs more than a step of the sweep
+            _check(budget, 0)
         out.append(_simplify([xs[v] for v in cycle], [ys[v] for v in cycle], tol))
     return tuple(out)

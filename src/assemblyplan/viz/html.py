@@ -11,9 +11,9 @@ picks a step, the play button runs them in turn with a few frames between two st
 (:func:`between_frames`). The parts of the separation under way are drawn solid, the others
 faded. 3D scenes orbit and zoom with the mouse (plotly's scene); the axes are shown with equal
 scale, their ranges fixed to hold every pose, and the camera starts close on the assembly as
-it is at the start (zoom out to follow the parts laid out apart). Beside the plot the move list (one notation,
-numbered per separation): clicking a move shows it, the current one is marked, and the page's
-address may name a step to open at (``plan.html#step=3``).
+it is at the start (zoom out to follow the parts laid out apart). Beside the plot the move
+list (one notation, numbered per separation): clicking a move shows it, the current one is
+marked, and the page's address may name a step to open at (``plan.html#step=3``).
 
 plotly is optional (extra ``viz``) and imported inside :func:`plan_html`.
 
