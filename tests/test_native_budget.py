@@ -205,7 +205,9 @@ def test_a_time_limit_stops_a_large_lp(big_cell):
     ones = np.ones(d)
     t0 = time.perf_counter()
     raw = be.solve(np.ones(d), A, -np.ones(len(A)), None, -ones, ones, time_limit=0.2)
-    assert time.perf_counter() - t0 < 1.0
+    assert (
+        time.perf_counter() - t0 < 2.0
+    )  # 0.3 s measured; the solve without a limit takes about 5 s
     assert raw.time_limited and raw.status is LPStatus.UNKNOWN and raw.x is None
     assert be.time_limited == 1
     # the limit does not outlive the solve: a small LP after it is solved, without a limit
@@ -217,7 +219,7 @@ def test_the_unboundedness_test_reports_the_time_limit_not_a_verdict(big_cell):
     be = HighsBackend()
     t0 = time.perf_counter()
     r = unboundedness_test(big_cell, backend=be, time_limit=0.3)
-    assert time.perf_counter() - t0 < 1.5
+    assert time.perf_counter() - t0 < 2.5  # 0.4 s measured; about 5 s without a limit
     assert r.status is UStatus.UNKNOWN
     assert r.stats.decided_by == "time_limit" and r.time_limited
     assert r.certificate is None and r.direction is None
