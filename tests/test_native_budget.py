@@ -205,9 +205,7 @@ def test_a_time_limit_stops_a_large_lp(big_cell):
     ones = np.ones(d)
     t0 = time.perf_counter()
     raw = be.solve(np.ones(d), A, -np.ones(len(A)), None, -ones, ones, time_limit=0.2)
-    assert (
-        time.perf_counter() - t0 < 2.0
-    )  # 0.3 s measured; the solve without a limit takes about 5 s
+    assert time.perf_counter() - t0 < 2.0  # 0.3 s measured; about 5 s without a limit
     assert raw.time_limited and raw.status is LPStatus.UNKNOWN and raw.x is None
     assert be.time_limited == 1
     # the limit does not outlive the solve: a small LP after it is solved, without a limit
