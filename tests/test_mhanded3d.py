@@ -415,6 +415,19 @@ def _facets(points: list[tuple[int, ...]]):
     return out
 
 
+def _contact_area(a: list[tuple[int, ...]], b: list[tuple[int, ...]], n, h) -> float:
+    """The area (projected along the largest component of ``n``) in which the faces of the
+    hulls of ``a`` and ``b`` on the plane ``n . p = h`` overlap."""
+    drop = max(range(3), key=lambda k: abs(n[k]))
+    keep = [k for k in range(3) if k != drop]
+
+    def face(points):
+        on = [p for p in points if sum(n[k] * p[k] for k in range(3)) == h]
+        return shapely.MultiPoint([(p[keep[0]], p[keep[1]]) for p in on]).convex_hull
+
+    return float(face(a).intersection(face(b)).area)
+
+
 def _blocked(rows: list[tuple[int, ...]]) -> bool:
     """Whether no direction ``d != 0`` has ``m . d <= 0`` for every row ``m``, exactly: the rows
     span space, and no edge ``+-(m_i x m_j)`` of the cone they bound satisfies them all (a
@@ -432,10 +445,11 @@ def _blocked(rows: list[tuple[int, ...]]) -> bool:
 
 
 def test_six_struts_no_proper_subset_comes_out_alone():
-    """The Snoeyink-Stolfi-type example, checked exactly on its integer vertices: every pair
-    of struts is separated by a facet plane of one of them, twelve pairs touch along a face,
-    and every proper subset is blocked in every direction by its contacts with the rest (so
-    one moving group is never enough; the example's expected file has the planner prove 2)."""
+    """The Snoeyink-Stolfi-type example, checked on its integer vertices (the planes and the
+    blocking exactly): every pair of struts is separated by a facet plane of one of them,
+    twelve pairs touch along a face (overlapping in positive area), and every proper subset is
+    blocked in every direction by its contacts with the rest (so one moving group is never
+    enough; the example's expected file has the planner prove 2)."""
     doc = json.loads((EXAMPLES / "mhanded3d-six-struts.json").read_text())
     pts = {
         p["name"]: [tuple(int(c) for c in q) for q in p["convex_pieces"][0]] for p in doc["parts"]
@@ -446,15 +460,16 @@ def test_six_struts_no_proper_subset_comes_out_alone():
     names = list(pts)
     contacts = {}  # (i, j) -> outward normal of i's face on j
     for i, j in itertools.combinations(names, 2):
-        found = None
+        separated = False
         for mover, other, sign in ((i, j, 1), (j, i, -1)):
             for n, h in _facets(pts[mover]):
                 dots = [sum(n[k] * q[k] for k in range(3)) for q in pts[other]]
-                if min(dots) >= h:
-                    found = found or (min(dots) > h)
-                    if sum(d == h for d in dots) >= 3:
-                        contacts[(i, j)] = tuple(sign * x for x in n)
-        assert found is not None, (i, j)  # a separating facet plane: interiors disjoint
+                if min(dots) < h:
+                    continue
+                separated = True  # a facet plane of one with the other beyond: disjoint
+                if _contact_area(pts[mover], pts[other], n, h) > 0:
+                    contacts[(i, j)] = tuple(sign * x for x in n)
+        assert separated, (i, j)
     assert len(contacts) == 12
     assert all(sum(n in pair for pair in contacts) == 4 for n in names)  # all but its twin
     base = doc["base"]
