@@ -21,7 +21,14 @@ $(BROWSER):
 	mkdir -p $(VENV)
 	touch $@
 
-$(STAMP): pyproject.toml $(BROWSER)
+$(STAMP): pyproject.toml setup.py src/assemblyplan/planners/movekernel.c $(BROWSER)
+	@# the group-move search is C, built by pip: a compiler is installed when there is none
+	@if command -v cc >/dev/null 2>&1; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	  echo "installing gcc (Debian) to build the compiled search"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gcc libc6-dev; \
+	else echo "no C compiler (cc): install one to build the package" >&2; exit 1; \
+	fi
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test]'

@@ -20,13 +20,7 @@ import pytest
 
 from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import compile_translational
-from assemblyplan.planners import move_distances, moves
-from assemblyplan.planners.move_distances import PairDistances
-from assemblyplan.planners.move_groups import (
-    Pushes,
-    closed_unions,
-    movable_groups,
-)
+from assemblyplan.planners import movekernel, moves
 from assemblyplan.planners.moves import contact_pairs, search_moves
 from assemblyplan.problem import Assembly, make_assembly, spatial_part
 
@@ -171,7 +165,7 @@ def test_configurations_of_equal_hash_are_told_apart(
     search must still tell configurations apart exactly."""
     parts = caged_polycubes(seed)
     expected = search_moves(compile_translational(_assembly(parts)))
-    monkeypatch.setattr(moves, "hash_weights", lambda w: np.zeros(w, dtype=np.int64))
+    monkeypatch.setattr(moves, "ONE_HASH", True)
     r = search_moves(compile_translational(_assembly(parts)))
     assert (r.verdict, r.stats["nodes"], r.stats.get("moves")) == (
         expected.verdict,
@@ -212,19 +206,19 @@ def test_a_cell_budget_stops_at_its_count_inside_a_batch() -> None:
     assert (cut.verdict, cut.reason, cut.stats["nodes"]) == ("unknown", "cell_budget", 3)
 
 
-def test_many_parts_use_python_masks() -> None:
-    """Beyond 52 parts the bit masks are Python integers: a stack of 54 plates in a tube open
-    at the top comes apart (the top plate lifts off), and every plate rests on the next."""
-    tube = [[0, 0, 0, 3, 3, 1], [0, 0, 1, 1, 3, 56], [2, 0, 1, 3, 3, 56], [1, 0, 1, 2, 1, 56]]
-    tube.append([1, 2, 1, 2, 3, 56])
-    plates = [spatial_part(f"L{i}", boxes=[[1, 1, 1 + i, 2, 2, 2 + i]]) for i in range(54)]
+def test_many_parts_use_masks_of_several_words() -> None:
+    """Beyond 64 parts a bit mask takes several words: a stack of 70 plates in a tube open at
+    the top comes apart (the top plate lifts off), and every plate rests on the next."""
+    tube = [[0, 0, 0, 3, 3, 1], [0, 0, 1, 1, 3, 72], [2, 0, 1, 3, 3, 72], [1, 0, 1, 2, 1, 72]]
+    tube.append([1, 2, 1, 2, 3, 72])
+    plates = [spatial_part(f"L{i}", boxes=[[1, 1, 1 + i, 2, 2, 2 + i]]) for i in range(70)]
     system = compile_translational(
         make_assembly("tube", 3, [spatial_part("T", boxes=tube), *plates])
     )
     r = search_moves(system)
     assert r.verdict == "disassemblable" and r.stats["moves"] == 0
     assert r.direction is not None and r.direction[-1] > 0  # the top plate, upwards
-    assert len(contact_pairs(system)) == 54 + 53
+    assert len(contact_pairs(system)) == 70 + 69
 
 
 # -- the distance table ----------------------------------------------------------------------
@@ -246,12 +240,19 @@ def _direct(lo: np.ndarray, hi: np.ndarray, y: np.ndarray, eps: float) -> np.nda
     return out
 
 
-@pytest.mark.parametrize(("integral", "cells"), [(True, None), (False, None), (True, 0)])
-def test_the_distance_table_agrees_with_the_boxes(
-    integral: bool, cells: int | None, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    if cells is not None:  # no table: every lookup computed from the boxes
-        monkeypatch.setattr(move_distances, "TABLE_CELLS", cells)
+def _by_pair(lo, hi, i, j):
+    """The boxes sorted by pair, as the compiled search takes them."""
+    order = np.lexsort((j, i))
+    lo, hi, i, j = lo[order], hi[order], i[order].astype(np.int64), j[order].astype(np.int64)
+    new = np.ones(len(i), dtype=bool)
+    new[1:] = (i[1:] != i[:-1]) | (j[1:] != j[:-1])
+    pstart = new.nonzero()[0].astype(np.int64)
+    pcount = np.diff(np.append(pstart, len(i))).astype(np.int64)
+    return lo, hi, i[pstart].copy(), j[pstart].copy(), pstart, pcount
+
+
+@pytest.mark.parametrize("integral", [True, False])
+def test_the_free_distances_agree_with_the_boxes(integral: bool) -> None:
     rng = np.random.default_rng(7)
     k, n, D = 4, 30, 3
     lo = rng.integers(-4, 3, size=(n, D)).astype(float)
@@ -261,26 +262,20 @@ def test_the_distance_table_agrees_with_the_boxes(
     eps = 0.0
     if not integral:
         lo, hi, eps = lo * 0.7 + 0.01, hi * 0.7 + 0.01, 1e-9
-    table = PairDistances(lo, hi, i, j, eps=eps, integral=integral)
-    assert table.pairs == sorted(set(zip(i.tolist(), j.tolist(), strict=True)))
-    y = rng.integers(-7, 7, size=(50, len(table.pairs), D)).astype(float)
-    if not integral:
-        y = y * 0.7 + rng.choice([0.0, 0.01], size=y.shape)  # on the faces and off them
-    for _ in range(2):  # the second time from the filled table
-        got = table.distances(y)
-        for p, (a, b) in enumerate(table.pairs):
-            sel = (i == a) & (j == b)
-            for m in range(len(y)):
-                assert np.array_equal(got[m, p], _direct(lo[sel], hi[sel], y[m, p], eps))
+    lo, hi, pi, pj, pstart, pcount = _by_pair(lo, hi, i, j)
+    for _ in range(50):
+        P = rng.integers(-4, 4, size=(k, D)).astype(float)
+        if not integral:
+            P = P * 0.7 + rng.choice([0.0, 0.01], size=P.shape)  # on the faces and off them
+        raw = movekernel.distances(k, D, eps, lo, hi, pi, pj, pstart, pcount, P.ravel())
+        got = np.frombuffer(raw).reshape(len(pi), 2 * D)
+        for p in range(len(pi)):
+            sel = slice(pstart[p], pstart[p] + pcount[p])
+            y = P[pi[p]] - P[pj[p]]
+            assert np.array_equal(got[p], _direct(lo[sel], hi[sel], y, eps))
 
 
-def test_the_face_lists() -> None:
-    lo, hi = np.array([[0.0, 0.0], [2.0, -1.0]]), np.array([[1.0, 1.0], [3.0, 0.0]])
-    table = PairDistances(lo, hi, np.array([0, 0]), np.array([1, 1]), eps=0.0, integral=True)
-    assert table.faces(0, 0) == [0.0, 1.0, 2.0, 3.0] and table.faces(0, 1) == [-1.0, 0.0, 1.0]
-
-
-# -- groups and rows -------------------------------------------------------------------------
+# -- groups ----------------------------------------------------------------------------------
 
 
 def _closed_by_brute_force(push: list[int], base: int) -> list[int]:
@@ -294,41 +289,33 @@ def _closed_by_brute_force(push: list[int], base: int) -> list[int]:
     return sorted(out, key=lambda m: (m.bit_count(), m))
 
 
-def test_movable_groups_are_every_closed_set() -> None:
+def _groups(push: list[int], base: int) -> list[int]:
+    """The compiled search's groups for the push masks ``push`` (Python integers)."""
+    k = len(push)
+    W = (k + 63) // 64
+    words = np.array([(m >> (64 * w)) & (2**64 - 1) for m in push for w in range(W)], np.uint64)
+    raw = np.frombuffer(movekernel.groups(k, base, words), dtype=np.uint64).reshape(-1, W)
+    return [sum(int(x) << (64 * w) for w, x in enumerate(row)) for row in raw]
+
+
+def test_the_groups_are_every_closed_set() -> None:
     rng = np.random.default_rng(3)
     k = 6
-    rows = []
     for _ in range(300):
         bits = rng.random((k, k)) < rng.choice([0.05, 0.2, 0.4])
         np.fill_diagonal(bits, False)
-        rows.append([int(sum(1 << j for j in range(k) if bits[i, j])) for i in range(k)])
-    push = np.array(rows, dtype=np.int64)
-    for base in (0, 3):
-        got_rows, got_masks = movable_groups(push, base)
-        for r, row in enumerate(rows):
-            assert got_masks[got_rows == r].tolist() == _closed_by_brute_force(row, base)
-        # the same with Python integers (as for more than 52 parts)
-        big_rows, big_masks = movable_groups(push.astype(object), base)
-        assert big_rows.tolist() == got_rows.tolist()
-        assert big_masks.tolist() == got_masks.tolist()
+        push = [int(sum(1 << j for j in range(k) if bits[i, j])) for i in range(k)]
+        for base in (0, 3):
+            assert _groups(push, base) == _closed_by_brute_force(push, base)
 
 
-def test_closed_unions_of_a_chain() -> None:
+def test_the_groups_of_a_chain_across_words() -> None:
     # 1 pushes 2, 2 pushes 3: the closed sets are {3}, {2, 3}, {1, 2, 3}
-    assert closed_unions(0b1110, (0, 0b0100, 0b1000, 0)) == [0b1000, 0b1100, 0b1110]
-
-
-def test_pushes_agree_with_a_loop() -> None:
-    rng = np.random.default_rng(5)
-    k, ndir = 5, 6
-    pairs = [(a, b) for a in range(k) for b in range(a + 1, k)]
-    pi = np.array([a for a, _ in pairs])
-    pj = np.array([b for _, b in pairs])
-    blocked = rng.random((4, ndir, len(pairs))) < 0.3
-    got = Pushes(pi, pj, k).masks(blocked).reshape(4, ndir, k)
-    big = Pushes(pi, pj, 60).masks(blocked).reshape(4, ndir, 60)  # Python integers
-    assert big.dtype == object and big[..., :k].tolist() == got.tolist()
-    for r, e, p in itertools.product(range(4), range(ndir), range(len(pairs))):
-        a, b = pairs[p]
-        assert bool(got[r, e, a] >> b & 1) == blocked[r, e, p]
-        assert bool(got[r, e ^ 1, b] >> a & 1) == blocked[r, e, p]
+    assert _groups([0, 0b0100, 0b1000, 0], 0) == [0b1000, 0b1100, 0b1110]
+    # the same chain among 70 parts, shifted past the first word; the others push the base
+    k, at = 70, 64
+    push = [1] * k
+    push[0] = 0
+    push[at + 1], push[at + 2], push[at + 3] = 1 << (at + 2), 1 << (at + 3), 0
+    want = [1 << (at + 3), (1 << (at + 3)) | (1 << (at + 2)), 0b111 << (at + 1)]
+    assert _groups(push, 0) == want

@@ -29,13 +29,13 @@ continuous model exactly; it is BurrTools' move model, made exact for any box co
   :func:`assemblyplan.checker.moves_certificate.check_closed_moves` re-expands without the
   planners.
 
-The queue is expanded many configurations at a time, in its order, with array operations:
-the free distance of every pair along every axis direction comes from a table filled as the
-search reaches new relative offsets (:mod:`assemblyplan.planners.move_distances`), the groups
-from the pushes of each configuration and direction (:mod:`assemblyplan.planners.move_groups`),
-each group's reach is the least distance from a member to a part outside, and the successors
-of all of them are deduplicated against the configurations seen in one pass. The order of the
-configurations, and so every path, count and certificate, is that of expanding them one by one.
+The search itself is compiled (``movekernel.c``, built with the package): the free distance
+of every pair along every axis direction read off its obstacle boxes (cached per pair and
+relative offset), the groups from the pushes of each configuration and direction (a fixed
+point on bit masks, then the unions of closures), each group's reach, its stops and the
+successors, deduplicated in a hash set of the configurations' identities compared in full.
+Python keeps the frame (the lattice and the units), the budget (the search asks for a
+number of configurations at a time), the escapes a caller may turn down, and the answer.
 
 Every threshold comes from the system's :class:`~assemblyplan.tolerance.Tolerance`
 (``system.tol``): ``length`` for alignments and for the identity of configurations,
@@ -76,13 +76,10 @@ certificate lists them, in whole steps of 1 (the lattice of the coordinates):
 
 from __future__ import annotations
 
-import functools
 import time
 import weakref
-from bisect import bisect_left, bisect_right
 from collections.abc import Callable
 from dataclasses import dataclass
-from itertools import repeat
 from typing import Any
 
 import numpy as np
@@ -90,8 +87,7 @@ from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
-from assemblyplan.planners.move_distances import PairDistances
-from assemblyplan.planners.move_groups import Pushes, movable_groups
+from assemblyplan.planners import movekernel
 from assemblyplan.planners.translational import SearchResult
 
 __all__ = ["contact_pairs", "is_orthogonal", "search_moves"]
@@ -106,15 +102,10 @@ CERTIFICATE_LIMIT = 200_000
 SMALL_STEPS = 8
 """On a lattice, a move of at most this many steps stops at every step (as BurrTools moves);
 a longer one stops at the alignments of faces only."""
-BATCH_ENTRIES = 1 << 18
-"""Configurations expanded at once: at most this many (configuration, direction, part, part)
-entries (bounds the memory of one batch)."""
-BATCH_SHARE = 4
-"""Configurations expanded at once: also at most one in this many of those expanded so far
-(and at least :data:`BATCH_LEAST`), so that the batch in which a separation turns up, whose
-later configurations are expanded in vain, is a small part of the work."""
-BATCH_LEAST = 64
-"""Configurations a batch may always hold (small batches cost more than they save)."""
+CHUNK = 256
+"""Configurations the compiled search may expand before it asks the budget again."""
+ONE_HASH = False
+"""Give every configuration the same hash (a test that they are still told apart in full)."""
 PROGRESS_EVERY = 200
 """Configurations between two progress reports."""
 
@@ -213,111 +204,43 @@ def _unit(system: TranslationalSystem, lattice: int | None) -> float:
     return 1.0 if lattice is None else 1.0 / system.scale / lattice
 
 
-@functools.lru_cache(maxsize=64)
-def hash_weights(width: int) -> NDArray[np.int64]:
-    """Odd 64-bit weights of a row hash (``rows @ hash_weights(w)``, wrapping around);
-    fixed, so that runs repeat.
-
-    >>> hash_weights(3).shape, bool((hash_weights(3) % 2 == 1).all())
-    ((3,), True)
-    """
-    rng = np.random.default_rng(20000901 + width)
-    out = rng.integers(1, 2**62, size=width, dtype=np.int64) | 1
-    out.setflags(write=False)
-    return out
-
-
-class _Seen:
-    """The configurations reached, in the order found: positions, parents, identities.
-
-    A configuration's identity is its positions in whole steps on a lattice (else rounded to
-    the key step), as 64-bit integers. Configurations are looked up by a hash of the identity
-    and every hit is compared in full, so two configurations are one exactly when their
-    identities are equal (different ones with equal hashes are told apart by their bytes)."""
-
-    def __init__(self, k: int, D: int, exact: bool, key_step: float) -> None:
-        self.exact, self.key_step = exact, key_step
-        self.weights = hash_weights(k * D)
-        self.pos = np.empty((256, k, D))
-        self.ident = np.empty((256, k * D), dtype=np.int64)
-        self.parent = np.empty(256, dtype=np.intp)
-        self.n = 0
-        self.first: dict[int, int] = {}  # hash -> the first configuration with it
-        self.shared: dict[bytes, int] = {}  # identities whose hash another one has too
-
-    def add(self, pos: FloatArray, parent: NDArray[np.intp]) -> int:
-        """Keep the configurations not seen before (the first of equal ones); how many."""
-        m = len(pos)
-        if m == 0:
-            return 0
-        ident = np.round(pos if self.exact else pos / self.key_step).astype(np.int64)
-        ident = ident.reshape(m, -1)
-        hashes = ident @ self.weights
-        distinct, lead, inverse = np.unique(hashes, return_index=True, return_inverse=True)
-        inverse = inverse.reshape(-1)  # lead: the first row of each hash in the batch
-        at = np.fromiter(map(self.first.get, distinct.tolist(), repeat(-1)), np.intp)
-        # a hash with two different configurations (in the batch, or one seen before)
-        clash = np.zeros(len(distinct), dtype=bool)
-        clash[inverse[(ident != ident[lead[inverse]]).any(axis=1)]] = True
-        seen = (at >= 0).nonzero()[0]
-        clash[seen[(self.ident[at[seen]] != ident[lead[seen]]).any(axis=1)]] = True
-        new = np.sort(lead[(at < 0) & ~clash])
-        if clash.any():  # decided row by row, by their bytes
-            for q in at[clash & (at >= 0)].tolist():
-                self.shared.setdefault(self.ident[q].tobytes(), 0)
-            extra = []
-            for r in clash[inverse].nonzero()[0].tolist():
-                key = ident[r].tobytes()
-                if key not in self.shared:
-                    self.shared[key] = 0
-                    extra.append(r)
-            new = np.sort(np.concatenate([new, np.array(extra, dtype=np.intp)]))
-        if not len(new):
-            return 0
-        end = self.n + len(new)
-        if end > len(self.pos):
-            grow = max(end, 2 * len(self.pos)) - len(self.pos)
-            self.pos = np.concatenate([self.pos, np.empty((grow, *pos.shape[1:]))])
-            self.ident = np.concatenate([self.ident, np.empty((grow, ident.shape[1]), np.int64)])
-            self.parent = np.concatenate([self.parent, np.empty(grow, dtype=np.intp)])
-        self.pos[self.n : end] = pos[new]
-        self.ident[self.n : end] = ident[new]
-        self.parent[self.n : end] = parent[new]
-        for h, q in zip(hashes[new].tolist(), range(self.n, end), strict=True):
-            self.first.setdefault(h, q)  # a clash keeps the first configuration of its hash
-        self.n = end
-        return len(new)
-
-    def path(self, node: int) -> list[int]:
-        """The configurations from the start to ``node``."""
-        out = []
-        while node >= 0:
-            out.append(node)
-            node = int(self.parent[node])
-        return out[::-1]
-
-
 @dataclass(frozen=True)
 class _Frame:
     """How a system is searched: its boxes, the lattice (``None``: floats), the unit of the
     search (the lattice step), the tolerance of contacts and of the identity of
-    configurations, and the pairs' distance table (filled by every search of the system)."""
+    configurations, and the obstacle boxes in the search's units sorted by pair (``pi, pj``
+    each pair's parts, ``pstart, pcount`` its boxes), as the compiled search reads them."""
 
     boxes: _Boxes
     lattice: int | None
     unit: float
     eps: float
     key_step: float
-    table: PairDistances
+    lo: FloatArray
+    hi: FloatArray
+    pi: NDArray[np.int64]
+    pj: NDArray[np.int64]
+    pstart: NDArray[np.int64]
+    pcount: NDArray[np.int64]
 
     @property
     def exact(self) -> bool:
         return self.lattice is not None
 
+    @property
+    def pairs(self) -> list[tuple[int, int]]:
+        """The pairs of parts with obstacles, sorted."""
+        return list(zip(self.pi.tolist(), self.pj.tolist(), strict=True))
+
+    def boxes_by_pair(self) -> dict[str, Any]:
+        """The boxes as the compiled search takes them."""
+        return {"lo": self.lo, "hi": self.hi, "pi": self.pi, "pj": self.pj,
+                "pstart": self.pstart, "pcount": self.pcount}  # fmt: skip
+
 
 def _frame(system: TranslationalSystem, what: str) -> _Frame:
     """The search frame of an orthogonal system, made once per system (a complete disassembly
-    searches a system again to try other separations, after its contacts were read)."""
+    searches a system again to try other separations)."""
     frame = _FRAMES.get(system)
     if frame is None:
         boxes = _as_boxes(system)
@@ -326,120 +249,37 @@ def _frame(system: TranslationalSystem, what: str) -> _Frame:
         lattice = _lattice(system, boxes)
         unit = _unit(system, lattice)
         eps = 0.0 if lattice is not None else system.tol.length / unit
-        lo, hi = boxes.lo / unit, boxes.hi / unit
+        order = np.lexsort((boxes.j, boxes.i))
+        lo, hi = boxes.lo[order] / unit, boxes.hi[order] / unit
         if lattice is not None:
             lo, hi = np.round(lo), np.round(hi)
-        table = PairDistances(lo, hi, boxes.i, boxes.j, eps=eps, integral=lattice is not None)
-        frame = _Frame(boxes, lattice, unit, eps, system.tol.length / unit, table)
+        i, j = boxes.i[order].astype(np.int64), boxes.j[order].astype(np.int64)
+        new = np.ones(len(i), dtype=bool)
+        new[1:] = (i[1:] != i[:-1]) | (j[1:] != j[:-1])
+        pstart = new.nonzero()[0].astype(np.int64)
+        pcount = np.diff(np.append(pstart, len(i))).astype(np.int64)
+        frame = _Frame(
+            boxes, lattice, unit, eps, system.tol.length / unit,
+            np.ascontiguousarray(lo), np.ascontiguousarray(hi),
+            i[pstart].copy(), j[pstart].copy(), pstart, pcount,
+        )  # fmt: skip
         _FRAMES[system] = frame
     return frame
 
 
-@dataclass
-class _Moves:
-    """The moves out of a batch of configurations, in the order of expanding them one by one:
-    per move its configuration (index in the batch), direction ``e`` (axis ``e // 2``, sign
-    ``+`` for even ``e``), group (bit mask and ``(k,)`` membership) and reach (``inf``: the
-    group escapes)."""
-
-    node: NDArray[np.intp]
-    e: NDArray[np.intp]
-    mask: NDArray[Any]
-    member: NDArray[np.bool_]
-    reach: FloatArray
+def _start(system: TranslationalSystem, frame: _Frame) -> FloatArray:
+    """The start configuration in the search's units (whole steps on a lattice)."""
+    P0 = _positions(system, system.start) / frame.unit
+    return np.round(P0) if frame.exact else P0
 
 
-class _Expansion:
-    """What expanding configurations needs: the distance table, the base, the lattice."""
-
-    def __init__(
-        self, table: PairDistances, k: int, base: int, exact: bool, eps: float, key_step: float
-    ) -> None:
-        self.table, self.k, self.base = table, k, base
-        self.exact, self.eps, self.key_step = exact, eps, key_step
-        self.pushes = Pushes(table.pi, table.pj, k)
-        # per part: its pairs, the other part, and whether it is the pair's first part
-        self.incident: list[list[tuple[int, int, bool]]] = [[] for _ in range(k)]
-        for p, (i, j) in enumerate(table.pairs):
-            self.incident[i].append((p, j, True))
-            self.incident[j].append((p, i, False))
-
-    def moves(self, P: FloatArray) -> tuple[_Moves, FloatArray]:
-        """Every group move out of configurations ``P`` (``(n, k, D)``), and the pairs'
-        relative offsets ``(n, pairs, D)``."""
-        table, k = self.table, self.k
-        n, _, D = P.shape
-        ndir = 2 * D
-        pi, pj = table.pi, table.pj
-        Y = P[:, pi] - P[:, pj]
-        dist = table.distances(Y)  # (n, pairs, ndir): the pair's first part moving along e
-        blocked = (dist <= self.eps).transpose(0, 2, 1)  # (n, ndir, pairs)
-        rows, masks = movable_groups(self.pushes.masks(blocked), self.base)
-        node, e = np.divmod(rows, ndir)
-        member = ((masks[:, None] >> np.arange(k)) & 1).astype(bool)
-        # reach: the least distance from a member to a part outside, along e
-        along = np.ascontiguousarray(dist.transpose(0, 2, 1)).reshape(n * ndir, -1)
-        mi, mj = member[:, pi], member[:, pj]
-        ahead = np.where(mi > mj, along[rows], np.inf)  # the pair's first part moves, along e
-        back = rows + (e ^ 1) - e  # its second part moves: the first along -e
-        ahead = np.minimum(ahead, np.where(mj > mi, along[back], np.inf))
-        reach = ahead.min(axis=1, initial=np.inf)
-        return _Moves(node, e, masks, member, reach), Y
-
-    def queue(
-        self, seen: _Seen, mv: _Moves, Y: FloatArray, P: FloatArray, head: int, which: Any
-    ) -> None:
-        """Queue the configurations that the moves ``which`` (indices, in order) reach."""
-        which = np.asarray(which, dtype=np.intp)
-        if not len(which):
-            return
-        reach = mv.reach[which]
-        small = reach <= SMALL_STEPS if self.exact else np.zeros(len(which), dtype=bool)
-        count = np.where(small, reach, 0).astype(np.intp)
-        longer = (~small).nonzero()[0].tolist()
-        stops = {q: self._stops(mv, Y, int(which[q])) for q in longer}
-        for q, found in stops.items():
-            count[q] = len(found)
-        start = count.cumsum() - count
-        total = int(count.sum())
-        steps = (np.arange(total) - np.repeat(start, count) + 1).astype(np.float64)
-        for q, found in stops.items():  # every whole step on a lattice, else the alignments
-            steps[start[q] : start[q] + count[q]] = found
-        rep = np.repeat(which, count)
-        e = mv.e[rep]
-        node = mv.node[rep]
-        Q = P[node]
-        D = Q.shape[2]
-        moved, part = np.nonzero(mv.member[rep])  # every moving part of every successor
-        shift = np.where(e % 2 == 0, steps, -steps)
-        Q.reshape(total, -1)[moved, part * D + e[moved] // 2] += shift[moved]
-        seen.add(Q, head + node)
-
-    def _stops(self, mv: _Moves, Y: FloatArray, w: int) -> list[float]:
-        """The stops of move ``w``: every alignment of a moving face with a standing one on
-        the way (within the tolerance, one per alignment), nearest first."""
-        eps, exact = self.eps, self.exact
-        e, g, t_max = int(mv.e[w]), int(mv.mask[w]), float(mv.reach[w])
-        a, up = e // 2, e % 2 == 0
-        y = Y[int(mv.node[w])]
-        stops: dict[Any, float] = {}
-        for i in range(self.k):
-            if not g >> i & 1:
-                continue
-            for p, j, first in self.incident[i]:
-                if g >> j & 1:
-                    continue
-                fa = self.table.faces(p, a)
-                ya = float(y[p, a])
-                if first == up:  # the relative offset grows
-                    lo, hi = bisect_right(fa, ya + eps), bisect_right(fa, ya + t_max + eps)
-                    found = [f - ya for f in fa[lo:hi]]
-                else:
-                    lo, hi = bisect_left(fa, ya - t_max - eps), bisect_left(fa, ya - eps)
-                    found = [ya - f for f in fa[lo:hi]]
-                for t in found:
-                    stops.setdefault(t if exact else round(t / self.key_step), t)
-        return sorted(stops.values())
+def _path(parents: NDArray[np.int64], node: int) -> list[int]:
+    """The configurations from the start to ``node``."""
+    out = []
+    while node >= 0:
+        out.append(node)
+        node = int(parents[node])
+    return out[::-1]
 
 
 def _escape(system: TranslationalSystem, member: NDArray[np.bool_], e: int) -> FloatArray:
@@ -464,7 +304,7 @@ def search_moves(
         Must be orthogonal (:func:`is_orthogonal`). Its ``tol`` gives every threshold.
     budget : Budget or None
         Spent once per configuration expanded (a cell budget stops at exactly its count) and
-        checked for the time once per batch of configurations; running out gives "unknown"
+        checked for the time every :data:`CHUNK` configurations at most; running out gives "unknown"
         with the budget's reason. Its progress callback gets the statistics every few hundred
         configurations. ``None``: no limit.
     accept : callable or None
@@ -497,68 +337,71 @@ def search_moves(
     t0 = time.perf_counter()
     D, k, base = system.dimension, len(system.names), system.base
     stats: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles), "utests": 0}
-    lattice, unit, exact, eps = frame.lattice, frame.unit, frame.exact, frame.eps
-    key_step = frame.key_step  # configurations closer than this are one
-    stats["exact"] = exact
-    expand = _Expansion(frame.table, k, base, exact, eps, key_step)
-    seen = _Seen(k, D, exact, key_step)
-    P0 = _positions(system, system.start) / unit
-    seen.add((np.round(P0) if exact else P0)[None], np.array([-1], dtype=np.intp))
-    batch = max(1, BATCH_ENTRIES // (2 * D * k * k))
-    head = 0
-    rejected = False  # an escape that ``accept`` turned down: the set is not escape-free
+    stats["exact"] = frame.exact
+    stopped: list[Exhausted] = []
 
     def finish(verdict: str, **kw: Any) -> SearchResult:
         stats.update(lp_calls=0, seconds=time.perf_counter() - t0)
         return SearchResult(verdict, stats=stats, **kw)
 
+    def tick(done: int, frontier: int) -> int:
+        """``done`` more configurations expanded, ``frontier`` queued: how many more may be
+        (spent on the budget now; 0 stops the search)."""
+        before = stats["nodes"]
+        stats["nodes"] += done
+        if stats["nodes"] // PROGRESS_EVERY > before // PROGRESS_EVERY:
+            budget.report({**stats, "frontier": frontier})
+        try:
+            budget.check()
+            room = None if budget.cells is None else budget.cells - budget.spent
+            n = min(CHUNK, frontier) if room is None else min(CHUNK, frontier, room)
+            if n <= 0:
+                budget.spend()  # the next configuration is one too many
+            budget.spend(n)
+        except Exhausted as exc:
+            stopped.append(exc)
+            return 0
+        return n
+
+    def escapes(members: list[int], e: int) -> bool:
+        assert accept is not None
+        member = np.zeros(k, dtype=bool)
+        member[members] = True
+        return accept(_escape(system, member, e))
+
     try:
         budget.check()
-        while head < seen.n:
-            n = min(seen.n - head, batch, max(BATCH_LEAST, stats["nodes"] // BATCH_SHARE))
-            room = None if budget.cells is None else budget.cells - budget.spent
-            short = room is not None and room < n
-            if room is not None and short:  # what the cell budget allows, then stop
-                n = max(room, 0)
-            if n:
-                budget.spend(n)
-                P = seen.pos[head : head + n].copy()
-                mv, Y = expand.moves(P)
-                go = mv.reach > eps
-                for t in (mv.reach == np.inf).nonzero()[0].tolist():
-                    u = _escape(system, mv.member[t], int(mv.e[t]))
-                    if accept is not None and not accept(u):
-                        rejected = True
-                        go[t] = False
-                        continue
-                    # as if expanded one by one: the moves before this one were queued
-                    before = (go[:t] & (mv.reach[:t] < np.inf)).nonzero()[0]
-                    expand.queue(seen, mv, Y, P, head, before)
-                    node = head + int(mv.node[t])
-                    stats["nodes"] += int(mv.node[t]) + 1
-                    stats["frontier"] = seen.n - node - 1
-                    path = [_config(system, seen.pos[q] * unit) for q in seen.path(node)]
-                    stats["moves"] = len(path) - 1
-                    return finish("disassemblable", path=path, direction=u)
-                expand.queue(seen, mv, Y, P, head, go.nonzero()[0])
-                done = stats["nodes"]
-                stats["nodes"] += n
-                head += n
-                if stats["nodes"] // PROGRESS_EVERY > done // PROGRESS_EVERY:
-                    budget.report({**stats, "frontier": seen.n - head})
-            if short:
-                budget.spend()  # the next configuration is one too many
     except Exhausted as exc:
-        stats["frontier"] = seen.n - head
         return finish("unknown", reason=exc.reason.value)
+    r = movekernel.search(
+        k=k, D=D, base=base, exact=frame.exact, eps=frame.eps, key_step=frame.key_step,
+        small_steps=SMALL_STEPS, start=np.ascontiguousarray(_start(system, frame).ravel()),
+        accept=None if accept is None else escapes, tick=tick, collide=ONE_HASH,
+        **frame.boxes_by_pair(),
+    )  # fmt: skip
+    states = np.frombuffer(r["positions"], dtype=np.float64).reshape(-1, k, D)
+    parents = np.frombuffer(r["parents"], dtype=np.int64)
+    stats["nodes"] = int(r["expanded"])
+    if r["status"] == 2:  # the budget stopped it (and said why)
+        assert stopped, "the search stopped with budget to spare"
+        stats["frontier"] = int(r["seen"]) - int(r["expanded"])
+        return finish("unknown", reason=stopped[0].reason.value)
+    if r["status"] == 1:
+        node = int(r["node"])
+        stats["frontier"] = int(r["seen"]) - node - 1
+        path = [_config(system, states[q] * frame.unit) for q in _path(parents, node)]
+        stats["moves"] = len(path) - 1
+        member = np.zeros(k, dtype=bool)
+        member[r["members"]] = True
+        return finish("disassemblable", path=path, direction=_escape(system, member, r["e"]))
     stats["frontier"] = 0
     certificate = None
-    if rejected:
+    if r["rejected"]:
         stats["certificate"] = "escapes rejected"
-    elif seen.n > CERTIFICATE_LIMIT:
+    elif len(states) > CERTIFICATE_LIMIT:
         stats["certificate"] = "too large"
     else:
-        certificate = _certificate(system, seen.pos[: seen.n], lattice)
+        certificate = _certificate(system, states, frame.lattice)
     return finish("interlocked", certificate=certificate)
 
 
@@ -598,12 +441,15 @@ def contact_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
     [(0, 1), (1, 2)]
     """
     frame = _frame(system, "contact_pairs")
-    table, eps = frame.table, frame.eps
-    P = _positions(system, system.start) / frame.unit
-    if frame.exact:
-        P = np.round(P)
-    touching = (table.distances((P[table.pi] - P[table.pj])[None])[0] <= eps).any(axis=1)
-    return [pair for pair, hit in zip(table.pairs, touching.tolist(), strict=True) if hit]
+    D = system.dimension
+    P = np.ascontiguousarray(_start(system, frame).ravel())
+    raw = movekernel.distances(
+        len(system.names), D, frame.eps, frame.lo, frame.hi, frame.pi, frame.pj, frame.pstart,
+        frame.pcount, P,
+    )  # fmt: skip
+    dist: FloatArray = np.frombuffer(raw, dtype=np.float64).reshape(len(frame.pi), 2 * D)
+    touching = np.any(dist <= frame.eps, axis=1).tolist()
+    return [pair for pair, hit in zip(frame.pairs, touching, strict=True) if hit]
 
 
 def _config(system: TranslationalSystem, P: FloatArray) -> FloatArray:

@@ -1,0 +1,1010 @@
+/* The group-move search of orthogonal assemblies, compiled (docs/design.md, "Orthogonal
+ * assemblies"; the move model of assemblyplan.planners.moves, which calls it).
+ *
+ * Breadth first over configurations (every part's offset, in the search's units): at each, for
+ * every axis direction e (+x, -x, +y, ...), the parts that push the base are found from the
+ * pairs blocked along e (a fixed point on bit masks), and every union of closures of the other
+ * parts under pushing is a group that can move; a group's reach is the least free distance
+ * from a member to a part outside; a group that reaches infinity separates (the caller may
+ * accept it or not); otherwise it stops at every whole step up to SMALL_STEPS on a lattice,
+ * else at every alignment of its faces with the other parts' faces on the way. A pair's free
+ * distance along e at a relative offset y is read off its obstacle boxes: the nearest box whose
+ * interior y is strictly inside across the other axes and whose face is ahead (cached per pair
+ * and offset, the offset clipped to one step beyond the pair's boxes, where every farther
+ * offset meets the same faces). Configurations are identified by their offsets in whole steps
+ * (or rounded to the key step off a lattice) in a hash set compared in full. The order of
+ * everything is that of expanding the queue one configuration at a time: directions in order,
+ * groups smallest first (by size, then mask), stops nearest first; the first configuration
+ * found of equal ones is kept.
+ *
+ * One entry point, search(), called from Python with the boxes and the start, and two Python
+ * callables: tick(done) -> how many more configurations may be expanded (0: stop; it spends
+ * the budget, reports progress and checks the time) and accept(members, e) -> bool (None:
+ * accept every separation). distances() gives the free distances at one configuration.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef uint64_t word;
+
+/* ---------------------------------------------------------------------------------------- */
+/* growable arrays */
+
+typedef struct {
+    void *data;
+    size_t len, cap, size;
+} Vec;
+
+static int vec_reserve(Vec *v, size_t n) {
+    if (n <= v->cap) return 0;
+    size_t cap = v->cap ? v->cap : 64;
+    while (cap < n) cap *= 2;
+    void *d = realloc(v->data, cap * v->size);
+    if (!d) return -1;
+    v->data = d;
+    v->cap = cap;
+    return 0;
+}
+
+static void vec_free(Vec *v) {
+    free(v->data);
+    v->data = NULL;
+    v->len = v->cap = 0;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* the problem */
+
+typedef struct {
+    double t, key; /* a stop's distance, and what tells it from another */
+    Py_ssize_t order;
+} Stop;
+
+typedef struct {
+    int k, D, ndir, W, base, exact, small_steps;
+    uint64_t hash_mask; /* all ones; 0 makes every configuration clash (a test) */
+    double eps, key_step;
+    Py_ssize_t npairs;
+    const int64_t *pi, *pj, *pstart, *pcount; /* per pair: parts, first box, boxes */
+    const double *lo, *hi;                    /* per box, D each */
+    double *low, *high;                       /* per pair and axis: the clipping range */
+    double **faces;                           /* per pair and axis: sorted distinct faces */
+    Py_ssize_t *nfaces;
+    Py_ssize_t **incident; /* per part: pairs (2 p + (1 if first)) */
+    Py_ssize_t *nincident;
+    /* the distance cache: open addressing on (pair, clipped offset) */
+    double *ckeys;   /* (cap, D) */
+    int64_t *cpair;  /* (cap,), -1 empty */
+    double *cvals;   /* (cap, ndir) faces */
+    size_t ccap, clen;
+    /* the configurations: positions, identities, parents; a hash set of them */
+    Vec pos, ident, parent;
+    int64_t *slots;
+    size_t scap;
+    /* scratch */
+    double *dist, *y, *Q;
+    int64_t *id;
+    word *push, *closures, *groups;
+    Py_ssize_t gcap;
+    int64_t *gslots; /* a hash set of the groups found (indices), for their unions; */
+    uint32_t *gsgen; /* a slot is taken when its generation is this call's */
+    uint32_t ggen;
+    size_t gscap;
+    double *stops; /* the stops of a move, and their candidates */
+    Stop *cand;
+    Py_ssize_t stops_cap;
+    long long n_groups, n_successors;
+    /* on a lattice with few cells: a dense table of the faces, per pair a grid of offsets */
+    int64_t *cell_base, *stride; /* per pair; per pair and axis */
+    double *dense;               /* (cells, ndir) */
+    unsigned char *filled;       /* (cells,) */
+} Search;
+
+static const double INF = HUGE_VAL;
+
+static uint64_t mix(uint64_t h) {
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ULL;
+    h ^= h >> 33;
+    return h;
+}
+
+static uint64_t hash_doubles(const double *x, int n, uint64_t h) {
+    for (int c = 0; c < n; c++) {
+        double v = x[c] == 0.0 ? 0.0 : x[c]; /* -0.0 and 0.0 alike */
+        uint64_t b;
+        memcpy(&b, &v, 8);
+        h = mix(h ^ b) + 0x9e3779b97f4a7c15ULL;
+    }
+    return h;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* free distances of a pair */
+
+static void faces_direct(const Search *s, Py_ssize_t p, const double *y, double *out) {
+    int D = s->D;
+    double eps = s->eps;
+    for (int a = 0; a < D; a++) {
+        out[2 * a] = INF;
+        out[2 * a + 1] = -INF;
+    }
+    int64_t b0 = s->pstart[p], nb = s->pcount[p];
+    for (int64_t b = b0; b < b0 + nb; b++) {
+        const double *lo = s->lo + b * D, *hi = s->hi + b * D;
+        int inside[3], count = 0;
+        for (int c = 0; c < D; c++) {
+            inside[c] = (y[c] > lo[c] + eps) && (y[c] < hi[c] - eps);
+            count += inside[c];
+        }
+        for (int a = 0; a < D; a++) {
+            if (count - inside[a] != D - 1) continue;
+            if (y[a] <= lo[a] + eps && lo[a] < out[2 * a]) out[2 * a] = lo[a];
+            if (y[a] >= hi[a] - eps && hi[a] > out[2 * a + 1]) out[2 * a + 1] = hi[a];
+        }
+    }
+}
+
+static int cache_grow(Search *s) {
+    size_t cap = s->ccap ? 2 * s->ccap : 1024;
+    int D = s->D, nd = s->ndir;
+    double *keys = malloc(cap * D * sizeof(double));
+    int64_t *pair = malloc(cap * sizeof(int64_t));
+    double *vals = malloc(cap * nd * sizeof(double));
+    if (!keys || !pair || !vals) {
+        free(keys);
+        free(pair);
+        free(vals);
+        return -1;
+    }
+    for (size_t t = 0; t < cap; t++) pair[t] = -1;
+    for (size_t t = 0; t < s->ccap; t++) {
+        if (s->cpair[t] < 0) continue;
+        uint64_t h = hash_doubles(s->ckeys + t * D, D, (uint64_t)s->cpair[t]);
+        size_t at = h & (cap - 1);
+        while (pair[at] >= 0) at = (at + 1) & (cap - 1);
+        pair[at] = s->cpair[t];
+        memcpy(keys + at * D, s->ckeys + t * D, D * sizeof(double));
+        memcpy(vals + at * nd, s->cvals + t * nd, nd * sizeof(double));
+    }
+    free(s->ckeys);
+    free(s->cpair);
+    free(s->cvals);
+    s->ckeys = keys;
+    s->cpair = pair;
+    s->cvals = vals;
+    s->ccap = cap;
+    return 0;
+}
+
+#define CACHE_LIMIT (1u << 19) /* entries of the distance cache (about 40 MB), then computed each time */
+
+#define DENSE_LIMIT (1 << 21)
+
+/* The free distances (ndir) of pair p at relative offset y. */
+static int pair_distances(Search *s, Py_ssize_t p, const double *y, double *out) {
+    int D = s->D, nd = s->ndir;
+    double key[3], faces[6];
+    for (int c = 0; c < D; c++) {
+        double v = y[c], l = s->low[p * D + c], h = s->high[p * D + c];
+        key[c] = v < l ? l : (v > h ? h : v);
+    }
+    const double *f = NULL;
+    if (s->dense) {
+        int64_t at = s->cell_base[p];
+        for (int c = 0; c < D; c++)
+            at += ((int64_t)key[c] - (int64_t)s->low[p * D + c]) * s->stride[p * D + c];
+        double *cell = s->dense + at * nd;
+        if (!s->filled[at]) {
+            faces_direct(s, p, key, cell);
+            s->filled[at] = 1;
+        }
+        f = cell;
+    } else if (s->ccap) {
+        uint64_t hsh = hash_doubles(key, D, (uint64_t)p);
+        size_t at = hsh & (s->ccap - 1);
+        while (s->cpair[at] >= 0) {
+            if (s->cpair[at] == p && memcmp(s->ckeys + at * D, key, D * sizeof(double)) == 0) {
+                f = s->cvals + at * nd;
+                break;
+            }
+            at = (at + 1) & (s->ccap - 1);
+        }
+        if (!f) {
+            faces_direct(s, p, key, faces);
+            f = faces;
+            if (s->clen < CACHE_LIMIT) {
+                if (2 * (s->clen + 1) > s->ccap) {
+                    if (cache_grow(s) < 0) return -1;
+                    at = hsh & (s->ccap - 1);
+                    while (s->cpair[at] >= 0) at = (at + 1) & (s->ccap - 1);
+                }
+                s->cpair[at] = p;
+                memcpy(s->ckeys + at * D, key, D * sizeof(double));
+                memcpy(s->cvals + at * nd, faces, nd * sizeof(double));
+                s->clen++;
+            }
+        }
+    } else {
+        faces_direct(s, p, key, faces);
+        f = faces;
+    }
+    for (int a = 0; a < D; a++) {
+        double ahead = f[2 * a] - y[a], behind = y[a] - f[2 * a + 1];
+        out[2 * a] = ahead > 0.0 ? ahead : 0.0;
+        out[2 * a + 1] = behind > 0.0 ? behind : 0.0;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* masks of W words */
+
+static inline int bit(const word *m, int i) { return (int)((m[i >> 6] >> (i & 63)) & 1u); }
+static inline void setbit(word *m, int i) { m[i >> 6] |= (word)1 << (i & 63); }
+
+static int popcount(const word *m, int W) {
+    int n = 0;
+    for (int w = 0; w < W; w++) n += __builtin_popcountll(m[w]);
+    return n;
+}
+
+/* -1, 0, 1: by size, then by value (most significant word first) */
+static int mask_cmp(const word *a, const word *b, int W) {
+    int pa = popcount(a, W), pb = popcount(b, W);
+    if (pa != pb) return pa < pb ? -1 : 1;
+    for (int w = W - 1; w >= 0; w--)
+        if (a[w] != b[w]) return a[w] < b[w] ? -1 : 1;
+    return 0;
+}
+
+static uint64_t mask_hash(const word *m, int W) {
+    uint64_t h = 0x9e3779b97f4a7c15ULL;
+    for (int w = 0; w < W; w++) h = (h ^ m[w]) * 0x100000001b3ULL;
+    return mix(h);
+}
+
+/* Add mask m to the groups unless it is there (the hash set s->gslots over s->groups[0..*ng]);
+ * 1 if added, 0 if there, -1 out of memory. */
+static int add_group(Search *s, Py_ssize_t *ng, const word *m) {
+    int W = s->W;
+    uint32_t gen = s->ggen;
+    if (2 * (size_t)(*ng + 1) > s->gscap) { /* grow and rehash */
+        size_t cap = s->gscap ? 2 * s->gscap : 64;
+        int64_t *slots = malloc(cap * sizeof(int64_t));
+        uint32_t *gens = calloc(cap, sizeof(uint32_t));
+        if (!slots || !gens) {
+            free(slots);
+            free(gens);
+            return -1;
+        }
+        for (Py_ssize_t g = 0; g < *ng; g++) {
+            size_t at = mask_hash(s->groups + g * W, W) & (cap - 1);
+            while (gens[at] == gen) at = (at + 1) & (cap - 1);
+            slots[at] = g;
+            gens[at] = gen;
+        }
+        free(s->gslots);
+        free(s->gsgen);
+        s->gslots = slots;
+        s->gsgen = gens;
+        s->gscap = cap;
+    }
+    size_t at = mask_hash(m, W) & (s->gscap - 1);
+    while (s->gsgen[at] == gen) {
+        if (memcmp(s->groups + s->gslots[at] * W, m, W * sizeof(word)) == 0) return 0;
+        at = (at + 1) & (s->gscap - 1);
+    }
+    if (*ng == s->gcap) {
+        word *n = realloc(s->groups, 2 * s->gcap * W * sizeof(word));
+        if (!n) return -1;
+        s->groups = n;
+        s->gcap *= 2;
+    }
+    memcpy(s->groups + *ng * W, m, W * sizeof(word));
+    s->gslots[at] = *ng;
+    s->gsgen[at] = gen;
+    (*ng)++;
+    return 1;
+}
+
+static int W_sort;
+static int cmp_groups(const void *a, const void *b) {
+    return mask_cmp((const word *)a, (const word *)b, W_sort);
+}
+
+/* The groups of one configuration and direction into s->groups: every union of closures of
+ * the parts that do not push the base, smallest first; how many (-1: out of memory). */
+static Py_ssize_t groups_of(Search *s, const word *push) {
+    int k = s->k, W = s->W;
+    word reach[W], free_[W], tmp[W];
+    memset(reach, 0, sizeof(reach));
+    setbit(reach, s->base);
+    for (int grew = 1; grew;) { /* the parts that push the base, directly or through others */
+        grew = 0;
+        for (int i = 0; i < k; i++) {
+            if (bit(reach, i)) continue;
+            const word *pm = push + (size_t)i * W;
+            for (int w = 0; w < W; w++)
+                if (pm[w] & reach[w]) {
+                    setbit(reach, i);
+                    grew = 1;
+                    break;
+                }
+        }
+    }
+    for (int w = 0; w < W; w++) free_[w] = ~reach[w];
+    if (k & 63) free_[W - 1] &= ((word)1 << (k & 63)) - 1;
+    int nfree = popcount(free_, W);
+    if (nfree == 0) return 0;
+    if (s->gcap < 1 && (s->groups = realloc(s->groups, 64 * W * sizeof(word))) == NULL) return -1;
+    if (s->gcap < 1) s->gcap = 64;
+    if (nfree == 1) {
+        memcpy(s->groups, free_, W * sizeof(word));
+        return 1;
+    }
+    /* closures of each free part, in the order of the parts */
+    int nc = 0;
+    for (int i = 0; i < k; i++) {
+        if (!bit(free_, i)) continue;
+        word *c = s->closures + (size_t)nc * W;
+        memset(c, 0, W * sizeof(word));
+        setbit(c, i);
+        for (int grew = 1; grew;) {
+            grew = 0;
+            for (int j = 0; j < k; j++) {
+                if (!bit(c, j)) continue;
+                const word *pm = push + (size_t)j * W;
+                for (int w = 0; w < W; w++) {
+                    word add = pm[w] & ~c[w];
+                    if (add) {
+                        c[w] |= add;
+                        grew = 1;
+                    }
+                }
+            }
+        }
+        nc++;
+    }
+    /* unions of closures: closed under union with every closure */
+    Py_ssize_t ng = 0;
+    if (++s->ggen == 0) { /* a new generation empties the set (the counter wrapped: clear) */
+        if (s->gsgen) memset(s->gsgen, 0, s->gscap * sizeof(uint32_t));
+        s->ggen = 1;
+    }
+    for (int t = 0; t < nc; t++) /* distinct closures first */
+        if (add_group(s, &ng, s->closures + (size_t)t * W) < 0) return -1;
+    for (Py_ssize_t g = 0; g < ng; g++) {
+        for (int t = 0; t < nc; t++) {
+            const word *c = s->closures + (size_t)t * W;
+            for (int w = 0; w < W; w++) tmp[w] = s->groups[g * W + w] | c[w];
+            if (add_group(s, &ng, tmp) < 0) return -1;
+        }
+    }
+    W_sort = W;
+    qsort(s->groups, (size_t)ng, W * sizeof(word), cmp_groups);
+    return ng;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* the configurations seen */
+
+static uint64_t ident_hash(const int64_t *id, int n) {
+    uint64_t h = 1469598103934665603ULL;
+    for (int c = 0; c < n; c++) h = (h ^ (uint64_t)id[c]) * 0x100000001b3ULL;
+    return mix(h);
+}
+
+static int seen_grow(Search *s) {
+    size_t cap = s->scap ? 2 * s->scap : 1024;
+    int64_t *slots = malloc(cap * sizeof(int64_t));
+    if (!slots) return -1;
+    for (size_t t = 0; t < cap; t++) slots[t] = -1;
+    int kd = s->k * s->D;
+    const int64_t *ident = s->ident.data;
+    for (size_t q = 0; q < s->parent.len; q++) {
+        size_t at = ident_hash(ident + q * kd, kd) & s->hash_mask & (cap - 1);
+        while (slots[at] >= 0) at = (at + 1) & (cap - 1);
+        slots[at] = (int64_t)q;
+    }
+    free(s->slots);
+    s->slots = slots;
+    s->scap = cap;
+    return 0;
+}
+
+/* Keep configuration Q (k * D offsets) unless seen; 1 if new, 0 if not, -1 on failure. */
+static int seen_add(Search *s, const double *Q, int64_t parent) {
+    int kd = s->k * s->D;
+    int64_t *id = s->id;
+    if (s->exact) /* whole steps already */
+        for (int c = 0; c < kd; c++) id[c] = (int64_t)Q[c];
+    else
+        for (int c = 0; c < kd; c++) id[c] = (int64_t)nearbyint(Q[c] / s->key_step);
+    uint64_t h = ident_hash(id, kd) & s->hash_mask;
+    if (2 * (s->parent.len + 1) > s->scap && seen_grow(s) < 0) return -1;
+    size_t at = h & (s->scap - 1);
+    const int64_t *ident = s->ident.data;
+    while (s->slots[at] >= 0) {
+        if (memcmp(ident + s->slots[at] * kd, id, kd * sizeof(int64_t)) == 0) return 0;
+        at = (at + 1) & (s->scap - 1);
+    }
+    size_t n = s->parent.len;
+    if (vec_reserve(&s->pos, (n + 1) * kd) < 0 || vec_reserve(&s->ident, (n + 1) * kd) < 0 ||
+        vec_reserve(&s->parent, n + 1) < 0)
+        return -1;
+    memcpy((double *)s->pos.data + n * kd, Q, kd * sizeof(double));
+    memcpy((int64_t *)s->ident.data + n * kd, id, kd * sizeof(int64_t));
+    ((int64_t *)s->parent.data)[n] = parent;
+    s->pos.len += kd;
+    s->ident.len += kd;
+    s->parent.len = n + 1;
+    s->slots[at] = (int64_t)n;
+    return 1;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* stops */
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int cmp_stop_key(const void *a, const void *b) {
+    const Stop *x = a, *y = b;
+    if (x->key != y->key) return x->key < y->key ? -1 : 1;
+    return (x->order > y->order) - (x->order < y->order);
+}
+
+static int push_stop(Search *s, Py_ssize_t *n, double t) {
+    Py_ssize_t m = *n;
+    if (m == s->stops_cap) {
+        Py_ssize_t cap = s->stops_cap ? 2 * s->stops_cap : 64;
+        Stop *d = realloc(s->cand, cap * sizeof(Stop));
+        double *e = realloc(s->stops, cap * sizeof(double));
+        if (d) s->cand = d;
+        if (e) s->stops = e;
+        if (!d || !e) return -1;
+        s->stops_cap = cap;
+    }
+    s->cand[m].t = t;
+    s->cand[m].key = s->exact ? t : nearbyint(t / s->key_step);
+    s->cand[m].order = m;
+    *n = m + 1;
+    return 0;
+}
+
+/* One stop per alignment (per key step off a lattice), the first found of each, nearest first:
+ * the candidates' times into s->stops; how many. */
+static Py_ssize_t distinct_stops(Search *s, Py_ssize_t n) {
+    qsort(s->cand, (size_t)n, sizeof(Stop), cmp_stop_key);
+    Py_ssize_t m = 0;
+    for (Py_ssize_t q = 0; q < n; q++)
+        if (q == 0 || s->cand[q].key != s->cand[q - 1].key) s->stops[m++] = s->cand[q].t;
+    qsort(s->stops, (size_t)m, sizeof(double), cmp_double);
+    return m;
+}
+
+/* lower_bound / upper_bound */
+static Py_ssize_t first_at_least(const double *f, Py_ssize_t n, double v) {
+    Py_ssize_t lo = 0, hi = n;
+    while (lo < hi) {
+        Py_ssize_t mid = (lo + hi) / 2;
+        if (f[mid] < v) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+static Py_ssize_t first_above(const double *f, Py_ssize_t n, double v) {
+    Py_ssize_t lo = 0, hi = n;
+    while (lo < hi) {
+        Py_ssize_t mid = (lo + hi) / 2;
+        if (f[mid] <= v) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+/* The stops of group g along e from configuration P (pair offsets in s->y): every alignment of
+ * a moving face with a standing one within the reach, nearest first; how many (-1: memory). */
+static Py_ssize_t stops_of(Search *s, const word *g, int e, double t_max) {
+    int a = e / 2, up = e % 2 == 0, D = s->D;
+    double eps = s->eps;
+    Py_ssize_t n = 0;
+    for (int i = 0; i < s->k; i++) {
+        if (!bit(g, i)) continue;
+        for (Py_ssize_t t = 0; t < s->nincident[i]; t++) {
+            Py_ssize_t code = s->incident[i][t], p = code / 2;
+            int first = (int)(code % 2);
+            int j = first ? (int)s->pj[p] : (int)s->pi[p];
+            if (bit(g, j)) continue;
+            const double *fa = s->faces[p * D + a];
+            Py_ssize_t nf = s->nfaces[p * D + a];
+            double ya = s->y[p * D + a];
+            if (first == up) { /* the relative offset grows */
+                Py_ssize_t lo = first_above(fa, nf, ya + eps), hi = first_above(fa, nf, ya + t_max + eps);
+                for (Py_ssize_t q = lo; q < hi; q++)
+                    if (push_stop(s, &n, fa[q] - ya) < 0) return -1;
+            } else {
+                Py_ssize_t lo = first_at_least(fa, nf, ya - t_max - eps), hi = first_at_least(fa, nf, ya - eps);
+                for (Py_ssize_t q = lo; q < hi; q++)
+                    if (push_stop(s, &n, ya - fa[q]) < 0) return -1;
+            }
+        }
+    }
+    return distinct_stops(s, n);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* set-up and tear-down */
+
+static void search_free(Search *s) {
+    if (s->faces)
+        for (Py_ssize_t t = 0; t < s->npairs * s->D; t++) free(s->faces[t]);
+    free(s->faces);
+    free(s->nfaces);
+    if (s->incident)
+        for (int i = 0; i < s->k; i++) free(s->incident[i]);
+    free(s->incident);
+    free(s->nincident);
+    free(s->low);
+    free(s->high);
+    free(s->ckeys);
+    free(s->cpair);
+    free(s->cvals);
+    free(s->cell_base);
+    free(s->stride);
+    free(s->dense);
+    free(s->filled);
+    vec_free(&s->pos);
+    vec_free(&s->ident);
+    vec_free(&s->parent);
+    free(s->slots);
+    free(s->dist);
+    free(s->y);
+    free(s->Q);
+    free(s->id);
+    free(s->push);
+    free(s->closures);
+    free(s->groups);
+    free(s->gslots);
+    free(s->gsgen);
+    free(s->stops);
+    free(s->cand);
+}
+
+static int search_init(Search *s) {
+    int D = s->D, k = s->k;
+    Py_ssize_t P = s->npairs;
+    s->pos.size = sizeof(double);
+    s->ident.size = sizeof(int64_t);
+    s->parent.size = sizeof(int64_t);
+    s->low = malloc((P * D + 1) * sizeof(double));
+    s->high = malloc((P * D + 1) * sizeof(double));
+    s->faces = calloc(P * D + 1, sizeof(double *));
+    s->nfaces = calloc(P * D + 1, sizeof(Py_ssize_t));
+    s->incident = calloc(k, sizeof(Py_ssize_t *));
+    s->nincident = calloc(k, sizeof(Py_ssize_t));
+    s->dist = malloc((P * s->ndir + 1) * sizeof(double));
+    s->y = malloc((P * D + 1) * sizeof(double));
+    s->Q = malloc(k * D * sizeof(double));
+    s->id = malloc(k * D * sizeof(int64_t));
+    s->push = malloc((size_t)k * s->W * sizeof(word));
+    s->closures = malloc((size_t)k * s->W * sizeof(word));
+    s->stops_cap = 64;
+    s->stops = malloc(s->stops_cap * sizeof(double));
+    s->cand = malloc(s->stops_cap * sizeof(Stop));
+    if (!s->low || !s->high || !s->faces || !s->nfaces || !s->incident || !s->nincident ||
+        !s->dist || !s->y || !s->Q || !s->id || !s->push || !s->closures || !s->stops || !s->cand)
+        return -1;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        int64_t b0 = s->pstart[p], nb = s->pcount[p];
+        for (int a = 0; a < D; a++) {
+            double lo = INF, hi = -INF;
+            double *f = malloc(2 * nb * sizeof(double));
+            if (!f) return -1;
+            for (int64_t b = 0; b < nb; b++) {
+                double l = s->lo[(b0 + b) * D + a], h = s->hi[(b0 + b) * D + a];
+                f[2 * b] = l;
+                f[2 * b + 1] = h;
+                if (l < lo) lo = l;
+                if (h > hi) hi = h;
+            }
+            qsort(f, (size_t)(2 * nb), sizeof(double), cmp_double);
+            Py_ssize_t m = 0;
+            for (Py_ssize_t q = 0; q < 2 * nb; q++)
+                if (m == 0 || f[q] != f[m - 1]) f[m++] = f[q];
+            s->faces[p * D + a] = f;
+            s->nfaces[p * D + a] = m;
+            s->low[p * D + a] = lo - 1.0;
+            s->high[p * D + a] = hi + 1.0;
+        }
+    }
+    for (Py_ssize_t p = 0; p < P; p++) { /* per part its pairs, in the pairs' order */
+        int ends[2] = {(int)s->pi[p], (int)s->pj[p]};
+        for (int side = 0; side < 2; side++) {
+            int i = ends[side];
+            Py_ssize_t *l = realloc(s->incident[i], (s->nincident[i] + 1) * sizeof(Py_ssize_t));
+            if (!l) return -1;
+            s->incident[i] = l;
+            l[s->nincident[i]++] = 2 * p + (side == 0);
+        }
+    }
+    if (s->exact) { /* a dense table when the grids of offsets are small */
+        s->cell_base = malloc((P + 1) * sizeof(int64_t));
+        s->stride = malloc((P * D + 1) * sizeof(int64_t));
+        if (!s->cell_base || !s->stride) return -1;
+        int64_t total = 0;
+        for (Py_ssize_t p = 0; p < P && total <= DENSE_LIMIT; p++) {
+            int64_t size = 1;
+            for (int c = D - 1; c >= 0; c--) {
+                double width = s->high[p * D + c] - s->low[p * D + c] + 1.0;
+                s->stride[p * D + c] = size;
+                size = width * (double)size > (double)DENSE_LIMIT ? DENSE_LIMIT + 1 : size * (int64_t)width;
+            }
+            s->cell_base[p] = total;
+            total += size;
+        }
+        if (total <= DENSE_LIMIT) {
+            s->dense = malloc((total * s->ndir + 1) * sizeof(double));
+            s->filled = calloc(total + 1, 1);
+            if (!s->dense || !s->filled) return -1;
+            return 0;
+        }
+    }
+    if (cache_grow(s) < 0) return -1;
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* the search */
+
+static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t items, Py_ssize_t itemsize,
+                      const char *what) {
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS) < 0) return -1;
+    if (view->len != items * itemsize) {
+        PyErr_Format(PyExc_ValueError, "%s: expected %zd bytes, got %zd", what, items * itemsize,
+                     view->len);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/* Expand configuration q; 1: an accepted separation (its e and group in *e_out, g_out), 0:
+ * done, -1: failure (a Python exception is set). */
+static int expand(Search *s, int64_t q, PyObject *accept, int *rejected, int *e_out, word *g_out) {
+    int k = s->k, D = s->D, nd = s->ndir, W = s->W;
+    Py_ssize_t P = s->npairs;
+    int kd = k * D;
+    const double *Pq = (const double *)s->pos.data + q * kd;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        double *y = s->y + p * D;
+        for (int c = 0; c < D; c++) y[c] = Pq[s->pi[p] * D + c] - Pq[s->pj[p] * D + c];
+        if (pair_distances(s, p, y, s->dist + p * nd) < 0) {
+            PyErr_NoMemory();
+            return -1;
+        }
+    }
+    for (int e = 0; e < nd; e++) {
+        memset(s->push, 0, (size_t)k * W * sizeof(word));
+        for (Py_ssize_t p = 0; p < P; p++) {
+            if (s->dist[p * nd + e] <= s->eps) setbit(s->push + s->pi[p] * W, (int)s->pj[p]);
+            if (s->dist[p * nd + (e ^ 1)] <= s->eps) setbit(s->push + s->pj[p] * W, (int)s->pi[p]);
+        }
+        Py_ssize_t ng = groups_of(s, s->push);
+        if (ng < 0) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        s->n_groups += ng;
+        for (Py_ssize_t gi = 0; gi < ng; gi++) {
+            const word *g = s->groups + gi * W;
+            double reach = INF;
+            for (Py_ssize_t p = 0; p < P; p++) {
+                int mi = bit(g, (int)s->pi[p]), mj = bit(g, (int)s->pj[p]);
+                if (mi && !mj && s->dist[p * nd + e] < reach) reach = s->dist[p * nd + e];
+                if (mj && !mi && s->dist[p * nd + (e ^ 1)] < reach) reach = s->dist[p * nd + (e ^ 1)];
+            }
+            if (reach == INF) { /* the group escapes */
+                int ok = 1;
+                if (accept != Py_None) {
+                    PyObject *members = PyList_New(0);
+                    if (!members) return -1;
+                    for (int i = 0; i < k; i++) {
+                        if (!bit(g, i)) continue;
+                        PyObject *v = PyLong_FromLong(i);
+                        if (!v || PyList_Append(members, v) < 0) {
+                            Py_XDECREF(v);
+                            Py_DECREF(members);
+                            return -1;
+                        }
+                        Py_DECREF(v);
+                    }
+                    PyObject *r = PyObject_CallFunction(accept, "Oi", members, e);
+                    Py_DECREF(members);
+                    if (!r) return -1;
+                    ok = PyObject_IsTrue(r);
+                    Py_DECREF(r);
+                    if (ok < 0) return -1;
+                }
+                if (ok) {
+                    *e_out = e;
+                    memcpy(g_out, g, W * sizeof(word));
+                    return 1;
+                }
+                *rejected = 1;
+                continue;
+            }
+            if (!(reach > s->eps)) continue;
+            Py_ssize_t nstops;
+            int a = e / 2;
+            double sign = e % 2 == 0 ? 1.0 : -1.0;
+            if (s->exact && reach <= s->small_steps) { /* small_steps <= the stops' room */
+                nstops = (Py_ssize_t)reach;
+                for (Py_ssize_t t = 0; t < nstops; t++) s->stops[t] = (double)(t + 1);
+            } else {
+                nstops = stops_of(s, g, e, reach);
+                if (nstops < 0) {
+                    PyErr_NoMemory();
+                    return -1;
+                }
+            }
+            for (Py_ssize_t t = 0; t < nstops; t++) {
+                Pq = (const double *)s->pos.data + q * kd; /* may have moved */
+                memcpy(s->Q, Pq, kd * sizeof(double));
+                for (int i = 0; i < k; i++)
+                    if (bit(g, i)) s->Q[i * D + a] += sign * s->stops[t];
+                s->n_successors++;
+                if (seen_add(s, s->Q, q) < 0) {
+                    PyErr_NoMemory();
+                    return -1;
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+static PyObject *bytes_of(const void *data, size_t n) {
+    return PyBytes_FromStringAndSize((const char *)data, (Py_ssize_t)n);
+}
+
+static PyObject *py_search(PyObject *self, PyObject *args, PyObject *kw) {
+    (void)self;
+    static char *names[] = {"k",  "D",  "base",   "exact",  "eps",   "key_step", "small_steps",
+                            "lo", "hi", "pi",     "pj",     "pstart", "pcount",  "start",
+                            "accept", "tick", "collide", NULL};
+    Search s;
+    memset(&s, 0, sizeof(s));
+    PyObject *olo, *ohi, *opi, *opj, *ops, *opc, *ostart, *accept, *tick;
+    int collide = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "iiipddiOOOOOOOOO|p", names, &s.k, &s.D, &s.base,
+                                     &s.exact, &s.eps, &s.key_step, &s.small_steps, &olo, &ohi,
+                                     &opi, &opj, &ops, &opc, &ostart, &accept, &tick, &collide))
+        return NULL;
+    s.hash_mask = collide ? 0 : ~(uint64_t)0;
+    if (s.k < 1 || s.D < 1 || s.D > 3 || s.base < 0 || s.base >= s.k || s.small_steps < 0 ||
+        s.small_steps > 64) {
+        PyErr_SetString(PyExc_ValueError, "bad sizes");
+        return NULL;
+    }
+    s.ndir = 2 * s.D;
+    s.W = (s.k + 63) / 64;
+    Py_buffer views[7];
+    int held = 0;
+    PyObject *out = NULL;
+    if (PyObject_GetBuffer(opi, &views[0], PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    held = 1;
+    s.npairs = views[0].len / 8;
+    if (get_buffer(opj, &views[1], s.npairs, 8, "pj") < 0) goto release;
+    held = 2;
+    if (get_buffer(ops, &views[2], s.npairs, 8, "pstart") < 0) goto release;
+    held = 3;
+    if (get_buffer(opc, &views[3], s.npairs, 8, "pcount") < 0) goto release;
+    held = 4;
+    Py_ssize_t nbox = 0;
+    for (Py_ssize_t p = 0; p < s.npairs; p++) nbox += ((const int64_t *)views[3].buf)[p];
+    if (get_buffer(olo, &views[4], nbox * s.D, 8, "lo") < 0) goto release;
+    held = 5;
+    if (get_buffer(ohi, &views[5], nbox * s.D, 8, "hi") < 0) goto release;
+    held = 6;
+    if (get_buffer(ostart, &views[6], s.k * s.D, 8, "start") < 0) goto release;
+    held = 7;
+    {
+        s.pi = views[0].buf;
+        s.pj = views[1].buf;
+        s.pstart = views[2].buf;
+        s.pcount = views[3].buf;
+        s.lo = views[4].buf;
+        s.hi = views[5].buf;
+        int status = 0; /* 0 interlocked, 1 separated, 2 stopped */
+        int rejected = 0, esc_e = -1;
+        int64_t head = 0, esc_node = -1;
+        word *esc_g = calloc(s.W, sizeof(word));
+        long allowance = 0;
+        if (!esc_g || search_init(&s) < 0 || seen_add(&s, views[6].buf, -1) < 0) {
+            PyErr_NoMemory();
+            goto fail;
+        }
+        long done = 0;
+        while ((size_t)head < s.parent.len) {
+            if (allowance == 0) {
+                PyObject *r = PyObject_CallFunction(tick, "ll", done, (long)(s.parent.len - head));
+                if (!r) goto fail;
+                allowance = PyLong_AsLong(r);
+                Py_DECREF(r);
+                if (allowance == -1 && PyErr_Occurred()) goto fail;
+                done = 0;
+                if (allowance <= 0) {
+                    status = 2;
+                    break;
+                }
+            }
+            int r = expand(&s, head, accept, &rejected, &esc_e, esc_g);
+            if (r < 0) goto fail;
+            allowance--;
+            done++;
+            if (r == 1) {
+                status = 1;
+                esc_node = head;
+                break;
+            }
+            head++;
+        }
+        {
+            PyObject *members = PyList_New(0);
+            if (!members) goto fail;
+            if (status == 1)
+                for (int i = 0; i < s.k; i++)
+                    if (bit(esc_g, i)) {
+                        PyObject *v = PyLong_FromLong(i);
+                        if (!v || PyList_Append(members, v) < 0) {
+                            Py_XDECREF(v);
+                            Py_DECREF(members);
+                            goto fail;
+                        }
+                        Py_DECREF(v);
+                    }
+            PyObject *pos = bytes_of(s.pos.data, s.pos.len * sizeof(double));
+            PyObject *par = bytes_of(s.parent.data, s.parent.len * sizeof(int64_t));
+            if (!pos || !par) {
+                Py_XDECREF(pos);
+                Py_XDECREF(par);
+                Py_DECREF(members);
+                goto fail;
+            }
+            out = Py_BuildValue("{s:i,s:L,s:L,s:L,s:i,s:N,s:N,s:N,s:O,s:L,s:L}", "status", status,
+                                "expanded", (long long)(status == 1 ? head + 1 : head), "seen",
+                                (long long)s.parent.len, "node", (long long)esc_node, "e", esc_e,
+                                "members", members, "positions", pos, "parents", par, "rejected",
+                                rejected ? Py_True : Py_False, "groups", s.n_groups, "successors",
+                                s.n_successors);
+        }
+    fail:
+        free(esc_g);
+        search_free(&s);
+    }
+release:
+    while (held > 0) PyBuffer_Release(&views[--held]);
+    return out;
+}
+
+static PyObject *py_distances(PyObject *self, PyObject *args) {
+    (void)self;
+    Search s;
+    memset(&s, 0, sizeof(s));
+    PyObject *olo, *ohi, *opi, *opj, *ops, *opc, *opos;
+    if (!PyArg_ParseTuple(args, "iidOOOOOOO", &s.k, &s.D, &s.eps, &olo, &ohi, &opi, &opj, &ops,
+                          &opc, &opos))
+        return NULL;
+    if (s.k < 1 || s.D < 1 || s.D > 3) {
+        PyErr_SetString(PyExc_ValueError, "bad sizes");
+        return NULL;
+    }
+    s.ndir = 2 * s.D;
+    Py_buffer views[7];
+    int held = 0;
+    PyObject *out = NULL;
+    if (PyObject_GetBuffer(opi, &views[0], PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    held = 1;
+    s.npairs = views[0].len / 8;
+    if (get_buffer(opj, &views[1], s.npairs, 8, "pj") < 0) goto release;
+    held = 2;
+    if (get_buffer(ops, &views[2], s.npairs, 8, "pstart") < 0) goto release;
+    held = 3;
+    if (get_buffer(opc, &views[3], s.npairs, 8, "pcount") < 0) goto release;
+    held = 4;
+    Py_ssize_t nbox = 0;
+    for (Py_ssize_t p = 0; p < s.npairs; p++) nbox += ((const int64_t *)views[3].buf)[p];
+    if (get_buffer(olo, &views[4], nbox * s.D, 8, "lo") < 0) goto release;
+    held = 5;
+    if (get_buffer(ohi, &views[5], nbox * s.D, 8, "hi") < 0) goto release;
+    held = 6;
+    if (get_buffer(opos, &views[6], s.k * s.D, 8, "positions") < 0) goto release;
+    held = 7;
+    s.pi = views[0].buf;
+    s.pj = views[1].buf;
+    s.pstart = views[2].buf;
+    s.pcount = views[3].buf;
+    s.lo = views[4].buf;
+    s.hi = views[5].buf;
+    double *dist = malloc((s.npairs * s.ndir + 1) * sizeof(double));
+    if (!dist) {
+        PyErr_NoMemory();
+        goto release;
+    }
+    const double *P = views[6].buf;
+    for (Py_ssize_t p = 0; p < s.npairs; p++) {
+        double y[3], f[6];
+        for (int c = 0; c < s.D; c++) y[c] = P[s.pi[p] * s.D + c] - P[s.pj[p] * s.D + c];
+        faces_direct(&s, p, y, f);
+        for (int a = 0; a < s.D; a++) {
+            double ahead = f[2 * a] - y[a], behind = y[a] - f[2 * a + 1];
+            dist[p * s.ndir + 2 * a] = ahead > 0.0 ? ahead : 0.0;
+            dist[p * s.ndir + 2 * a + 1] = behind > 0.0 ? behind : 0.0;
+        }
+    }
+    out = bytes_of(dist, s.npairs * s.ndir * sizeof(double));
+    free(dist);
+release:
+    while (held > 0) PyBuffer_Release(&views[--held]);
+    return out;
+}
+
+static PyObject *py_groups(PyObject *self, PyObject *args) {
+    (void)self;
+    Search s;
+    memset(&s, 0, sizeof(s));
+    PyObject *opush;
+    if (!PyArg_ParseTuple(args, "iiO", &s.k, &s.base, &opush)) return NULL;
+    if (s.k < 1 || s.base < 0 || s.base >= s.k) {
+        PyErr_SetString(PyExc_ValueError, "bad sizes");
+        return NULL;
+    }
+    s.W = (s.k + 63) / 64;
+    Py_buffer view;
+    if (get_buffer(opush, &view, (Py_ssize_t)s.k * s.W, 8, "push") < 0) return NULL;
+    PyObject *out = NULL;
+    s.closures = malloc((size_t)s.k * s.W * sizeof(word));
+    if (!s.closures) {
+        PyErr_NoMemory();
+    } else {
+        Py_ssize_t ng = groups_of(&s, view.buf);
+        if (ng < 0) PyErr_NoMemory();
+        else out = bytes_of(s.groups, (size_t)ng * s.W * sizeof(word));
+    }
+    free(s.closures);
+    free(s.groups);
+    free(s.gslots);
+    free(s.gsgen);
+    PyBuffer_Release(&view);
+    return out;
+}
+
+static PyMethodDef methods[] = {
+    {"groups", py_groups, METH_VARARGS,
+     "groups(k, base, push) -> bytes: the groups that can move (W = ceil(k / 64) words each, "
+     "smallest first) from each part's push mask (k x W words)."},
+    {"distances", py_distances, METH_VARARGS,
+     "distances(k, D, eps, lo, hi, pi, pj, pstart, pcount, positions) -> bytes: every pair's "
+     "free distance along +x, -x, +y, ... at one configuration (pairs x 2 D doubles)."},
+    {"search", (PyCFunction)(void (*)(void))py_search, METH_VARARGS | METH_KEYWORDS,
+     "search(k, D, base, exact, eps, key_step, small_steps, lo, hi, pi, pj, pstart, pcount, "
+     "start, accept, tick, collide=False) -> dict: the breadth-first group-move search (see the "
+     "module; collide: every configuration gets one hash, to test that they are told apart)."},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "movekernel", "The compiled group-move search (see planners/moves.py).",
+    -1, methods, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit_movekernel(void) { return PyModule_Create(&module); }
