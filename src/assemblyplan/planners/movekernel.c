@@ -83,7 +83,8 @@ typedef struct {
     size_t ccap, clen;
     /* the configurations: positions, identities, parents; a hash set of them */
     Vec pos, ident, parent;
-    int64_t *slots;
+    int64_t *slots;  /* the hash set: a configuration's index, -1 empty */
+    uint64_t *shash; /* and its hash, compared before the identities */
     size_t scap;
     /* scratch */
     double *dist, *y, *Q;
@@ -404,17 +405,24 @@ static uint64_t ident_hash(const int64_t *id, int n) {
 static int seen_grow(Search *s) {
     size_t cap = s->scap ? 2 * s->scap : 1024;
     int64_t *slots = malloc(cap * sizeof(int64_t));
-    if (!slots) return -1;
+    uint64_t *hashes = malloc(cap * sizeof(uint64_t));
+    if (!slots || !hashes) {
+        free(slots);
+        free(hashes);
+        return -1;
+    }
     for (size_t t = 0; t < cap; t++) slots[t] = -1;
-    int kd = s->k * s->D;
-    const int64_t *ident = s->ident.data;
-    for (size_t q = 0; q < s->parent.len; q++) {
-        size_t at = ident_hash(ident + q * kd, kd) & s->hash_mask & (cap - 1);
+    for (size_t t = 0; t < s->scap; t++) {
+        if (s->slots[t] < 0) continue;
+        size_t at = s->shash[t] & (cap - 1);
         while (slots[at] >= 0) at = (at + 1) & (cap - 1);
-        slots[at] = (int64_t)q;
+        slots[at] = s->slots[t];
+        hashes[at] = s->shash[t];
     }
     free(s->slots);
+    free(s->shash);
     s->slots = slots;
+    s->shash = hashes;
     s->scap = cap;
     return 0;
 }
@@ -432,7 +440,8 @@ static int seen_add(Search *s, const double *Q, int64_t parent) {
     size_t at = h & (s->scap - 1);
     const int64_t *ident = s->ident.data;
     while (s->slots[at] >= 0) {
-        if (memcmp(ident + s->slots[at] * kd, id, kd * sizeof(int64_t)) == 0) return 0;
+        if (s->shash[at] == h && memcmp(ident + s->slots[at] * kd, id, kd * sizeof(int64_t)) == 0)
+            return 0;
         at = (at + 1) & (s->scap - 1);
     }
     size_t n = s->parent.len;
@@ -446,6 +455,7 @@ static int seen_add(Search *s, const double *Q, int64_t parent) {
     s->ident.len += kd;
     s->parent.len = n + 1;
     s->slots[at] = (int64_t)n;
+    s->shash[at] = h;
     return 1;
 }
 
@@ -568,6 +578,7 @@ static void search_free(Search *s) {
     vec_free(&s->ident);
     vec_free(&s->parent);
     free(s->slots);
+    free(s->shash);
     free(s->dist);
     free(s->y);
     free(s->Q);
