@@ -690,6 +690,43 @@ static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t items, Py_ssize
     return 0;
 }
 
+/* The pairs' boxes and one configuration (k * D doubles) from Python buffers (pi, pj, pstart,
+ * pcount, lo, hi, configuration) into s and views; *held says how many views are held (to
+ * release). 0, or -1 with an exception set. */
+static int take_boxes(Search *s, PyObject *const objs[7], Py_buffer views[7], int *held) {
+    static const char *what[7] = {"pi", "pj", "pstart", "pcount", "lo", "hi", "configuration"};
+    *held = 0;
+    if (PyObject_GetBuffer(objs[0], &views[0], PyBUF_C_CONTIGUOUS) < 0) return -1;
+    *held = 1;
+    s->npairs = views[0].len / 8;
+    for (int t = 1; t < 4; t++) {
+        if (get_buffer(objs[t], &views[t], s->npairs, 8, what[t]) < 0) return -1;
+        *held = t + 1;
+    }
+    const int64_t *pi = views[0].buf, *pj = views[1].buf, *ps = views[2].buf, *pc = views[3].buf;
+    Py_ssize_t nbox = 0;
+    for (Py_ssize_t p = 0; p < s->npairs; p++) { /* pairs of parts, boxes in order */
+        if (pi[p] < 0 || pi[p] >= s->k || pj[p] < 0 || pj[p] >= s->k || pi[p] == pj[p] ||
+            ps[p] != nbox || pc[p] < 1) {
+            PyErr_Format(PyExc_ValueError, "pair %zd: bad parts or boxes", p);
+            return -1;
+        }
+        nbox += pc[p];
+    }
+    Py_ssize_t items[3] = {nbox * s->D, nbox * s->D, (Py_ssize_t)s->k * s->D};
+    for (int t = 4; t < 7; t++) {
+        if (get_buffer(objs[t], &views[t], items[t - 4], 8, what[t]) < 0) return -1;
+        *held = t + 1;
+    }
+    s->pi = pi;
+    s->pj = pj;
+    s->pstart = ps;
+    s->pcount = pc;
+    s->lo = views[4].buf;
+    s->hi = views[5].buf;
+    return 0;
+}
+
 /* Expand configuration q; 1: an accepted separation (its e and group in *e_out, g_out), 0:
  * done, -1: failure (a Python exception is set). */
 static int expand(Search *s, int64_t q, PyObject *accept, int *rejected, int *e_out, word *g_out) {
@@ -813,30 +850,9 @@ static PyObject *py_search(PyObject *self, PyObject *args, PyObject *kw) {
     Py_buffer views[7];
     int held = 0;
     PyObject *out = NULL;
-    if (PyObject_GetBuffer(opi, &views[0], PyBUF_C_CONTIGUOUS) < 0) return NULL;
-    held = 1;
-    s.npairs = views[0].len / 8;
-    if (get_buffer(opj, &views[1], s.npairs, 8, "pj") < 0) goto release;
-    held = 2;
-    if (get_buffer(ops, &views[2], s.npairs, 8, "pstart") < 0) goto release;
-    held = 3;
-    if (get_buffer(opc, &views[3], s.npairs, 8, "pcount") < 0) goto release;
-    held = 4;
-    Py_ssize_t nbox = 0;
-    for (Py_ssize_t p = 0; p < s.npairs; p++) nbox += ((const int64_t *)views[3].buf)[p];
-    if (get_buffer(olo, &views[4], nbox * s.D, 8, "lo") < 0) goto release;
-    held = 5;
-    if (get_buffer(ohi, &views[5], nbox * s.D, 8, "hi") < 0) goto release;
-    held = 6;
-    if (get_buffer(ostart, &views[6], s.k * s.D, 8, "start") < 0) goto release;
-    held = 7;
+    PyObject *const objs[7] = {opi, opj, ops, opc, olo, ohi, ostart};
+    if (take_boxes(&s, objs, views, &held) < 0) goto release;
     {
-        s.pi = views[0].buf;
-        s.pj = views[1].buf;
-        s.pstart = views[2].buf;
-        s.pcount = views[3].buf;
-        s.lo = views[4].buf;
-        s.hi = views[5].buf;
         int status = 0; /* 0 interlocked, 1 separated, 2 stopped */
         int rejected = 0, esc_e = -1;
         int64_t head = 0, esc_node = -1;
@@ -925,29 +941,8 @@ static PyObject *py_distances(PyObject *self, PyObject *args) {
     Py_buffer views[7];
     int held = 0;
     PyObject *out = NULL;
-    if (PyObject_GetBuffer(opi, &views[0], PyBUF_C_CONTIGUOUS) < 0) return NULL;
-    held = 1;
-    s.npairs = views[0].len / 8;
-    if (get_buffer(opj, &views[1], s.npairs, 8, "pj") < 0) goto release;
-    held = 2;
-    if (get_buffer(ops, &views[2], s.npairs, 8, "pstart") < 0) goto release;
-    held = 3;
-    if (get_buffer(opc, &views[3], s.npairs, 8, "pcount") < 0) goto release;
-    held = 4;
-    Py_ssize_t nbox = 0;
-    for (Py_ssize_t p = 0; p < s.npairs; p++) nbox += ((const int64_t *)views[3].buf)[p];
-    if (get_buffer(olo, &views[4], nbox * s.D, 8, "lo") < 0) goto release;
-    held = 5;
-    if (get_buffer(ohi, &views[5], nbox * s.D, 8, "hi") < 0) goto release;
-    held = 6;
-    if (get_buffer(opos, &views[6], s.k * s.D, 8, "positions") < 0) goto release;
-    held = 7;
-    s.pi = views[0].buf;
-    s.pj = views[1].buf;
-    s.pstart = views[2].buf;
-    s.pcount = views[3].buf;
-    s.lo = views[4].buf;
-    s.hi = views[5].buf;
+    PyObject *const objs[7] = {opi, opj, ops, opc, olo, ohi, opos};
+    if (take_boxes(&s, objs, views, &held) < 0) goto release;
     double *dist = malloc((s.npairs * s.ndir + 1) * sizeof(double));
     if (!dist) {
         PyErr_NoMemory();
