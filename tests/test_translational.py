@@ -339,3 +339,36 @@ def test_a_certificate_of_the_cell_alone_is_no_proof_that_it_misses_an_obstacle(
     monkeypatch.setattr(oracle, "_certified", lambda A2, b2: (None, with_obstacle))
     assert oracle.meets_interior(A, b, ob) is False
     assert oracle.memo._supports.get(ob.id)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_box_obstacles_compiled_at_once_agree_with_the_general_compile(seed):
+    """The obstacles of box parts, computed for all pairs at once, are those the general path
+    builds piece by piece (the parts' boxes hidden from it): same pairs and pieces, in the
+    same order, and the same configurations inside each."""
+    rng = np.random.default_rng(seed)
+    cells = rng.permutation(27)[:10]
+    owner = rng.integers(0, 4, size=10)
+    owner[:4] = np.arange(4)  # every part has a box
+    parts = []
+    for p in range(4):
+        mine = [c for c, o in zip(cells.tolist(), owner.tolist(), strict=True) if o == p]
+        boxes = [[c % 3, c // 3 % 3, c // 9, c % 3 + 1, c // 3 % 3 + 1, c // 9 + 1] for c in mine]
+        parts.append(spatial_part(f"P{p}", boxes=boxes))
+    asm = make_assembly("boxes", 3, parts, base="P2")
+    offsets = {"P0": (0.5, 0.0, -1.0), "P2": (1.0, 2.0, 0.0)}
+    fast = compile_translational(asm, offsets)
+    assert fast.boxes is not None
+    general = make_assembly("boxes", 3, parts, base="P2")
+    for part in general.parts:
+        part.__dict__["boxes"] = (None,) * len(part.pieces)  # the general path for every pair
+    slow = compile_translational(general, offsets)
+    assert slow.boxes is None and len(fast.obstacles) == len(slow.obstacles)
+    X = rng.uniform(-3, 3, size=(300, fast.d)) / fast.scale
+
+    def inside(ob):  # the configurations strictly inside every facet (rows @ x < rhs)
+        return np.all(ob.rhs - 1e-9 > X @ ob.rows.T, axis=1)
+
+    for a, b in zip(fast.obstacles, slow.obstacles, strict=True):
+        assert (a.i, a.j, a.piece_i, a.piece_j) == (b.i, b.j, b.piece_i, b.piece_j)
+        assert np.array_equal(inside(a), inside(b))

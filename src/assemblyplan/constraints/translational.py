@@ -397,6 +397,14 @@ def compile_translational(
     boxed = [all(bx is not None for bx in p) for p in boxes]
     table = _BoxTable.of(boxes, boxed, D) if lazy is None and any(boxed) else None
     N_box, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
+    if table is not None and all_boxes and not overlap:  # every pair at once
+        blocks, every_lo, every_hi = table.all_pairs(k, N_box, shift_of, budget)
+        for i, j, cf_all, rhs_all in blocks:
+            rows = functools.partial(_pair_rows, N_box, i, j, columns, d, D)
+            obstacles.add_boxes(i, j, N_box, cf_all, rows, rhs_all)
+        box_lo.append(every_lo)
+        box_hi.append(every_hi)
+        eager = ()
     for i, j in eager:
         if budget is not None:
             budget.check()
@@ -467,6 +475,49 @@ class _BoxTable:
         lo = np.array([c[0] for c in corners], dtype=np.float64).reshape(-1, D)  # type: ignore[index]
         hi = np.array([c[1] for c in corners], dtype=np.float64).reshape(-1, D)  # type: ignore[index]
         return _BoxTable(lo, hi, (0, *itertools.accumulate(counts)))
+
+    def all_pairs(
+        self,
+        k: int,
+        N: FloatArray,
+        shift_of: Callable[[int, int], FloatArray],
+        budget: Budget | None,
+    ) -> tuple[list[tuple[int, int, FloatArray, FloatArray]], FloatArray, FloatArray]:
+        """Every pair ``i < j`` of ``k`` parts (all unions of boxes), in order, with the facet
+        offsets ``(na, nb, 2 D)`` of its obstacles and their right-hand sides (``shift_of(i,
+        j)`` folded in), all computed at once; and the lower and upper corners of every
+        obstacle, in the same order."""
+        D = self.lo.shape[1]
+        first: NDArray[np.int64] = np.asarray(self.start[:-1], dtype=np.int64)
+        counts: NDArray[np.int64] = np.asarray(self.start[1:], dtype=np.int64) - first
+        pi, pj = np.triu_indices(k, 1)
+        sizes = counts[pi] * counts[pj]
+        ends = np.cumsum(sizes)
+        total = int(ends[-1]) if len(ends) else 0
+        of = np.repeat(np.arange(len(pi)), sizes)  # the pair of every obstacle
+        local = np.arange(total, dtype=np.int64) - (ends - sizes)[of]
+        nb = counts[pj][of]
+        a = (first[pi][of] + np.floor_divide(local, nb)).astype(np.intp)
+        b = (first[pj][of] + np.remainder(local, nb)).astype(np.intp)
+        klo = self.lo[b] - self.hi[a]
+        khi = self.hi[b] - self.lo[a]
+        cf = np.empty((total, 2 * D))
+        cf[:, 0::2] = khi
+        cf[:, 1::2] = -klo
+        cf.setflags(write=False)
+        out = []
+        at = 0
+        for p, (i, j) in enumerate(zip(pi.tolist(), pj.tolist(), strict=True)):
+            if budget is not None:
+                budget.check()
+            size = int(sizes[p])
+            block = cf[at : at + size].reshape(int(counts[i]), int(counts[j]), 2 * D)
+            shift = shift_of(i, j)
+            rhs = block + (N @ shift) if shift.any() else block
+            rhs.setflags(write=False)
+            out.append((i, j, block, rhs))
+            at += size
+        return out, klo, khi
 
     def pair(self, i: int, j: int) -> tuple[FloatArray, FloatArray]:
         """``(na, nb, D)`` lower and upper corners of the obstacles of ``i``'s boxes against
