@@ -136,7 +136,7 @@ def test_a_bad_plan_file_is_a_one_line_error(tmp_path, capsys):
     assert main(["show", path, str(stranger), "-o", str(out)]) == 2
     _one_line_error(capsys, str(stranger), "nobody")
     assert main(["show", path, str(plan_file), "-o", str(tmp_path / "out.png")]) == 2
-    _one_line_error(capsys, "use .html")
+    _one_line_error(capsys, "use one of .html, .htm")
     assert not out.exists()
 
 

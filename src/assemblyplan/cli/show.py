@@ -13,16 +13,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from assemblyplan.cli.common import (
-    EXIT_OK,
-    add_base,
-    add_force,
-    add_limit_flags,
-    add_puzzle_args,
-    load_assembly,
-    load_plan,
-    output,
-)
+from assemblyplan.cli.common import EXIT_OK
+from assemblyplan.cli.drawing import add_drawing_args, drawing_inputs
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -33,41 +25,17 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description="Write one self-contained HTML page (it opens offline) showing a plan: the "
         "parts, a step slider and a play button, and the numbered moves of each separation.",
     )
-    sh.add_argument(
-        "file", help="assembly file, mesh file, or folder of mesh files (one part per file)"
-    )
-    add_base(sh)
-    sh.add_argument("plan", help="plan file (JSON)")
-    add_puzzle_args(sh)
-    sh.add_argument("-o", "--output", required=True, metavar="OUT.html", help="the page")
-    add_force(sh)
-    add_limit_flags(sh)
-    sh.add_argument(
-        "--draw-triangles",
-        metavar="N",
-        help="3D: most triangles drawn, all parts together; larger mesh parts are drawn "
-        "simplified, for the page only (default 20,000)",  # viz.solids.MAX_TRIANGLES
-    )
+    add_drawing_args(sh, "OUT.html", "the page", "the page")
     sh.set_defaults(func=run)
     return sh
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the page of ``args.plan`` on ``args.file`` to ``args.output``."""
-    from assemblyplan.cli.animate import draw_triangles
     from assemblyplan.errors import InputError
     from assemblyplan.viz.html import plan_html
 
-    budget = draw_triangles(args.draw_triangles)
-    target = output(args.output, args, args.file, args.plan)
-    assert target is not None  # -o is required
-    suffix = target.path.suffix
-    if suffix.lower() not in (".html", ".htm"):
-        raise InputError(
-            f"cannot write {target.path.name!r}: unsupported suffix {suffix!r}; use .html"
-        )
-    asm = load_assembly(args)
-    plan = load_plan(args.plan)
+    target, asm, plan, budget = drawing_inputs(args, (".html", ".htm"))
     try:
         page = plan_html(asm, plan, max_triangles=budget)
     except InputError as exc:
