@@ -98,7 +98,6 @@ typedef struct {
     double *stops; /* the stops of a move, and their candidates */
     Stop *cand;
     Py_ssize_t stops_cap;
-    long long n_groups, n_successors;
     /* on a lattice with few cells: a dense table of the faces, per pair a grid of offsets */
     int64_t *cell_base, *stride; /* per pair; per pair and axis */
     double *dense;               /* (cells, ndir) */
@@ -753,7 +752,6 @@ static int expand(Search *s, int64_t q, PyObject *accept, int *rejected, int *e_
             PyErr_NoMemory();
             return -1;
         }
-        s->n_groups += ng;
         for (Py_ssize_t gi = 0; gi < ng; gi++) {
             const word *g = s->groups + gi * W;
             double reach = INF;
@@ -811,7 +809,6 @@ static int expand(Search *s, int64_t q, PyObject *accept, int *rejected, int *e_
                 memcpy(s->Q, Pq, kd * sizeof(double));
                 for (int i = 0; i < k; i++)
                     if (bit(g, i)) s->Q[i * D + a] += sign * s->stops[t];
-                s->n_successors++;
                 if (seen_add(s, s->Q, q) < 0) {
                     PyErr_NoMemory();
                     return -1;
@@ -909,12 +906,11 @@ static PyObject *py_search(PyObject *self, PyObject *args, PyObject *kw) {
                 Py_DECREF(members);
                 goto fail;
             }
-            out = Py_BuildValue("{s:i,s:L,s:L,s:L,s:i,s:N,s:N,s:N,s:O,s:L,s:L}", "status", status,
+            out = Py_BuildValue("{s:i,s:L,s:L,s:L,s:i,s:N,s:N,s:N,s:O}", "status", status,
                                 "expanded", (long long)(status == 1 ? head + 1 : head), "seen",
                                 (long long)s.parent.len, "node", (long long)esc_node, "e", esc_e,
                                 "members", members, "positions", pos, "parents", par, "rejected",
-                                rejected ? Py_True : Py_False, "groups", s.n_groups, "successors",
-                                s.n_successors);
+                                rejected ? Py_True : Py_False);
         }
     fail:
         free(esc_g);

@@ -206,12 +206,11 @@ def _unit(system: TranslationalSystem, lattice: int | None) -> float:
 
 @dataclass(frozen=True)
 class _Frame:
-    """How a system is searched: its boxes, the lattice (``None``: floats), the unit of the
-    search (the lattice step), the tolerance of contacts and of the identity of
-    configurations, and the obstacle boxes in the search's units sorted by pair (``pi, pj``
-    each pair's parts, ``pstart, pcount`` its boxes), as the compiled search reads them."""
+    """How a system is searched: the lattice (``None``: floats), the unit of the search (the
+    lattice step), the tolerance of contacts and of the identity of configurations, and the
+    obstacle boxes in the search's units sorted by pair (``pi, pj`` each pair's parts,
+    ``pstart, pcount`` its boxes), as the compiled search reads them."""
 
-    boxes: _Boxes
     lattice: int | None
     unit: float
     eps: float
@@ -259,7 +258,7 @@ def _frame(system: TranslationalSystem, what: str) -> _Frame:
         pstart = new.nonzero()[0].astype(np.int64)
         pcount = np.diff(np.append(pstart, len(i))).astype(np.int64)
         frame = _Frame(
-            boxes, lattice, unit, eps, system.tol.length / unit,
+            lattice, unit, eps, system.tol.length / unit,
             np.ascontiguousarray(lo), np.ascontiguousarray(hi),
             i[pstart].copy(), j[pstart].copy(), pstart, pcount,
         )  # fmt: skip
