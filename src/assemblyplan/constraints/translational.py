@@ -56,6 +56,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+BOX_BATCH = 1 << 16
+"""Obstacles of pairs of box parts computed at once (bounds the memory between budget checks)."""
 LOCAL_PAIRS = 1_000
 """Pairs of pieces beyond which a system that is not all boxes builds its obstacles locally."""
 
@@ -397,29 +399,22 @@ def compile_translational(
     boxed = [all(bx is not None for bx in p) for p in boxes]
     table = _BoxTable.of(boxes, boxed, D) if lazy is None and any(boxed) else None
     N_box, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
-    if table is not None and all_boxes and not overlap:  # every pair at once
-        blocks, every_lo, every_hi = table.all_pairs(k, N_box, shift_of, budget)
-        for i, j, cf_all, rhs_all in blocks:
-            rows = functools.partial(_pair_rows, N_box, i, j, columns, d, D)
-            obstacles.add_boxes(i, j, N_box, cf_all, rows, rhs_all)
-        box_lo.append(every_lo)
-        box_hi.append(every_hi)
-        eager = ()
+    # the pairs of box parts, in the order of the loop below, many at a time
+    blocks = iter(()) if table is None else table.all_pairs(k, boxed, budget)
     for i, j in eager:
         if budget is not None:
             budget.check()
         shift = shift_of(i, j)
-        if table is not None and boxed[i] and boxed[j]:
-            # boxes: every obstacle [lo_B - hi_A, hi_B - lo_A] at once, facets +-e_a
-            klo, khi = table.pair(i, j)
+        if boxed[i] and boxed[j]:  # boxes: every obstacle [lo_B - hi_A, hi_B - lo_A], +-e_a
+            klo, khi, cf_all = next(blocks)
             if overlap:  # paper §6: every facet moves in by the pair's eps
                 eps = _eps(assembly, i, j, klo.shape[0], klo.shape[1], scale)[:, :, None]
                 klo, khi = klo + eps, khi - eps
-            cf_all = np.empty((*klo.shape[:2], 2 * D))
-            cf_all[..., 0::2] = khi
-            cf_all[..., 1::2] = -klo
+                cf_all = np.empty((*klo.shape[:2], 2 * D))
+                cf_all[..., 0::2] = khi
+                cf_all[..., 1::2] = -klo
+                cf_all.setflags(write=False)
             rhs_all = cf_all + (N_box @ shift) if shift.any() else cf_all
-            cf_all.setflags(write=False)
             rhs_all.setflags(write=False)
             rows = functools.partial(_pair_rows, N_box, i, j, columns, d, D)
             obstacles.add_boxes(i, j, N_box, cf_all, rows, rhs_all)
@@ -477,56 +472,52 @@ class _BoxTable:
         return _BoxTable(lo, hi, (0, *itertools.accumulate(counts)))
 
     def all_pairs(
-        self,
-        k: int,
-        N: FloatArray,
-        shift_of: Callable[[int, int], FloatArray],
-        budget: Budget | None,
-    ) -> tuple[list[tuple[int, int, FloatArray, FloatArray]], FloatArray, FloatArray]:
-        """Every pair ``i < j`` of ``k`` parts (all unions of boxes), in order, with the facet
-        offsets ``(na, nb, 2 D)`` of its obstacles and their right-hand sides (``shift_of(i,
-        j)`` folded in), all computed at once; and the lower and upper corners of every
-        obstacle, in the same order."""
+        self, k: int, boxed: Sequence[bool], budget: Budget | None
+    ) -> Iterator[tuple[FloatArray, FloatArray, FloatArray]]:
+        """For every pair ``i < j`` of the ``k`` parts that are both unions of boxes, in order:
+        the lower and upper corners ``(na, nb, D)`` of its obstacles, ``[lo_B - hi_A, hi_B -
+        lo_A]``, and their facet offsets ``(na, nb, 2 D)`` along ``+e_0, -e_0, ...``
+        (read-only), computed many pairs at a time (at most :data:`BOX_BATCH` obstacles, the
+        ``budget`` checked between batches)."""
         D = self.lo.shape[1]
         first: NDArray[np.int64] = np.asarray(self.start[:-1], dtype=np.int64)
         counts: NDArray[np.int64] = np.asarray(self.start[1:], dtype=np.int64) - first
-        pi, pj = np.triu_indices(k, 1)
-        sizes = counts[pi] * counts[pj]
-        ends = np.cumsum(sizes)
-        total = int(ends[-1]) if len(ends) else 0
-        of = np.repeat(np.arange(len(pi)), sizes)  # the pair of every obstacle
-        local = np.arange(total, dtype=np.int64) - (ends - sizes)[of]
-        nb = counts[pj][of]
-        a = (first[pi][of] + np.floor_divide(local, nb)).astype(np.intp)
-        b = (first[pj][of] + np.remainder(local, nb)).astype(np.intp)
-        klo = self.lo[b] - self.hi[a]
-        khi = self.hi[b] - self.lo[a]
-        cf = np.empty((total, 2 * D))
-        cf[:, 0::2] = khi
-        cf[:, 1::2] = -klo
-        cf.setflags(write=False)
-        out = []
-        at = 0
-        for p, (i, j) in enumerate(zip(pi.tolist(), pj.tolist(), strict=True)):
-            if budget is not None:
-                budget.check()
-            size = int(sizes[p])
-            block = cf[at : at + size].reshape(int(counts[i]), int(counts[j]), 2 * D)
-            shift = shift_of(i, j)
-            rhs = block + (N @ shift) if shift.any() else block
-            rhs.setflags(write=False)
-            out.append((i, j, block, rhs))
-            at += size
-        return out, klo, khi
-
-    def pair(self, i: int, j: int) -> tuple[FloatArray, FloatArray]:
-        """``(na, nb, D)`` lower and upper corners of the obstacles of ``i``'s boxes against
-        ``j``'s: ``[lo_B - hi_A, hi_B - lo_A]``."""
-        a = slice(self.start[i], self.start[i + 1])
-        b = slice(self.start[j], self.start[j + 1])
-        klo = self.lo[b][None, :, :] - self.hi[a][:, None, :]
-        khi = self.hi[b][None, :, :] - self.lo[a][:, None, :]
-        return klo, khi
+        both = np.asarray(boxed, dtype=bool)
+        for i in range(k):  # the pairs of part i with the later ones, in batches
+            if not both[i]:
+                continue
+            later = np.flatnonzero(both[i + 1 :]) + i + 1
+            done = 0
+            while done < len(later):
+                if budget is not None:
+                    budget.check()
+                sizes = counts[i] * counts[later[done:]]
+                upto = done + max(1, int(np.searchsorted(np.cumsum(sizes), BOX_BATCH, "right")))
+                pj = later[done:upto]
+                sizes = counts[i] * counts[pj]
+                ends = np.cumsum(sizes)
+                total = int(ends[-1])
+                of = np.repeat(np.arange(len(pj)), sizes)  # the pair of every obstacle
+                local = np.arange(total, dtype=np.int64) - (ends - sizes)[of]
+                nb = counts[pj][of]
+                a = (first[i] + np.floor_divide(local, nb)).astype(np.intp)
+                b = (first[pj][of] + np.remainder(local, nb)).astype(np.intp)
+                klo = self.lo[b] - self.hi[a]
+                khi = self.hi[b] - self.lo[a]
+                cf = np.empty((total, 2 * D))
+                cf[:, 0::2] = khi
+                cf[:, 1::2] = -klo
+                for arr in (klo, khi, cf):
+                    arr.setflags(write=False)
+                for p, j in enumerate(pj.tolist()):
+                    block = slice(int(ends[p] - sizes[p]), int(ends[p]))
+                    shape = (int(counts[i]), int(counts[j]))
+                    yield (
+                        klo[block].reshape(*shape, D),
+                        khi[block].reshape(*shape, D),
+                        cf[block].reshape(*shape, 2 * D),
+                    )
+                done = upto
 
 
 def _piece_boxes(pieces: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray]:
