@@ -263,11 +263,17 @@ def test_the_free_distances_agree_with_the_boxes(integral: bool) -> None:
     if not integral:
         lo, hi, eps = lo * 0.7 + 0.01, hi * 0.7 + 0.01, 1e-9
     lo, hi, pi, pj, pstart, pcount = _by_pair(lo, hi, i, j)
+    # one frame for every configuration: its table of distances (dense on a lattice, a hash
+    # otherwise) is filled by the earlier ones and read by the later
+    frame = movekernel.Frame(
+        k=k, D=D, exact=integral, eps=eps, key_step=1e-9, small_steps=8,
+        lo=lo, hi=hi, pi=pi, pj=pj, pstart=pstart, pcount=pcount,
+    )  # fmt: skip
     for _ in range(50):
         P = rng.integers(-4, 4, size=(k, D)).astype(float)
         if not integral:
             P = P * 0.7 + rng.choice([0.0, 0.01], size=P.shape)  # on the faces and off them
-        raw = movekernel.distances(k, D, eps, lo, hi, pi, pj, pstart, pcount, P.ravel())
+        raw = frame.distances(P.ravel())
         got = np.frombuffer(raw).reshape(len(pi), 2 * D)
         for p in range(len(pi)):
             sel = slice(pstart[p], pstart[p] + pcount[p])

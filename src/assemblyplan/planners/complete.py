@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -39,8 +38,10 @@ from numpy.typing import NDArray
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners.base import Problem
+from assemblyplan.planners.disassembly import Disassembly, joined, rank
 from assemblyplan.planners.floorgraph import search_pairs
 from assemblyplan.planners.groups import velocity_groups
+from assemblyplan.planners.move_tree import disassemble_moves, in_one_frame
 from assemblyplan.planners.moves import is_orthogonal, search_moves
 from assemblyplan.planners.shortcut import shortcut_path
 from assemblyplan.planners.translational import SearchResult, search
@@ -51,29 +52,6 @@ __all__ = ["ENGINES", "Disassembly", "disassemble", "simplify_path"]
 
 FloatArray = NDArray[np.float64]
 ENGINES = ("auto", "dnodes", "facets", "moves")
-
-
-@dataclass
-class Disassembly:
-    """A plan tree with what it cost and what it proved."""
-
-    node: PlanNode
-    stuck: list[tuple[str, ...]]
-    root: SearchResult
-    stats: dict[str, Any] = field(default_factory=dict)
-    undecided: list[tuple[str, ...]] = field(default_factory=list)
-    """Stuck subassemblies whose search gave out (not proved interlocked)."""
-    reason: str | None = None
-    """Why the first undecided search gave out."""
-    certificates: list[dict[str, Any]] = field(default_factory=list)
-    """The certificates of the groups proved interlocked, where their search gives one."""
-    uncertified: list[tuple[str, ...]] = field(default_factory=list)
-    """Groups proved interlocked by a search that gives no certificate."""
-
-    @property
-    def proved(self) -> list[tuple[str, ...]]:
-        """The stuck groups proved interlocked."""
-        return [s for s in self.stuck if s not in set(self.undecided)]
 
 
 def _groups(system: TranslationalSystem, u: FloatArray) -> tuple[FloatArray, list[list[int]]]:
@@ -191,6 +169,8 @@ def disassemble(
         return all(key != t[0] for t in tried)
 
     use_moves = engine == "moves" or (engine == "auto" and is_orthogonal(system))
+    if use_moves and in_one_frame(system):  # every subassembly searched in this one frame
+        return disassemble_moves(system, assembly.groups, budget)
     use_pairs = not use_moves and engine != "facets" and system.boxes is not None
     totals["engine"] = "moves" if use_moves else "floorgraph" if use_pairs else "dnodes"
     first: SearchResult | None = None
@@ -250,13 +230,13 @@ def disassemble(
             subs.append(sub)
         node = PlanNode(tuple(names), path, escape, tuple(s.node for s in subs))
         key = frozenset(frozenset(names[i] for i in g) for g in members)
-        joined = _joined(node, subs, r)
-        joined.stuck.extend(left)
-        joined.undecided.extend(left)
+        found = joined(node, subs, r)
+        found.stuck.extend(left)
+        found.undecided.extend(left)
         expired = budget.expired()
-        if left and joined.reason is None and expired is not None:
-            joined.reason = expired.value
-        tried.append((key, node, joined))
+        if left and found.reason is None and expired is not None:
+            found.reason = expired.value
+        tried.append((key, node, found))
         outcome = tried[-1][2]
         if not outcome.stuck or outcome.proved or budget.expired() is not None:
             break
@@ -273,22 +253,6 @@ def disassemble(
         else:
             out.uncertified = [tuple(names)]
         return out
-    best = tried[-1][2] if tried[-1][2].proved else min((t[2] for t in tried), key=_rank)
+    best = tried[-1][2] if tried[-1][2].proved else min((t[2] for t in tried), key=rank)
     best.root, best.stats = first, totals
     return best
-
-
-def _rank(d: Disassembly) -> tuple[int, int]:
-    return (len(d.stuck), len(d.undecided))
-
-
-def _joined(node: PlanNode, subs: list[Disassembly], root: SearchResult) -> Disassembly:
-    """One separation's node with what its groups' disassemblies found."""
-    out = Disassembly(node, [], root)
-    for sub in subs:
-        out.stuck.extend(sub.stuck)
-        out.undecided.extend(sub.undecided)
-        out.certificates.extend(sub.certificates)
-        out.uncertified.extend(sub.uncertified)
-        out.reason = out.reason or sub.reason
-    return out

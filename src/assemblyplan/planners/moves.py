@@ -33,9 +33,12 @@ The search itself is compiled (``movekernel.c``, built with the package): the fr
 of every pair along every axis direction read off its obstacle boxes (cached per pair and
 relative offset), the groups from the pushes of each configuration and direction (a fixed
 point on bit masks, then the unions of closures), each group's reach, its stops and the
-successors, deduplicated in a hash set of the configurations' identities compared in full.
-Python keeps the frame (the lattice and the units), the budget (the search asks for a
-number of configurations at a time), the escapes a caller may turn down, and the answer.
+successors, deduplicated in a hash set of the configurations' identities compared in full. The
+compiled frame (:func:`search_frame`, one per system) keeps the boxes and what is read off
+them for every later search: the other separations of a complete disassembly, and the
+searches of its subassemblies (:mod:`assemblyplan.planners.move_tree`). Python keeps the
+lattice and the units, the budget (:class:`BudgetTick`: the search asks for a number of
+configurations at a time), the escapes a caller may turn down, and the answer.
 
 Every threshold comes from the system's :class:`~assemblyplan.tolerance.Tolerance`
 (``system.tol``): ``length`` for alignments and for the identity of configurations,
@@ -76,9 +79,10 @@ certificate lists them, in whole steps of 1 (the lattice of the coordinates):
 
 from __future__ import annotations
 
+import contextlib
 import time
 import weakref
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -90,7 +94,16 @@ from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners import movekernel
 from assemblyplan.planners.translational import SearchResult
 
-__all__ = ["contact_pairs", "is_orthogonal", "search_moves"]
+__all__ = [
+    "BudgetTick",
+    "SearchFrame",
+    "closed_moves_certificate",
+    "contact_pairs",
+    "is_orthogonal",
+    "search_frame",
+    "search_moves",
+    "start_steps",
+]
 
 FloatArray = NDArray[np.float64]
 LATTICE_DIVISIONS = (1, 2, 4, 5, 8, 10, 16, 20, 32, 64, 100, 1000)
@@ -121,7 +134,7 @@ class _Boxes:
 
 
 _BOXES: weakref.WeakKeyDictionary[TranslationalSystem, _Boxes | None] = weakref.WeakKeyDictionary()
-_FRAMES: weakref.WeakKeyDictionary[TranslationalSystem, _Frame] = weakref.WeakKeyDictionary()
+_FRAMES: weakref.WeakKeyDictionary[TranslationalSystem, SearchFrame] = weakref.WeakKeyDictionary()
 
 
 def _as_boxes(system: TranslationalSystem) -> _Boxes | None:
@@ -205,22 +218,20 @@ def _unit(system: TranslationalSystem, lattice: int | None) -> float:
 
 
 @dataclass(frozen=True)
-class _Frame:
+class SearchFrame:
     """How a system is searched: the lattice (``None``: floats), the unit of the search (the
-    lattice step), the tolerance of contacts and of the identity of configurations, and the
-    obstacle boxes in the search's units sorted by pair (``pi, pj`` each pair's parts,
-    ``pstart, pcount`` its boxes), as the compiled search reads them."""
+    lattice step, normalised), the tolerance of contacts and of the identity of configurations,
+    the pairs of parts with obstacles (``pi``, ``pj``, sorted) and the compiled frame
+    (``kernel``: the obstacle boxes in the search's units by pair, and what is read off them,
+    shared by every search of the system and of its subassemblies)."""
 
     lattice: int | None
     unit: float
     eps: float
     key_step: float
-    lo: FloatArray
-    hi: FloatArray
     pi: NDArray[np.int64]
     pj: NDArray[np.int64]
-    pstart: NDArray[np.int64]
-    pcount: NDArray[np.int64]
+    kernel: movekernel.Frame
 
     @property
     def exact(self) -> bool:
@@ -231,15 +242,11 @@ class _Frame:
         """The pairs of parts with obstacles, sorted."""
         return list(zip(self.pi.tolist(), self.pj.tolist(), strict=True))
 
-    def boxes_by_pair(self) -> dict[str, Any]:
-        """The boxes as the compiled search takes them."""
-        return {"lo": self.lo, "hi": self.hi, "pi": self.pi, "pj": self.pj,
-                "pstart": self.pstart, "pcount": self.pcount}  # fmt: skip
 
-
-def _frame(system: TranslationalSystem, what: str) -> _Frame:
+def search_frame(system: TranslationalSystem, what: str = "the move search") -> SearchFrame:
     """The search frame of an orthogonal system, made once per system (a complete disassembly
-    searches a system again to try other separations)."""
+    searches a system and its subassemblies in it); ``ValueError`` naming ``what`` when the
+    system is not orthogonal."""
     frame = _FRAMES.get(system)
     if frame is None:
         boxes = _as_boxes(system)
@@ -257,19 +264,58 @@ def _frame(system: TranslationalSystem, what: str) -> _Frame:
         new[1:] = (i[1:] != i[:-1]) | (j[1:] != j[:-1])
         pstart = new.nonzero()[0].astype(np.int64)
         pcount = np.diff(np.append(pstart, len(i))).astype(np.int64)
-        frame = _Frame(
-            lattice, unit, eps, system.tol.length / unit,
-            np.ascontiguousarray(lo), np.ascontiguousarray(hi),
-            i[pstart].copy(), j[pstart].copy(), pstart, pcount,
+        pi, pj = i[pstart].copy(), j[pstart].copy()
+        kernel = movekernel.Frame(
+            k=len(system.names), D=system.dimension, exact=lattice is not None, eps=eps,
+            key_step=system.tol.length / unit, small_steps=SMALL_STEPS,
+            lo=np.ascontiguousarray(lo), hi=np.ascontiguousarray(hi), pi=pi, pj=pj,
+            pstart=pstart, pcount=pcount,
         )  # fmt: skip
+        frame = SearchFrame(lattice, unit, eps, system.tol.length / unit, pi, pj, kernel)
         _FRAMES[system] = frame
     return frame
 
 
-def _start(system: TranslationalSystem, frame: _Frame) -> FloatArray:
-    """The start configuration in the search's units (whole steps on a lattice)."""
+def start_steps(system: TranslationalSystem, frame: SearchFrame) -> FloatArray:
+    """The start configuration ``(k, D)`` in the search's units (whole steps on a lattice)."""
     P0 = _positions(system, system.start) / frame.unit
     return np.round(P0) if frame.exact else P0
+
+
+class BudgetTick:
+    """The budget protocol of the compiled searches: called as ``tick(done, frontier)`` with
+    the configurations expanded since the last call and those queued, it spends the ones done,
+    counts them in ``stats["nodes"]``, reports progress every :data:`PROGRESS_EVERY`
+    configurations, and answers how many more may be expanded (at most :data:`CHUNK`, and no
+    more than a cell budget has left; 0 stops the search, and :attr:`stopped` then holds why).
+    A search that ends by itself calls it once more with ``frontier`` -1, to spend its last
+    configurations (the answer stands even if the time ran out meanwhile)."""
+
+    def __init__(self, budget: Budget, stats: dict[str, Any]) -> None:
+        self.budget = budget
+        self.stats = stats
+        self.stopped: list[Exhausted] = []
+
+    def __call__(self, done: int, frontier: int) -> int:
+        budget, stats = self.budget, self.stats
+        before = stats["nodes"]
+        stats["nodes"] += done
+        if frontier < 0:  # the search is over
+            with contextlib.suppress(Exhausted):
+                budget.spend(done)
+            return 0
+        if stats["nodes"] // PROGRESS_EVERY > before // PROGRESS_EVERY:
+            budget.report({**stats, "frontier": frontier})
+        try:
+            budget.spend(done)
+            room = None if budget.cells is None else budget.cells - budget.spent
+            n = min(CHUNK, frontier) if room is None else min(CHUNK, frontier, room)
+            if n <= 0:
+                budget.spend()  # the next configuration is one too many
+            return n
+        except Exhausted as exc:
+            self.stopped.append(exc)
+            return 0
 
 
 def _path(parents: NDArray[np.int64], node: int) -> list[int]:
@@ -331,36 +377,17 @@ def search_moves(
         ``"too large"`` (more than :data:`CERTIFICATE_LIMIT` configurations) or
         ``"escapes rejected"``.
     """
-    frame = _frame(system, "search_moves")
+    frame = search_frame(system, "search_moves")
     budget = Budget() if budget is None else budget
     t0 = time.perf_counter()
     D, k, base = system.dimension, len(system.names), system.base
     stats: dict[str, Any] = {"nodes": 0, "obstacles": len(system.obstacles), "utests": 0}
     stats["exact"] = frame.exact
-    stopped: list[Exhausted] = []
+    tick = BudgetTick(budget, stats)
 
     def finish(verdict: str, **kw: Any) -> SearchResult:
         stats.update(lp_calls=0, seconds=time.perf_counter() - t0)
         return SearchResult(verdict, stats=stats, **kw)
-
-    def tick(done: int, frontier: int) -> int:
-        """``done`` more configurations expanded, ``frontier`` queued: how many more may be
-        (spent on the budget now; 0 stops the search)."""
-        before = stats["nodes"]
-        stats["nodes"] += done
-        if stats["nodes"] // PROGRESS_EVERY > before // PROGRESS_EVERY:
-            budget.report({**stats, "frontier": frontier})
-        try:
-            budget.check()
-            room = None if budget.cells is None else budget.cells - budget.spent
-            n = min(CHUNK, frontier) if room is None else min(CHUNK, frontier, room)
-            if n <= 0:
-                budget.spend()  # the next configuration is one too many
-            budget.spend(n)
-        except Exhausted as exc:
-            stopped.append(exc)
-            return 0
-        return n
 
     def escapes(members: list[int], e: int) -> bool:
         assert accept is not None
@@ -372,19 +399,17 @@ def search_moves(
         budget.check()
     except Exhausted as exc:
         return finish("unknown", reason=exc.reason.value)
-    r = movekernel.search(
-        k=k, D=D, base=base, exact=frame.exact, eps=frame.eps, key_step=frame.key_step,
-        small_steps=SMALL_STEPS, start=np.ascontiguousarray(_start(system, frame).ravel()),
-        accept=None if accept is None else escapes, tick=tick, collide=ONE_HASH,
-        **frame.boxes_by_pair(),
+    r = frame.kernel.search(
+        base, np.ascontiguousarray(start_steps(system, frame).ravel()),
+        None if accept is None else escapes, tick, collide=ONE_HASH,
     )  # fmt: skip
     states = np.frombuffer(r["positions"], dtype=np.float64).reshape(-1, k, D)
     parents = np.frombuffer(r["parents"], dtype=np.int64)
     stats["nodes"] = int(r["expanded"])
     if r["status"] == 2:  # the budget stopped it (and said why)
-        assert stopped, "the search stopped with budget to spare"
+        assert tick.stopped, "the search stopped with budget to spare"
         stats["frontier"] = int(r["seen"]) - int(r["expanded"])
-        return finish("unknown", reason=stopped[0].reason.value)
+        return finish("unknown", reason=tick.stopped[0].reason.value)
     if r["status"] == 1:
         node = int(r["node"])
         stats["frontier"] = int(r["seen"]) - node - 1
@@ -407,18 +432,27 @@ def search_moves(
 def _certificate(
     system: TranslationalSystem, states: FloatArray, lattice: int | None
 ) -> dict[str, Any]:
-    """The closed set of configurations in the user's units (whole steps on a lattice); the
-    first one is the start."""
+    return closed_moves_certificate(
+        system.names, system.names[system.base], states, lattice, system.scale
+    )
+
+
+def closed_moves_certificate(
+    names: Sequence[str], base: str, states: FloatArray, lattice: int | None, scale: float
+) -> dict[str, Any]:
+    """The ``closed_moves`` certificate of the configurations ``states`` (``(n, k, D)``, in the
+    search's units, the first one the start) of the parts ``names``: their offsets in the
+    user's units, in whole steps of ``1 / lattice`` on a lattice (see :func:`search_moves`)."""
     if lattice is not None:  # positions are already whole numbers of steps
         configurations: list[Any] = states.astype(np.int64).tolist()
         step: float | None = 1.0 / lattice
     else:
-        configurations = (states * system.scale).tolist()
+        configurations = (states * scale).tolist()
         step = None
     return {
         "kind": "closed_moves",
-        "parts": list(system.names),
-        "base": system.names[system.base],
+        "parts": list(names),
+        "base": base,
         "step": step,
         "start": configurations[0],
         "configurations": configurations,
@@ -439,14 +473,9 @@ def contact_pairs(system: TranslationalSystem) -> list[tuple[int, int]]:
     >>> contact_pairs(compile_translational(make_assembly("row", 3, row)))
     [(0, 1), (1, 2)]
     """
-    frame = _frame(system, "contact_pairs")
-    D = system.dimension
-    P = np.ascontiguousarray(_start(system, frame).ravel())
-    raw = movekernel.distances(
-        len(system.names), D, frame.eps, frame.lo, frame.hi, frame.pi, frame.pj, frame.pstart,
-        frame.pcount, P,
-    )  # fmt: skip
-    dist: FloatArray = np.frombuffer(raw, dtype=np.float64).reshape(len(frame.pi), 2 * D)
+    frame = search_frame(system, "contact_pairs")
+    raw = frame.kernel.distances(np.ascontiguousarray(start_steps(system, frame).ravel()))
+    dist: FloatArray = np.frombuffer(raw, dtype=np.float64).reshape(len(frame.pi), -1)
     touching = np.any(dist <= frame.eps, axis=1).tolist()
     return [pair for pair, hit in zip(frame.pairs, touching, strict=True) if hit]
 
