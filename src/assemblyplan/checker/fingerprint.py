@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import weakref
 from typing import Any
 
 import numpy as np
@@ -35,6 +36,8 @@ from assemblyplan.problem import Assembly, Part
 __all__ = ["fingerprint"]
 
 _DIGITS = 12  # significant digits of every coordinate in the digest
+_DIGESTS: weakref.WeakKeyDictionary[Assembly, str] = weakref.WeakKeyDictionary()
+"""Each assembly's digest, made once (an assembly is immutable)."""
 
 
 def _numbers(a: Any) -> list[Any]:
@@ -70,6 +73,13 @@ def fingerprint(assembly: Assembly) -> str:
         vertices), coordinates rounded to 12 significant digits. Equal for assemblies that
         differ only by float noise, in name or in source; different when a vertex moves.
     """
+    digest = _DIGESTS.get(assembly)
+    if digest is None:
+        digest = _DIGESTS[assembly] = _digest(assembly)
+    return digest
+
+
+def _digest(assembly: Assembly) -> str:
     doc = {
         "dimension": assembly.dimension,
         "names": list(assembly.names),

@@ -155,3 +155,17 @@ class VerifyTolerance:
         ``max |x - y| <= roundoff * (size + max(|x|, |y|))``."""
         big = max(float(np.abs(x).max(initial=0.0)), float(np.abs(y).max(initial=0.0)))
         return bool(np.abs(x - y).max(initial=0.0) <= self.roundoff * (size + big))
+
+    def agree_rows(self, x: FloatArray, y: FloatArray, size: Size) -> NDArray[np.bool_]:
+        """:meth:`agree` for every row of ``x`` and ``y`` (``(k, D)``, or one row broadcast)
+        with the parts' sizes ``size`` (``(k,)``).
+
+        Examples
+        --------
+        >>> vt = VerifyTolerance.of()
+        >>> vt.agree_rows(np.array([[0.0, 1.0], [0.0, 1.1]]), np.array([[0.0, 1.0]]),
+        ...               np.array([1.0, 1.0])).tolist()
+        [True, False]
+        """
+        big = np.maximum(np.abs(x).max(axis=1, initial=0.0), np.abs(y).max(axis=1, initial=0.0))
+        return np.abs(x - y).max(axis=1, initial=0.0) <= self.roundoff * (size + big)

@@ -69,6 +69,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -92,6 +93,8 @@ __all__ = ["VerifyReport", "clear_time", "verify"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
+SWEEP_BATCH = 1 << 15
+"""Pairs of queued straight-line motions swept at once (bounds the memory of a large plan)."""
 
 
 @dataclass(frozen=True)
@@ -237,6 +240,23 @@ class _Run:
     steps: int = 0
     clear: list[tuple[tuple[str, ...], float]] = field(default_factory=list)
     surfaces: SurfaceGeometry | None = None  # 3D parts with a surface: the cross-check
+    pending: list[_Sweep] = field(default_factory=list)  # motions queued, not yet swept
+    queued: int = 0  # their pairs
+    inserts: list[tuple[int, list[str]]] = field(default_factory=list)
+    """The faults of the motions swept, and where they go in ``failures``."""
+
+    def all_failures(self) -> list[str]:
+        """Every fault, those of the motions in their places in the walk (after sweeping
+        what is still queued)."""
+        _flush(self)
+        out: list[str] = []
+        done = 0
+        for at, said in sorted(self.inserts, key=lambda t: t[0]):
+            out.extend(self.failures[done:at])
+            out.extend(said)
+            done = at
+        out.extend(self.failures[done:])
+        return out
 
 
 def _label(parts: Sequence[str]) -> str:
@@ -261,11 +281,17 @@ def _vector(v: Any, dim: int) -> FloatArray | str:
 
 
 def _offsets(
-    run: _Run, w: Any, parts: Sequence[str], what: str, waypoint: bool = True
+    run: _Run,
+    w: Any,
+    parts: Sequence[str],
+    what: str,
+    waypoint: bool = True,
+    sizes: FloatArray | None = None,
 ) -> FloatArray | None:
     """A waypoint or escape as a ``(k, D)`` array (rows in ``parts`` order), or None on failure.
 
-    A waypoint's coordinates must lie within :meth:`VerifyTolerance.reach` of the part's size.
+    A waypoint's coordinates must lie within :meth:`VerifyTolerance.reach` of the part's size
+    (``sizes``: the parts' sizes in ``parts`` order, when known).
     """
     if not isinstance(w, Mapping):
         run.failures.append(f"{what} is not a mapping from part names to vectors")
@@ -274,6 +300,13 @@ def _offsets(
     if missing:
         run.failures.append(f"{what} has no vector for {', '.join(missing)}")
         return None
+    with contextlib.suppress(TypeError, ValueError):  # all well formed: checked at once
+        whole = np.array([w[p] for p in parts], dtype=np.float64)
+        if whole.shape == (len(parts), run.assembly.dimension) and np.isfinite(whole).all():
+            if not waypoint:
+                return whole
+            if sizes is not None and (np.abs(whole).max(axis=1) <= run.vt.reach(sizes)).all():
+                return whole
     rows = []
     ok = True
     for p in parts:
@@ -341,7 +374,10 @@ def _parse(
     if not isinstance(path, Sequence) or isinstance(path, str) or len(path) == 0:
         run.failures.append(f"{name}: the path must be a non-empty sequence of waypoints")
         return None
-    waypoints = [_offsets(run, w, parts, f"{name}, waypoint {s}") for s, w in enumerate(path)]
+    sizes = run.geo.size[[run.assembly.index(p) for p in parts]]
+    waypoints = [
+        _offsets(run, w, parts, f"{name}, waypoint {s}", sizes=sizes) for s, w in enumerate(path)
+    ]
     escape_raw = getattr(node, "escape", None)
     escape = (
         None
@@ -352,6 +388,23 @@ def _parse(
         return None
     path_arr = np.array(waypoints).reshape(len(path), len(parts), run.assembly.dimension)
     return parts, path_arr, escape
+
+
+@dataclass(frozen=True)
+class _Sweep:
+    """One straight-line motion to check: pairs ``(a, b)`` of a node's parts (``idx`` their
+    parts in the assembly, ``parts`` their names) moving from relative offsets ``r0`` to ``r1``,
+    named by ``name`` and ``step`` in the messages; ``at`` is where in the failures they go."""
+
+    name: str
+    step: str
+    idx: IntArray
+    parts: Sequence[str]
+    a: IntArray
+    b: IntArray
+    r0: FloatArray
+    r1: FloatArray
+    at: int
 
 
 def _sweep(
@@ -366,17 +419,35 @@ def _sweep(
     r1: FloatArray,
 ) -> None:
     """Check the straight-line motion of node pairs ``(a, b)`` from relative offsets ``r0`` to
-    ``r1`` (``p_a - p_b``, ``(P, D)``).
+    ``r1`` (``p_a - p_b``, ``(P, D)``): queued, and swept with the others queued (at most
+    :data:`SWEEP_BATCH` pairs at a time, see :func:`_flush`); its faults take their place in
+    the failures when the walk ends."""
+    run.steps += 1
+    if len(a) == 0:
+        return
+    run.pending.append(_Sweep(name, step, idx, parts, a, b, r0, r1, len(run.failures)))
+    run.queued += len(a)
+    if run.queued >= SWEEP_BATCH:
+        _flush(run)
+
+
+def _flush(run: _Run) -> None:
+    """Sweep the queued motions, all pairs at once.
 
     A pair whose round-off bound exceeds its contact depth and whose boxes come within that
     bound of each other cannot be decided: it is swept all the same (a collision found is
     reported as one), and reported as undecidable when no collision is found.
     """
-    run.steps += 1
-    if len(a) == 0:
+    jobs, run.pending, run.queued = run.pending, [], 0
+    if not jobs:
         return
     geo, vt = run.geo, run.vt
-    ia, ib = idx[a], idx[b]
+    job = np.repeat(np.arange(len(jobs)), [len(j.a) for j in jobs])
+    local = np.concatenate([np.arange(len(j.a)) for j in jobs])
+    ia = np.concatenate([j.idx[j.a] for j in jobs])
+    ib = np.concatenate([j.idx[j.b] for j in jobs])
+    r0 = np.concatenate([j.r0 for j in jobs])
+    r1 = np.concatenate([j.r1 for j in jobs])
     shift = geo.centre[ia] - geo.centre[ib]
     magnitude = np.abs(np.concatenate([shift, r0, r1], axis=1)).max(axis=1)
     si, sj = geo.size[ia], geo.size[ib]
@@ -395,28 +466,39 @@ def _sweep(
     if overlap.nonzero:  # paper §6: the pair's own allowance, in the file's units
         names = run.assembly.names
         allowed = np.array([overlap.eps(names[i], names[j]) for i, j in zip(ia, ib, strict=True)])
+    said: dict[int, list[str]] = {}
+
+    def pair(p: int) -> tuple[_Sweep, str, str]:
+        j = jobs[int(job[p])]
+        q = int(local[p])
+        return j, j.parts[int(j.a[q])], j.parts[int(j.b[q])]
+
     found = geo.collisions(ia, ib, r0, r1, vt, allowed)
     for p, amount in found:
         undecided.discard(p)
-        run.failures.append(
-            f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} {geo.measure} "
-            f"{_fmt(amount)}"
+        j, x, y = pair(p)
+        said.setdefault(int(job[p]), []).append(
+            f"{j.name}, {j.step}: {x} and {y} {geo.measure} {_fmt(amount)}"
         )
     if run.surfaces is not None:  # pairs the pieces pass, against their surfaces as well
         done = {p for p, _ in found}
         for p, amount in run.surfaces.collisions(ia, ib, r0, r1, vt, overlap, done):
             undecided.discard(p)
-            run.failures.append(
-                f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} collide: their "
-                f"surfaces cross by depth {_fmt(amount)} (their convex pieces do not)"
+            j, x, y = pair(p)
+            said.setdefault(int(job[p]), []).append(
+                f"{j.name}, {j.step}: {x} and {y} collide: their surfaces cross by depth "
+                f"{_fmt(amount)} (their convex pieces do not)"
             )
     for p in sorted(undecided):
-        run.failures.append(
-            f"{name}, {step}: {parts[int(a[p])]} and {parts[int(b[p])]} cannot be checked "
+        j, x, y = pair(p)
+        said.setdefault(int(job[p]), []).append(
+            f"{j.name}, {j.step}: {x} and {y} cannot be checked "
             f"to the contact tolerance: their relative position (magnitude "
             f"{_fmt(float(magnitude[p]))}) is too large for parts of size "
             f"{_fmt(float(max(si[p], sj[p])))} (round-off {_fmt(float(bound[p]))})"
         )
+    for n in sorted(said):  # each motion's faults in the order found, motions in walk order
+        run.inserts.append((jobs[n].at, said[n]))
 
 
 def _pair_clear_times(
@@ -453,16 +535,14 @@ def _node(
     size = run.geo.size[idx]
     if parent is None:
         common = path[0][0]
-        if not all(
-            run.vt.agree(path[0][i], common, float(max(size[i], size[0]))) for i in range(k)
-        ):
+        if not run.vt.agree_rows(path[0], common[None, :], np.maximum(size, size[0])).all():
             run.failures.append(
                 f"{name}, waypoint 0: the root must start in the input placement (every part "
                 f"at one common offset); got "
                 + ", ".join(f"{p} {path[0][i].tolist()}" for i, p in enumerate(parts))
             )
     elif start is not None:
-        bad = [i for i in range(k) if not run.vt.agree(path[0][i], start[i], float(size[i]))]
+        bad = np.flatnonzero(~run.vt.agree_rows(path[0], start, size)).tolist()
         if bad:
             run.failures.append(
                 f"{name}, waypoint 0: does not start where its parent ended: "
@@ -632,7 +712,7 @@ def _walk(
     run = _Run(assembly, geo, stuck, VerifyTolerance.of(tol), surfaces=surfaces)
     with recursion_room(tree):  # the walk recurses once per level of the tree
         clear = _node(run, tree, None, None)
-    return run.failures, run.steps, run.clear, clear
+    return run.all_failures(), run.steps, run.clear, clear
 
 
 def _membership(assembly: Assembly, plan: Plan) -> tuple[list[str], set[frozenset[str]]]:

@@ -170,7 +170,9 @@ def disassemble(
 
     use_moves = engine == "moves" or (engine == "auto" and is_orthogonal(system))
     if use_moves and in_one_frame(system):  # every subassembly searched in this one frame
-        return disassemble_moves(system, assembly.groups, budget)
+        out = disassemble_moves(system, assembly.groups, budget)
+        out.stats["seconds"] = time.perf_counter() - t0
+        return out
     use_pairs = not use_moves and engine != "facets" and system.boxes is not None
     totals["engine"] = "moves" if use_moves else "floorgraph" if use_pairs else "dnodes"
     first: SearchResult | None = None
