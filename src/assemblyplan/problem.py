@@ -365,6 +365,9 @@ class Assembly:
             tuple(self.part(n).owner(k) for n in held for k in range(len(self.part(n).pieces))),
             _held_surface([self.part(n) for n in held]),
         )
+        # what the held parts computed of their pieces holds for the pieces together (their
+        # cached values, set as the cached properties would: peeling holds parts many times)
+        fixed.__dict__["boxes"] = tuple(b for n in held for b in self.part(n).boxes)
         sub = self.subassembly(names)
         parts = (fixed, *sub.parts)
         return replace(sub, parts=parts, base=name, _index={p.name: i for i, p in enumerate(parts)})

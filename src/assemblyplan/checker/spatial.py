@@ -102,6 +102,10 @@ def _hull(points: FloatArray, vt: VerifyTolerance) -> _Hull | None:
 
 
 _AXES = np.eye(3)
+_BOX_DIRECTIONS = _AXES[::-1].copy()
+"""A box's face normals and edge directions, one per direction up to sign, in the order
+:func:`_directions` gives them (sorted)."""
+_BOX_DIRECTIONS.setflags(write=False)
 
 
 def _box_hull(points: FloatArray) -> _Hull | None:
@@ -442,6 +446,65 @@ class SpatialGeometry:
     @staticmethod
     def build(parts: Sequence[Part], vt: VerifyTolerance) -> tuple[SpatialGeometry, list[str]]:
         """The pieces of ``parts`` (flat ones dropped), and what is wrong with the input."""
+        boxes = SpatialGeometry.of_boxes(parts, vt)
+        if boxes is not None:
+            return boxes, []
+        return SpatialGeometry.of_pieces(parts, vt)
+
+    @staticmethod
+    def of_boxes(parts: Sequence[Part], vt: VerifyTolerance) -> SpatialGeometry | None:
+        """:meth:`of_pieces` at once for parts whose every piece is the 8 corners of an
+        axis-aligned box of positive volume (``None`` for any other input): a box's hull is its
+        corners, its face normals and edge directions the three axes.
+
+        Examples
+        --------
+        >>> from assemblyplan.problem import spatial_part
+        >>> parts = [spatial_part("A", boxes=[[0, 0, 0, 1, 1, 1], [1, 0, 0, 2, 1, 3]]),
+        ...          spatial_part("B", boxes=[[2, 0, 0, 3, 1, 1]])]
+        >>> geo = SpatialGeometry.of_boxes(parts, VerifyTolerance.of())
+        >>> geo.centre.tolist(), geo.start.tolist(), geo.pieces.nf.tolist()
+        ([[1.0, 0.5, 1.5], [2.5, 0.5, 0.5]], [0, 2, 3], [3, 3, 3])
+        """
+        counts = [len(part.pieces) for part in parts]
+        if not parts or min(counts) == 0:
+            return None
+        try:
+            P = np.array([pc for part in parts for pc in part.pieces], dtype=np.float64)
+        except (TypeError, ValueError):  # pieces of different shapes: not all boxes
+            return None
+        if P.shape[1:] != (8, 3) or not np.isfinite(P).all():
+            return None
+        plo, phi = P.min(axis=1), P.max(axis=1)
+        up = np.equal(P, phi[:, None, :])
+        if not (phi > plo).all() or not (up | np.equal(P, plo[:, None, :])).all():
+            return None
+        corner = up[..., 0] + 2 * up[..., 1] + 4 * up[..., 2]
+        if not (np.sort(corner, axis=1) == np.arange(8)).all():  # every corner once
+            return None
+        start = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)
+        owner = np.repeat(np.arange(len(parts)), counts)
+        lo = np.minimum.reduceat(plo, start[:-1], axis=0)
+        hi = np.maximum.reduceat(phi, start[:-1], axis=0)
+        centre = (lo + hi) / 2
+        local = P - centre[owner][:, None, :]
+        n = len(P)
+        axes = np.broadcast_to(_BOX_DIRECTIONS, (n, 3, 3))
+        three = np.full(n, 3, dtype=np.intp)
+        pieces = _Pieces(
+            local, axes, axes, np.full(n, 8, dtype=np.intp), three, three,
+            local.min(axis=1), local.max(axis=1), vt.axis_min,
+        )  # fmt: skip
+        size = np.linalg.norm(hi - lo, axis=1)
+        solids = tuple(tuple(local[start[p] : start[p + 1]]) for p in range(len(parts)))
+        return SpatialGeometry(
+            pieces, start, centre, np.where(size > 0.0, size, 1.0), lo - centre, hi - centre, solids
+        )
+
+    @staticmethod
+    def of_pieces(parts: Sequence[Part], vt: VerifyTolerance) -> tuple[SpatialGeometry, list[str]]:
+        """The pieces of ``parts`` one by one, each's hull found (flat ones dropped), and what
+        is wrong with the input."""
         problems: list[str] = []
         points: list[FloatArray] = []
         hulls: list[_Hull] = []

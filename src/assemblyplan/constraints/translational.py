@@ -124,15 +124,19 @@ class Obstacles(Sequence[Obstacle]):
             ]
         ] = []
         self._starts: list[int] = []  # where each block begins
-        self._i: list[int] = []
-        self._j: list[int] = []
+        self._runs: list[tuple[int, int, int]] = []  # (i, j, count): the parts, in order
 
     def add(self, ob: Obstacle) -> None:
         """Append one obstacle (its ``id`` must be its position)."""
         assert ob.id == len(self._items)
         self._items.append(ob)
-        self._i.append(ob.i)
-        self._j.append(ob.j)
+        self._run(ob.i, ob.j, 1)
+
+    def _run(self, i: int, j: int, count: int) -> None:
+        if self._runs and self._runs[-1][:2] == (i, j):
+            self._runs[-1] = (i, j, self._runs[-1][2] + count)
+        else:
+            self._runs.append((i, j, count))
 
     def add_boxes(
         self,
@@ -150,8 +154,7 @@ class Obstacles(Sequence[Obstacle]):
         self._starts.append(n0)
         self._blocks.append((n0, i, j, normals, offsets, rows, rhs))
         self._items.extend([None] * count)
-        self._i.extend([i] * count)
-        self._j.extend([j] * count)
+        self._run(i, j, count)
 
     def __len__(self) -> int:
         return len(self._items)
@@ -184,7 +187,10 @@ class Obstacles(Sequence[Obstacle]):
 
     def pairs(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """The parts ``i`` and ``j`` of every obstacle, as two arrays (no obstacle is made)."""
-        return np.array(self._i, dtype=np.intp), np.array(self._j, dtype=np.intp)
+        if not self._runs:
+            return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
+        i, j, count = np.array(self._runs, dtype=np.intp).T
+        return np.repeat(i, count), np.repeat(j, count)
 
 
 @dataclass(frozen=True, eq=False)

@@ -94,10 +94,12 @@ typedef struct {
     int64_t *cpair; /* (cap,), -1 empty */
     double *cvals;  /* (cap, ndir) faces */
     size_t ccap, clen;
-    /* on a lattice with few cells: a dense table of the faces, per pair a grid of offsets */
+    /* on a lattice with few cells: a dense table, per pair a grid of offsets, of where each
+       offset's faces are (1 + their row, 0: not yet computed; four bytes a cell, so a small
+       search touches few pages of it), and the faces in rows of ndir in the order computed */
     int64_t *cell_base, *stride; /* per pair; per pair and axis */
-    double *dense;               /* (cells, ndir) */
-    unsigned char *filled;       /* (cells,) */
+    int32_t *dense;              /* (cells,) */
+    Vec rows;                    /* doubles, ndir per row */
 } Frame;
 
 typedef struct {
@@ -228,12 +230,14 @@ static int pair_distances(Frame *s, Py_ssize_t p, const double *y, double *out) 
         int64_t at = s->cell_base[p];
         for (int c = 0; c < D; c++)
             at += ((int64_t)key[c] - (int64_t)s->low[p * D + c]) * s->stride[p * D + c];
-        double *cell = s->dense + at * nd;
-        if (!s->filled[at]) {
-            faces_direct(s, p, key, cell);
-            s->filled[at] = 1;
+        if (!s->dense[at]) {
+            size_t row = s->rows.len / nd;
+            if (row >= INT32_MAX || vec_reserve(&s->rows, (row + 1) * nd) < 0) return -1;
+            faces_direct(s, p, key, (double *)s->rows.data + row * nd);
+            s->rows.len += nd;
+            s->dense[at] = (int32_t)(row + 1);
         }
-        f = cell;
+        f = (const double *)s->rows.data + (size_t)(s->dense[at] - 1) * nd;
     } else if (s->ccap) {
         uint64_t hsh = hash_doubles(key, D, (uint64_t)p);
         size_t at = hsh & (s->ccap - 1);
@@ -912,7 +916,7 @@ static void frame_dealloc(Frame *s) {
     free(s->cell_base);
     free(s->stride);
     free(s->dense);
-    free(s->filled);
+    vec_free(&s->rows);
     Py_TYPE(s)->tp_free((PyObject *)s);
 }
 
@@ -966,9 +970,9 @@ static int frame_setup(Frame *s) {
             total += size;
         }
         if (total <= DENSE_LIMIT) {
-            s->dense = malloc((total * s->ndir + 1) * sizeof(double));
-            s->filled = calloc(total + 1, 1);
-            if (!s->dense || !s->filled) return -1;
+            s->dense = calloc(total + 1, sizeof(int32_t));
+            s->rows.size = sizeof(double);
+            if (!s->dense) return -1;
             return 0;
         }
     }

@@ -255,11 +255,16 @@ def search_frame(system: TranslationalSystem, what: str = "the move search") -> 
         lattice = _lattice(system, boxes)
         unit = _unit(system, lattice)
         eps = 0.0 if lattice is not None else system.tol.length / unit
-        order = np.lexsort((boxes.j, boxes.i))
-        lo, hi = boxes.lo[order] / unit, boxes.hi[order] / unit
+        key = boxes.i.astype(np.int64) * len(system.names) + boxes.j
+        if (np.diff(key) >= 0).all():  # in pair order already (as compiled)
+            lo, hi, i, j = boxes.lo / unit, boxes.hi / unit, boxes.i, boxes.j
+        else:
+            order = np.argsort(key, kind="stable")
+            lo, hi = boxes.lo[order] / unit, boxes.hi[order] / unit
+            i, j = boxes.i[order], boxes.j[order]
         if lattice is not None:
             lo, hi = np.round(lo), np.round(hi)
-        i, j = boxes.i[order].astype(np.int64), boxes.j[order].astype(np.int64)
+        i, j = i.astype(np.int64), j.astype(np.int64)
         new = np.ones(len(i), dtype=bool)
         new[1:] = (i[1:] != i[:-1]) | (j[1:] != j[:-1])
         pstart = new.nonzero()[0].astype(np.int64)
