@@ -70,6 +70,7 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -95,6 +96,8 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 SWEEP_BATCH = 1 << 15
 """Pairs of queued straight-line motions swept at once (bounds the memory of a large plan)."""
+PAIRS_CACHED = 128
+"""Nodes of at most this many parts share their arrays of pairs of parts."""
 
 
 @dataclass(frozen=True)
@@ -226,6 +229,23 @@ def clear_time(
                 return math.inf, (labels[a], labels[b])
             worst = max(worst, best)
     return worst, None
+
+
+@functools.lru_cache(maxsize=64)
+def _small_pairs(k: int) -> tuple[IntArray, IntArray]:
+    a, b = (x.astype(np.intp) for x in np.triu_indices(k, 1))
+    a.setflags(write=False)
+    b.setflags(write=False)
+    return a, b
+
+
+def _pairs(k: int) -> tuple[IntArray, IntArray]:
+    """Every pair ``a < b`` of ``k`` items, as two arrays (read-only; made once for small
+    ``k``)."""
+    if k <= PAIRS_CACHED:
+        return _small_pairs(k)
+    a, b = np.triu_indices(k, 1)
+    return a.astype(np.intp), b.astype(np.intp)
 
 
 @dataclass
@@ -552,7 +572,7 @@ def _node(
                 )
             )
 
-    a, b = (x.astype(np.intp) for x in np.triu_indices(k, 1))
+    a, b = _pairs(k)
     if len(path) == 1:
         r = path[0][a] - path[0][b]
         _sweep(run, name, "waypoint 0", idx, parts, a, b, r, r)
