@@ -148,3 +148,67 @@ def test_a_cell_budget_leaves_the_rest_undecided(cells: int) -> None:
     result = plan(asm, budget_cells=cells, peeling=False, decoupling=False)
     assert result.verdict == ("disassemblable" if cells >= 48 else "unknown")
     assert result.verified == (cells >= 10)  # a plan tree from the first separation on
+
+
+# -- sub-problems derived from the whole (constraints/translational.py, restrict) ------------
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_derived_subsystem_is_the_compiled_one(seed: int) -> None:
+    """The subassembly's system derived from the whole equals its own compilation, in user
+    units (the derived one keeps the whole's frame), and the move search finds the same path."""
+    from dataclasses import replace
+
+    from assemblyplan.constraints.translational import restrict
+
+    rng = np.random.default_rng(seed)
+    asm = _random_stack(seed)
+    whole = compile_translational(asm)
+    names = list(asm.names)
+    parts = sorted(rng.choice(len(names), size=int(rng.integers(2, len(names) + 1)), replace=False))
+    base = int(rng.choice(parts))
+    offsets = {names[i]: tuple(rng.integers(-1, 2, size=3).tolist()) for i in parts}
+    derived = restrict(whole, parts, base, offsets)
+    assert derived is not None
+    sub = replace(asm.subassembly([names[i] for i in parts]), base=names[base])
+    compiled = compile_translational(sub, offsets)
+    assert (derived.names, derived.base, derived.columns, derived.d) == (
+        compiled.names, compiled.base, compiled.columns, compiled.d,
+    )  # fmt: skip
+    s, c = derived.scale, compiled.scale
+    assert np.allclose(derived.start * s, compiled.start * c, rtol=0, atol=1e-12)
+    assert np.allclose(derived.fixed * s, compiled.fixed * c, rtol=0, atol=1e-12)
+    assert len(derived.obstacles) == len(compiled.obstacles)
+    for got, want in zip(derived.obstacles, compiled.obstacles, strict=True):
+        assert (got.i, got.j, got.piece_i, got.piece_j) == (
+            want.i,
+            want.j,
+            want.piece_i,
+            want.piece_j,
+        )
+        assert np.array_equal(got.normals, want.normals) and np.array_equal(got.rows, want.rows)
+        assert np.allclose(got.offsets * s, want.offsets * c, rtol=0, atol=1e-12)
+        assert np.allclose(got.rhs * s, want.rhs * c, rtol=0, atol=1e-12)
+    assert derived.boxes is not None and compiled.boxes is not None
+    for x, y in zip(derived.boxes, compiled.boxes, strict=True):
+        assert np.allclose(x * s, y * c, rtol=0, atol=1e-12)
+    a, b = search_moves(derived), search_moves(compiled)
+    assert a.verdict == b.verdict
+    assert len(a.path) == len(b.path)
+    for p, q in zip(a.path, b.path, strict=True):
+        assert np.allclose(derived.offsets(p), compiled.offsets(q), rtol=0, atol=1e-9)
+
+
+def test_only_systems_of_boxes_are_derived() -> None:
+    from assemblyplan.constraints.translational import restrict
+    from assemblyplan.overlap import Overlap
+
+    asm = _random_stack(0)
+    tilted = spatial_part("wedge", [[[0, 0, 9], [2, 0, 9], [0, 2, 9], [0, 0, 11]]])
+    mixed = make_assembly("mixed", 3, [*asm.parts, tilted])
+    assert restrict(compile_translational(mixed), [0, 1], 0) is None
+    from dataclasses import replace
+
+    allowed = replace(asm, overlap=Overlap(0.01))
+    assert restrict(compile_translational(allowed), [0, 1], 0) is None
+    assert restrict(compile_translational(asm), [0, 1], 0) is not None

@@ -42,7 +42,7 @@ from assemblyplan.budget import Budget
 from assemblyplan.constraints.local import LocalObstacles, PairTrees
 from assemblyplan.geometry.bvh import BoxTree
 from assemblyplan.geometry.obstacles import box_obstacle, obstacle_halfspaces
-from assemblyplan.problem import Assembly
+from assemblyplan.problem import Assembly, Part
 from assemblyplan.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 __all__ = [
@@ -52,6 +52,7 @@ __all__ = [
     "TranslationalSystem",
     "compile_translational",
     "normalisation",
+    "restrict",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -184,6 +185,17 @@ class Obstacles(Sequence[Obstacle]):
     def __iter__(self) -> Iterator[Obstacle]:
         for t, ob in enumerate(self._items):
             yield self[t] if ob is None else ob
+
+    def box_blocks(self) -> Iterator[tuple[int, int, int, FloatArray, FloatArray]]:
+        """The blocks of pairs of box unions, in order: first obstacle, parts ``i, j``, facet
+        normals and offsets ``(na, nb, f)`` (obstacles added one by one are not in them, see
+        :meth:`all_boxes`)."""
+        for n0, i, j, N, cf, _, _ in self._blocks:
+            yield n0, i, j, N, cf
+
+    def all_boxes(self) -> bool:
+        """Whether every obstacle is in a block of a pair of box unions."""
+        return sum(cf.shape[0] * cf.shape[1] for _, _, _, _, cf, _, _ in self._blocks) == len(self)
 
     def pairs(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """The parts ``i`` and ``j`` of every obstacle, as two arrays (no obstacle is made)."""
@@ -327,7 +339,7 @@ def compile_translational(
             columns[idx] = D * len(columns)
     d = D * (k - 1)
     centre, scale = normalisation(assembly)
-    pieces = [[(p - centre) / scale for p in part.pieces] for part in assembly.parts]
+    pieces = _Normalised(assembly.parts, centre, scale)
     off = np.zeros((k, D))
     for name, v in (offsets or {}).items():
         off[assembly.index(name)] = np.asarray(v, dtype=np.float64) / scale
@@ -335,17 +347,14 @@ def compile_translational(
     for part, c in columns.items():
         start[c : c + D] = off[part]
     fixed = off[base].copy()
-    boxes = [
-        [None if bx is None else ((bx[0] - centre) / scale, (bx[1] - centre) / scale) for bx in p]
-        for p in (part.boxes for part in assembly.parts)
-    ]
+    boxes = [part.boxes for part in assembly.parts]  # user units: only read for None here
     overlap = assembly.overlap.nonzero
     obstacles = Obstacles()
     box_lo: list[FloatArray] = []
     box_hi: list[FloatArray] = []
     all_boxes = all(bx is not None for p in boxes for bx in p)
     if local is None:  # meshes, or many pairs of pieces, that are not all boxes
-        counts = np.array([len(p) for p in pieces], dtype=np.int64)
+        counts = np.array([len(p.pieces) for p in assembly.parts], dtype=np.int64)
         many = int((counts.sum() ** 2 - (counts**2).sum()) // 2)  # pairs of pieces of two parts
         meshes = any(part.surface is not None for part in assembly.parts)
         local = not all_boxes and (meshes or many > LOCAL_PAIRS)
@@ -388,7 +397,7 @@ def compile_translational(
 
     lazy = None
     if local:
-        trees = [BoxTree.of(*_piece_boxes(p)) for p in pieces]
+        trees = [BoxTree.of(*_piece_boxes(p)) for p in pieces.all()]
         lazy = LocalObstacles(
             [
                 PairTrees(i, j, trees[i], trees[j], columns.get(i), columns.get(j))
@@ -397,13 +406,13 @@ def compile_translational(
             ],
             fixed,
             build,
-            pieces,
+            pieces.all(),
             eps_of,
             normals_of,
         )
     eager = () if lazy is not None else ((i, j) for i in range(k) for j in range(i + 1, k))
     boxed = [all(bx is not None for bx in p) for p in boxes]
-    table = _BoxTable.of(boxes, boxed, D) if lazy is None and any(boxed) else None
+    table = _BoxTable.of(boxes, boxed, D, centre, scale) if lazy is None and any(boxed) else None
     N_box, _ = box_obstacle((np.zeros(D), np.ones(D)), (np.zeros(D), np.ones(D)))
     # the pairs of box parts, in the order of the loop below, many at a time
     blocks = iter(()) if table is None else table.all_pairs(k, boxed, budget)
@@ -427,8 +436,8 @@ def compile_translational(
             box_lo.append(klo.reshape(-1, D))
             box_hi.append(khi.reshape(-1, D))
             continue
-        for a in range(len(pieces[i])):
-            for b in range(len(pieces[j])):
+        for a in range(len(assembly.parts[i].pieces)):
+            for b in range(len(assembly.parts[j].pieces)):
                 build(i, j, a, b)
     box_table = None
     if all_boxes and lazy is None:
@@ -456,6 +465,87 @@ def compile_translational(
     )
 
 
+def restrict(
+    system: TranslationalSystem,
+    parts: Sequence[int],
+    base: int,
+    offsets: Mapping[str, Sequence[float]] | None = None,
+) -> TranslationalSystem | None:
+    """The system of the subassembly of some parts, derived from the system of the whole
+    without compiling, when every obstacle is a box (``None`` otherwise).
+
+    A pair's obstacles do not depend on the other parts, and offsets are measured from the
+    input placement, so the subassembly's obstacles are its pairs' obstacles in the whole, in
+    the same order as its own compilation makes them; only the columns of the compound space,
+    the base's fixed offset folded into the right-hand sides, and the start change. The
+    derived system keeps the frame of the whole (its centre and unit of length,
+    :func:`normalisation`), so its coordinates are those of the whole; an overlap allowance
+    or obstacles built locally are not derived (the allowance is per pair of pieces; a local
+    system has not built them all).
+
+    Parameters
+    ----------
+    system : TranslationalSystem
+    parts : sequence of int
+        The subassembly's parts, ascending (the input order, as
+        :meth:`~assemblyplan.problem.Assembly.subassembly` keeps it).
+    base : int
+        Its fixed part (one of ``parts``).
+    offsets : mapping of part name to offset, or None
+        Where its parts are now (user units; missing parts at 0).
+
+    Examples
+    --------
+    >>> from assemblyplan.problem import make_assembly, spatial_part
+    >>> row = [spatial_part(n, boxes=[[i, 0, 0, i + 1, 1, 1]]) for i, n in enumerate("ABCD")]
+    >>> whole = compile_translational(make_assembly("row", 3, row))
+    >>> sub = restrict(whole, [1, 3], 1, {"B": (0, 0, 2)})
+    >>> sub.names, sub.base, len(sub.obstacles), sub.offsets(sub.start).tolist()
+    (('B', 'D'), 0, 1, [[0.0, 0.0, 2.0], [0.0, 0.0, 0.0]])
+    """
+    obs = system.obstacles
+    if system.boxes is None or system.overlap or system.local is not None or not obs.all_boxes():
+        return None
+    D, scale = system.dimension, system.scale
+    new = {old: t for t, old in enumerate(parts)}
+    k = len(parts)
+    b = new[base]
+    columns = {t: D * c for c, t in enumerate(t for t in range(k) if t != b)}
+    d = D * (k - 1)
+    off = np.zeros((k, D))
+    for name, v in (offsets or {}).items():
+        off[new[system.names.index(name)]] = np.asarray(v, dtype=np.float64) / scale
+    start = np.zeros(d)
+    for t, c in columns.items():
+        start[c : c + D] = off[t]
+    fixed = off[b].copy()
+    out = Obstacles()
+    keep: list[NDArray[np.intp]] = []
+    lo_all, hi_all = system.boxes
+    for n0, i, j, N, cf in obs.box_blocks():
+        if i not in new or j not in new:
+            continue
+        ni, nj = new[i], new[j]
+        shift = np.zeros(D)
+        if ni not in columns:
+            shift -= fixed
+        if nj not in columns:
+            shift += fixed
+        rhs = cf + (N @ shift) if shift.any() else cf
+        rhs.setflags(write=False)
+        rows = functools.partial(_pair_rows, N, ni, nj, columns, d, D)
+        out.add_boxes(ni, nj, N, cf, rows, rhs)
+        keep.append(np.arange(n0, n0 + cf.shape[0] * cf.shape[1], dtype=np.intp))
+    at = np.concatenate(keep) if keep else np.zeros(0, dtype=np.intp)
+    lo, hi = lo_all[at], hi_all[at]
+    for arr in (lo, hi, start):
+        arr.setflags(write=False)
+    return TranslationalSystem(
+        tuple(system.names[i] for i in parts), b, D, columns, d, out, start, fixed, scale,
+        (lo, hi), system.tol, False, None,
+    )  # fmt: skip
+
+
 @dataclass(frozen=True)
 class _BoxTable:
     """The boxes of every part that is a union of boxes, stacked: ``lo``, ``hi`` of shape
@@ -470,12 +560,17 @@ class _BoxTable:
         boxes: Sequence[Sequence[tuple[FloatArray, FloatArray] | None]],
         boxed: Sequence[bool],
         D: int,
+        centre: FloatArray,
+        scale: float,
     ) -> _BoxTable:
+        """The boxes (user units) of the parts ``boxed``, normalised: ``(x - centre) / scale``."""
         corners = [bx for p, ok in zip(boxes, boxed, strict=True) if ok for bx in p]
         counts = [len(p) if ok else 0 for p, ok in zip(boxes, boxed, strict=True)]
         lo = np.array([c[0] for c in corners], dtype=np.float64).reshape(-1, D)  # type: ignore[index]
         hi = np.array([c[1] for c in corners], dtype=np.float64).reshape(-1, D)  # type: ignore[index]
-        return _BoxTable(lo, hi, (0, *itertools.accumulate(counts)))
+        return _BoxTable(
+            (lo - centre) / scale, (hi - centre) / scale, (0, *itertools.accumulate(counts))
+        )
 
     def all_pairs(
         self, k: int, boxed: Sequence[bool], budget: Budget | None
@@ -524,6 +619,37 @@ class _BoxTable:
                         cf[block].reshape(*shape, 2 * D),
                     )
                 done = upto
+
+
+class _Normalised(Sequence[list[FloatArray]]):
+    """Each part's pieces in normalised coordinates, ``(p - centre) / scale``, made when first
+    read (a pair of box parts never reads them)."""
+
+    def __init__(self, parts: Sequence[Part], centre: FloatArray, scale: float) -> None:
+        self._parts, self._centre, self._scale = parts, centre, scale
+        self._made: dict[int, list[FloatArray]] = {}
+
+    def __len__(self) -> int:
+        return len(self._parts)
+
+    @overload
+    def __getitem__(self, index: int) -> list[FloatArray]: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[list[FloatArray]]: ...
+
+    def __getitem__(self, index: int | slice) -> list[FloatArray] | list[list[FloatArray]]:
+        if isinstance(index, slice):
+            return [self[t] for t in range(*index.indices(len(self)))]
+        made = self._made.get(index)
+        if made is None:
+            part = self._parts[index]
+            made = self._made[index] = [(p - self._centre) / self._scale for p in part.pieces]
+        return made
+
+    def all(self) -> list[list[FloatArray]]:
+        """Every part's pieces."""
+        return [self[t] for t in range(len(self))]
 
 
 def _piece_boxes(pieces: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray]:

@@ -69,6 +69,9 @@ class Problem:
 
     timing: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
     """Seconds spent compiling (``"compile"``), shared with every sub-problem."""
+    parent: Problem | None = field(default=None, repr=False, compare=False)
+    """The problem this is a sub-problem of (:meth:`sub`): when its constraints are compiled
+    and all boxes, this one's are derived from them instead of compiled again."""
 
     _compiled: dict[str, Any] = field(default_factory=dict, init=False, repr=False)
 
@@ -80,11 +83,28 @@ class Problem:
 
             t = time.perf_counter()
             try:
-                system = compile_translational(self.assembly, self.offsets, self.tol, budget)
+                system = self._derived() or compile_translational(
+                    self.assembly, self.offsets, self.tol, budget
+                )
             finally:
                 self._timed(t)
             self._compiled["translational"] = system
         return self._compiled["translational"]
+
+    def _derived(self) -> TranslationalSystem | None:
+        """This sub-problem's constraints from its parent's, if they are compiled already and
+        all boxes, and the tolerance is the parent's
+        (:func:`~assemblyplan.constraints.translational.restrict`)."""
+        parent = self.parent
+        if parent is None or parent.tol != self.tol or "translational" not in parent._compiled:
+            return None
+        from assemblyplan.constraints.translational import restrict
+
+        whole = parent.assembly
+        parts = [whole.index(n) for n in self.assembly.names]
+        return restrict(
+            parent._compiled["translational"], parts, whole.index(self.assembly.base), self.offsets
+        )
 
     def mhanded(self, budget: Budget | None = None) -> MHandedSystem:
         """The m-handed direction constraints (paper §4.2), compiled on first use."""
@@ -114,7 +134,7 @@ class Problem:
             from dataclasses import replace
 
             sub = replace(sub, base=base)
-        return Problem(sub, self.tol, self.check, offsets, self.timing)
+        return Problem(sub, self.tol, self.check, offsets, self.timing, self)
 
     def with_assembly(self, assembly: Assembly) -> Problem:
         """The same tolerance and check for another assembly."""
