@@ -102,7 +102,7 @@ def _clean_ring(raw: Any, what: str) -> FloatArray:
     ring = ring[keep]
     if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
         ring = ring[:-1]
-    if len(np.unique(ring, axis=0)) < 3:
+    if len({tuple(v) for v in ring.tolist()}) < 3:  # (np.unique by rows imports numpy.ma)
         raise ValueError(f"{what} has fewer than three distinct vertices")
     return ring
 

@@ -39,12 +39,10 @@ from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners.base import Problem
 from assemblyplan.planners.disassembly import Disassembly, joined, rank
-from assemblyplan.planners.floorgraph import search_pairs
 from assemblyplan.planners.groups import velocity_groups
 from assemblyplan.planners.move_tree import disassemble_moves, in_one_frame
 from assemblyplan.planners.moves import is_orthogonal, search_moves
-from assemblyplan.planners.shortcut import shortcut_path
-from assemblyplan.planners.translational import SearchResult, search
+from assemblyplan.planners.search_result import SearchResult
 from assemblyplan.plans import PlanNode
 from assemblyplan.tolerance import Tolerance
 
@@ -174,6 +172,10 @@ def disassemble(
         out.stats["seconds"] = time.perf_counter() - t0
         return out
     use_pairs = not use_moves and engine != "facets" and system.boxes is not None
+    if not use_moves:  # the D-node searches and their LPs, imported when they are needed
+        from assemblyplan.planners.floorgraph import search_pairs
+        from assemblyplan.planners.shortcut import shortcut_path
+        from assemblyplan.planners.translational import search
     totals["engine"] = "moves" if use_moves else "floorgraph" if use_pairs else "dnodes"
     first: SearchResult | None = None
     while len(tried) < max_separations:

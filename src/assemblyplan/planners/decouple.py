@@ -45,7 +45,6 @@ from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners.components import components
 from assemblyplan.planners.moves import contact_pairs
-from assemblyplan.planners.translational import reduced_start_pairs
 from assemblyplan.plans import PlanNode, Vector
 from assemblyplan.problem import Assembly
 
@@ -70,6 +69,8 @@ def interaction_graph(
     if engine == "moves":
         pairs: list[tuple[int, int]] | None = contact_pairs(system)
     else:
+        from assemblyplan.planners.translational import reduced_start_pairs  # LPs: when needed
+
         pairs = _floorgraph_start(system, budget) if system.boxes is not None else None
         if pairs is None:
             pairs = reduced_start_pairs(system, budget=budget)

@@ -4,7 +4,7 @@ why (:class:`Disassembly`), and how the findings of a separation's groups join.
 Examples
 --------
 >>> from assemblyplan.planners.disassembly import Disassembly, joined
->>> from assemblyplan.planners.translational import SearchResult
+>>> from assemblyplan.planners.search_result import SearchResult
 >>> from assemblyplan.plans import PlanNode
 >>> o = (0.0, 0.0)
 >>> stuck = Disassembly(PlanNode(("A", "B"), ({"A": o, "B": o},)), [("A", "B")],
@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from assemblyplan.planners.translational import SearchResult
+from assemblyplan.planners.search_result import SearchResult
 from assemblyplan.plans import PlanNode
 
 __all__ = ["Disassembly", "joined", "rank"]

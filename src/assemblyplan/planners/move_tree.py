@@ -50,7 +50,7 @@ from assemblyplan.planners.moves import (
     search_frame,
     start_steps,
 )
-from assemblyplan.planners.translational import SearchResult
+from assemblyplan.planners.search_result import SearchResult
 from assemblyplan.plans import PlanNode
 
 if TYPE_CHECKING:

@@ -92,7 +92,7 @@ from numpy.typing import NDArray
 from assemblyplan.budget import Budget, Exhausted
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners import movekernel
-from assemblyplan.planners.translational import SearchResult
+from assemblyplan.planners.search_result import SearchResult
 
 __all__ = [
     "BudgetTick",

@@ -40,7 +40,6 @@ import heapq
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -56,6 +55,7 @@ from assemblyplan.constraints.cells import (
 from assemblyplan.constraints.local import LocalObstacles
 from assemblyplan.constraints.translational import Obstacle, TranslationalSystem
 from assemblyplan.lp.highs import HighsBackend
+from assemblyplan.planners.search_result import SearchResult
 
 __all__ = [
     "SearchResult",
@@ -163,37 +163,6 @@ def walk(
                     return done
                 queue.push(succ, depth + 1)
     return None
-
-
-@dataclass
-class SearchResult:
-    """Outcome of :func:`search`.
-
-    Attributes
-    ----------
-    verdict : str
-        ``"disassemblable"``, ``"interlocked"`` (exhaustive) or ``"unknown"``.
-    path : list of (d,) float arrays
-        Waypoints (normalised configurations) from the start to a point of the unbounded cell.
-    direction : (d,) float array or None
-        The unbounded direction of the last cell.
-    stats : dict
-        ``nodes`` (D-nodes visited), ``utests``, ``lp_calls``, ``frontier``, ``seconds``,
-        ``start_active`` (obstacles active in the reduced start node) and ``obstacles``;
-        ``undecided`` when an LP was left undecided.
-    reason : str or None
-        Why the verdict is ``"unknown"`` (a :class:`assemblyplan.budget.Reason` value).
-    certificate : dict or None
-        Evidence for ``"interlocked"`` that the verifier re-checks without the planners,
-        where the search can give one (the group-move search: its closed set).
-    """
-
-    verdict: str
-    path: list[FloatArray] = field(default_factory=list)
-    direction: FloatArray | None = None
-    stats: dict[str, Any] = field(default_factory=dict)
-    reason: str | None = None
-    certificate: dict[str, Any] | None = None
 
 
 def _satisfied_facets(ob: Obstacle, x: FloatArray, slack: float) -> list[int]:
