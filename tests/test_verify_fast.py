@@ -90,3 +90,36 @@ def test_pieces_that_are_not_boxes_take_the_general_way() -> None:
         parts = [Part("A", 3, (cube,)), Part("B", 3, (piece + np.array([2.0, 0.0, 0.0]),))]
         assert SpatialGeometry.of_boxes(parts, vt) is None
     assert SpatialGeometry.of_boxes([Part("A", 3, (cube,)), Part("B", 3, (cube + 2,))], vt)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_pieces_set_aside_by_the_parts_boxes_never_penetrate(seed: int) -> None:
+    """The penetration of pairs of parts equals the deepest over every pair of their pieces
+    (none set aside), on random unions of boxes moved at random."""
+    rng = np.random.default_rng(seed)
+    parts = []
+    for n in range(4):
+        lo = rng.integers(-3, 3, size=(int(rng.integers(1, 7)), 3)).astype(float)
+        hi = lo + rng.integers(1, 3, size=lo.shape)
+        parts.append(spatial_part(f"P{n}", boxes=np.hstack([lo, hi]).tolist()))
+    vt = VerifyTolerance.of()
+    geo = SpatialGeometry.of_boxes(parts, vt)
+    assert geo is not None
+    pi, pj = (x.astype(np.intp) for x in np.triu_indices(4, 1))
+    pi, pj = np.tile(pi, 20), np.tile(pj, 20)
+    r0 = rng.uniform(-4, 4, size=(len(pi), 3))
+    r1 = r0 + rng.uniform(-3, 3, size=r0.shape) * rng.integers(0, 2, size=r0.shape)
+    got = geo.penetration(pi, pj, r0, r1, 1e-9)
+    want = np.full(len(pi), -np.inf)
+    for p in range(len(pi)):
+        shift = geo.centre[pi[p]] - geo.centre[pj[p]]
+        a = np.arange(geo.start[pi[p]], geo.start[pi[p] + 1])
+        b = np.arange(geo.start[pj[p]], geo.start[pj[p] + 1])
+        aa, bb = np.repeat(a, len(b)), np.tile(b, len(a))
+        d = geo.pieces.depths(aa, bb, np.tile(r0[p] + shift, (len(aa), 1)),
+                              np.tile(r1[p] + shift, (len(aa), 1)), -np.inf)  # fmt: skip
+        want[p] = d.max()
+    hit = want > 1e-9
+    assert hit.sum() >= 10 and (~hit).sum() >= 10
+    assert np.allclose(got[hit], want[hit], rtol=0, atol=1e-12)
+    assert np.all(got[~hit] <= 1e-9)

@@ -147,6 +147,15 @@ def _scatter(
     return out, count
 
 
+def _ranges(first: IntArray, count: IntArray) -> tuple[IntArray, IntArray]:
+    """``range(first[p], first[p] + count[p])`` for every ``p``, one after the other: which
+    ``p`` each entry belongs to, and the entries."""
+    total = int(count.sum())
+    owner = np.repeat(np.arange(len(count)), count)
+    within = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
+    return owner, (np.asarray(first)[owner] + within).astype(np.intp)
+
+
 def _stack(rows: Sequence[FloatArray]) -> FloatArray:
     """``(m_i, 3)`` arrays one below the other, ``(sum m_i, 3)``."""
     return np.concatenate([np.zeros((0, 3)), *rows]).reshape(-1, 3)
@@ -608,16 +617,39 @@ class SpatialGeometry:
         out: FloatArray,
     ) -> None:
         """:meth:`penetration` for the pairs ``near`` (whose part boxes meet), into ``out``
-        (offsets already in the frame of ``pj``, ``tol`` one number per pair)."""
+        (offsets already in the frame of ``pj``, ``tol`` one number per pair).
+
+        The pieces of one part whose boxes (swept) do not meet the other part's box are set
+        aside first (a pair of pieces that meets meets both parts' boxes), then every piece left
+        of one part against every piece left of the other is screened by their boxes.
+        """
+        P = len(near)
         first_i, first_j = self.start[pi[near]], self.start[pj[near]]
         ci = self.start[pi[near] + 1] - first_i
         cj = self.start[pj[near] + 1] - first_j
-        sizes = ci * cj  # every piece of one part against every piece of the other
-        pair = np.repeat(near, sizes)
-        offset = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
-        cjr = np.repeat(cj, sizes)
-        a = np.repeat(first_i, sizes) + offset // cjr
-        b = np.repeat(first_j, sizes) + offset % cjr
+        lo, hi = self.pieces.lo, self.pieces.hi
+        # pieces of part i (swept) near part j's box, and of part j near part i's (swept)
+        at_i, a_all = _ranges(first_i, ci)
+        q = near[at_i]
+        lim = tol[q][:, None]
+        a_ok = np.all(lo[a_all] + rlo[q] < self.lhi[pj[q]] - lim, axis=1) & np.all(
+            hi[a_all] + rhi[q] > self.llo[pj[q]] + lim, axis=1
+        )
+        at_j, b_all = _ranges(first_j, cj)
+        q = near[at_j]
+        lim = tol[q][:, None]
+        b_ok = np.all(lo[b_all] < self.lhi[pi[q]] + rhi[q] - lim, axis=1) & np.all(
+            hi[b_all] > self.llo[pi[q]] + rlo[q] + lim, axis=1
+        )
+        A, B = a_all[a_ok], b_all[b_ok]
+        ca = np.bincount(at_i[a_ok], minlength=P)
+        cb = np.bincount(at_j[b_ok], minlength=P)
+        sizes = ca * cb  # every piece left of one part against every piece left of the other
+        local, offset = _ranges(np.zeros(P, dtype=np.intp), sizes)
+        pair = near[local]
+        cbr = cb[local]
+        a = A[(np.cumsum(ca) - ca)[local] + offset // cbr]
+        b = B[(np.cumsum(cb) - cb)[local] + offset % cbr]
         lim = tol[pair][:, None]
         keep = np.flatnonzero(
             np.all(self.pieces.lo[a] + rlo[pair] < self.pieces.hi[b] - lim, axis=1)
