@@ -674,6 +674,8 @@ static int search_init(Search *s, Frame *f, int base, const word *active) {
 /* ---------------------------------------------------------------------------------------- */
 /* the search */
 
+static PyObject *members_of(const word *m, int k);
+
 /* Expand configuration q; 1: an accepted separation (its e and group in *e_out, g_out), 0:
  * done, -1: failure (a Python exception is set). */
 static int expand(Search *s, int64_t q, PyObject *accept, int *rejected, int *e_out, word *g_out) {
@@ -715,18 +717,8 @@ static int expand(Search *s, int64_t q, PyObject *accept, int *rejected, int *e_
             if (reach == INF) { /* the group escapes */
                 int ok = 1;
                 if (accept != Py_None) {
-                    PyObject *members = PyList_New(0);
+                    PyObject *members = members_of(g, k);
                     if (!members) return -1;
-                    for (int i = 0; i < k; i++) {
-                        if (!bit(g, i)) continue;
-                        PyObject *v = PyLong_FromLong(i);
-                        if (!v || PyList_Append(members, v) < 0) {
-                            Py_XDECREF(v);
-                            Py_DECREF(members);
-                            return -1;
-                        }
-                        Py_DECREF(v);
-                    }
                     PyObject *r = PyObject_CallFunction(accept, "Oi", members, e);
                     Py_DECREF(members);
                     if (!r) return -1;
