@@ -7,6 +7,9 @@ the parts of equal velocity form groups that come apart. Each group of more than
 then a new assembly in its current (displaced) placement and is solved the same way, unless
 the assembly's ``groups`` allow its parts to stay together.
 
+An orthogonal assembly on a lattice is taken apart in one compiled frame instead
+(:mod:`assemblyplan.planners.move_tree`: the same recursion, nothing compiled per group).
+
 A group proved interlocked where it was left is a proof that no complete disassembly exists
 (removing parts only removes obstacles, and every motion of the group among the others is a
 motion of the group alone): the search stops there, with the verdict ``partial``, and does not
