@@ -212,3 +212,40 @@ def test_only_systems_of_boxes_are_derived() -> None:
     allowed = replace(asm, overlap=Overlap(0.01))
     assert restrict(compile_translational(allowed), [0, 1], 0) is None
     assert restrict(compile_translational(asm), [0, 1], 0) is not None
+
+
+class _Interrupt(Budget):
+    """A budget whose check raises KeyboardInterrupt at its ``after``-th call: Ctrl-C as the
+    compiled tree sees it (Python raises it in the tick between chunks of configurations)."""
+
+    def __init__(self, after: int) -> None:
+        super().__init__()
+        self.after, self.calls = after, 0
+
+    def check(self) -> None:
+        self.calls += 1
+        if self.calls >= self.after:
+            raise KeyboardInterrupt
+        super().check()
+
+
+@pytest.mark.parametrize("after", [1, 3, 6])
+def test_ctrl_c_in_the_tree_reaches_the_caller_and_the_frame_stays_sound(after: int) -> None:
+    asm = load(str(VOXEL / "cage-8p-6m.json"))
+    system = compile_translational(asm)
+    with pytest.raises(KeyboardInterrupt):
+        disassemble_moves(system, budget=_Interrupt(after))
+    again = disassemble_moves(system)  # the same compiled frame, searched again
+    assert again.stuck == [] and again.stats["nodes"] == 48
+
+
+def test_a_time_limit_gone_at_the_start_answers_unknown_with_its_reason() -> None:
+    import time
+
+    asm = load(str(VOXEL / "cage-8p-16m.json"))
+    budget = Budget(time_limit=0.001)
+    system = compile_translational(asm)
+    time.sleep(0.002)
+    out = disassemble_moves(system, budget=budget)
+    assert out.root.verdict == "unknown" and out.reason == "time_limit"
+    assert out.undecided == [asm.names] and out.stats["nodes"] == 0
