@@ -375,15 +375,17 @@ def _parse(
             f"{name}: unknown parts {', '.join(unknown)} (not parts of assembly "
             f"{run.assembly.name!r})"
         )
-    dup = sorted({p for p in parts if parts.count(p) > 1})
-    if dup:
+    mine = set(parts)
+    if len(mine) != len(parts):
+        dup = sorted({p for p in parts if parts.count(p) > 1})
         run.failures.append(f"{name}: parts listed twice: {', '.join(dup)}")
     if parent is None:
-        missing = [p for p in run.assembly.names if p not in parts]
+        missing = [p for p in run.assembly.names if p not in mine]
         if missing:
             run.failures.append(f"{name}: the root must take apart every part; missing {missing}")
     else:
-        outside = [p for p in parts if p not in parent]
+        theirs = set(parent)
+        outside = [p for p in parts if p not in theirs]
         if outside:
             run.failures.append(
                 f"{name}: parts {', '.join(outside)} are not parts of its parent {_label(parent)}"
@@ -573,12 +575,11 @@ def _node(
             )
 
     a, b = _pairs(k)
+    rel = path[:, a] - path[:, b]  # every pair's relative offset at every waypoint
     if len(path) == 1:
-        r = path[0][a] - path[0][b]
-        _sweep(run, name, "waypoint 0", idx, parts, a, b, r, r)
+        _sweep(run, name, "waypoint 0", idx, parts, a, b, rel[0], rel[0])
     for s in range(1, len(path)):
-        r0, r1 = path[s - 1][a] - path[s - 1][b], path[s][a] - path[s][b]
-        _sweep(run, name, f"step {s - 1}->{s}", idx, parts, a, b, r0, r1)
+        _sweep(run, name, f"step {s - 1}->{s}", idx, parts, a, b, rel[s - 1], rel[s])
 
     children = tuple(getattr(node, "children", ()) or ())
     if escape is None:
