@@ -249,3 +249,14 @@ def test_a_time_limit_gone_at_the_start_answers_unknown_with_its_reason() -> Non
     out = disassemble_moves(system, budget=budget)
     assert out.root.verdict == "unknown" and out.reason == "time_limit"
     assert out.undecided == [asm.names] and out.stats["nodes"] == 0
+
+
+def test_a_stuck_group_too_large_for_a_certificate_is_proved_uncertified(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from assemblyplan.planners import moves
+
+    monkeypatch.setattr(moves, "CERTIFICATE_LIMIT", 7)  # the shut cube has 8 places
+    out = disassemble_moves(compile_translational(_shut_and_free()))
+    assert out.proved == [("shell", "cube")]
+    assert out.certificates == [] and out.uncertified == [("shell", "cube")]

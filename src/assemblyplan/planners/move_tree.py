@@ -43,8 +43,8 @@ from numpy.typing import NDArray
 from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
 from assemblyplan.planners.disassembly import Disassembly, joined
+from assemblyplan.planners import moves
 from assemblyplan.planners.moves import (
-    CERTIFICATE_LIMIT,
     BudgetTick,
     closed_moves_certificate,
     search_frame,
@@ -108,7 +108,7 @@ def disassemble_moves(
     start = start_steps(system, frame)
     records = frame.kernel.disassemble(
         system.base, np.ascontiguousarray(start.ravel()), allowed, tick,
-        lambda: budget.expired() is None, CERTIFICATE_LIMIT,
+        lambda: budget.expired() is None, moves.CERTIFICATE_LIMIT,
     )  # fmt: skip
     expired = budget.expired()
     reason = tick.stopped[0].reason.value if tick.stopped else None
