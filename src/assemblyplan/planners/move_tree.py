@@ -42,8 +42,8 @@ from numpy.typing import NDArray
 
 from assemblyplan.budget import Budget
 from assemblyplan.constraints.translational import TranslationalSystem
-from assemblyplan.planners.disassembly import Disassembly, joined
 from assemblyplan.planners import moves
+from assemblyplan.planners.disassembly import Disassembly, joined
 from assemblyplan.planners.moves import (
     BudgetTick,
     closed_moves_certificate,
