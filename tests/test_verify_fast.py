@@ -36,6 +36,10 @@ def _reversed(node: PlanNode) -> PlanNode:
     return replace(node, path=path, escape=escape, children=children)
 
 
+def _preorder(node: PlanNode) -> list[PlanNode]:
+    return [node, *(n for c in node.children for n in _preorder(c))]
+
+
 def test_batches_find_the_faults_of_one_motion_at_a_time(monkeypatch: pytest.MonkeyPatch) -> None:
     asm = load(str(EXAMPLE))
     good = plan(asm)
@@ -46,6 +50,11 @@ def test_batches_find_the_faults_of_one_motion_at_a_time(monkeypatch: pytest.Mon
     alone = verify(asm, bad)
     assert len(batched.failures) >= 5
     assert batched.failures == alone.failures
+    # in walk order: node by node (depth first), each node's start before its motions
+    order = {f"node ({', '.join(n.parts)})": t for t, n in enumerate(_preorder(bad.tree))}
+    keys = [(order[f.split(", waypoint")[0].split(", step")[0].split(", escape")[0]],
+             0 if "waypoint 0: does not start" in f else 1) for f in batched.failures]  # fmt: skip
+    assert keys == sorted(keys) and len({k[0] for k in keys}) >= 5
     assert batched.steps_checked == alone.steps_checked
     assert verify(asm, good).ok
 
