@@ -51,6 +51,7 @@ def test_batches_find_the_faults_of_one_motion_at_a_time(monkeypatch: pytest.Mon
     assert len(batched.failures) >= 5
     assert batched.failures == alone.failures
     # in walk order: node by node (depth first), each node's start before its motions
+    assert bad.tree is not None
     order = {f"node ({', '.join(n.parts)})": t for t, n in enumerate(_preorder(bad.tree))}
     keys = [(order[f.split(", waypoint")[0].split(", step")[0].split(", escape")[0]],
              0 if "waypoint 0: does not start" in f else 1) for f in batched.failures]  # fmt: skip
