@@ -333,20 +333,9 @@ def compile_translational(
     D = assembly.dimension
     k = len(assembly.parts)
     base = assembly.index(assembly.base)
-    columns: dict[int, int] = {}
-    for idx in range(k):
-        if idx != base:
-            columns[idx] = D * len(columns)
-    d = D * (k - 1)
     centre, scale = normalisation(assembly)
     pieces = _Normalised(assembly.parts, centre, scale)
-    off = np.zeros((k, D))
-    for name, v in (offsets or {}).items():
-        off[assembly.index(name)] = np.asarray(v, dtype=np.float64) / scale
-    start = np.zeros(d)
-    for part, c in columns.items():
-        start[c : c + D] = off[part]
-    fixed = off[base].copy()
+    columns, d, start, fixed = _placement(k, D, base, assembly.index, offsets, scale)
     boxes = [part.boxes for part in assembly.parts]  # user units: only read for None here
     overlap = assembly.overlap.nonzero
     obstacles = Obstacles()
@@ -360,13 +349,7 @@ def compile_translational(
         local = not all_boxes and (meshes or many > LOCAL_PAIRS)
 
     def shift_of(i: int, j: int) -> FloatArray:
-        """The base's fixed offset folded into the right-hand sides of pair ``i, j``."""
-        shift = np.zeros(D)
-        if i not in columns:
-            shift -= fixed
-        if j not in columns:
-            shift += fixed
-        return shift
+        return _base_shift(i, j, columns, fixed)
 
     def normals_of(i: int, a: int) -> FloatArray:
         if D != 3:
@@ -447,7 +430,6 @@ def compile_translational(
         lo_arr.setflags(write=False)
         hi_arr.setflags(write=False)
         box_table = (lo_arr, hi_arr)
-    start.setflags(write=False)
     return TranslationalSystem(
         assembly.names,
         base,
@@ -463,6 +445,38 @@ def compile_translational(
         overlap,
         lazy,
     )
+
+
+def _placement(
+    k: int,
+    D: int,
+    base: int,
+    index: Callable[[str], int],
+    offsets: Mapping[str, Sequence[float]] | None,
+    scale: float,
+) -> tuple[dict[int, int], int, FloatArray, FloatArray]:
+    """The compound space of ``k`` parts with ``base`` fixed: each free part's first column,
+    the dimension, the start configuration (read-only) and the base's fixed offset, from the
+    parts' ``offsets`` in user units (``index`` maps a name to its part; missing parts at 0)."""
+    columns = {t: D * c for c, t in enumerate(t for t in range(k) if t != base)}
+    off = np.zeros((k, D))
+    for name, v in (offsets or {}).items():
+        off[index(name)] = np.asarray(v, dtype=np.float64) / scale
+    start = np.zeros(D * (k - 1))
+    for t, c in columns.items():
+        start[c : c + D] = off[t]
+    start.setflags(write=False)
+    return columns, D * (k - 1), start, off[base].copy()
+
+
+def _base_shift(i: int, j: int, columns: Mapping[int, int], fixed: FloatArray) -> FloatArray:
+    """The base's fixed offset folded into the right-hand sides of pair ``i, j``."""
+    shift = np.zeros(len(fixed))
+    if i not in columns:
+        shift -= fixed
+    if j not in columns:
+        shift += fixed
+    return shift
 
 
 def restrict(
@@ -508,17 +522,9 @@ def restrict(
         return None
     D, scale = system.dimension, system.scale
     new = {old: t for t, old in enumerate(parts)}
-    k = len(parts)
     b = new[base]
-    columns = {t: D * c for c, t in enumerate(t for t in range(k) if t != b)}
-    d = D * (k - 1)
-    off = np.zeros((k, D))
-    for name, v in (offsets or {}).items():
-        off[new[system.names.index(name)]] = np.asarray(v, dtype=np.float64) / scale
-    start = np.zeros(d)
-    for t, c in columns.items():
-        start[c : c + D] = off[t]
-    fixed = off[b].copy()
+    index = {system.names[old]: t for old, t in new.items()}
+    columns, d, start, fixed = _placement(len(parts), D, b, index.__getitem__, offsets, scale)
     out = Obstacles()
     keep: list[NDArray[np.intp]] = []
     lo_all, hi_all = system.boxes
@@ -526,11 +532,7 @@ def restrict(
         if i not in new or j not in new:
             continue
         ni, nj = new[i], new[j]
-        shift = np.zeros(D)
-        if ni not in columns:
-            shift -= fixed
-        if nj not in columns:
-            shift += fixed
+        shift = _base_shift(ni, nj, columns, fixed)
         rhs = cf + (N @ shift) if shift.any() else cf
         rhs.setflags(write=False)
         rows = functools.partial(_pair_rows, N, ni, nj, columns, d, D)
@@ -538,8 +540,8 @@ def restrict(
         keep.append(np.arange(n0, n0 + cf.shape[0] * cf.shape[1], dtype=np.intp))
     at = np.concatenate(keep) if keep else np.zeros(0, dtype=np.intp)
     lo, hi = lo_all[at], hi_all[at]
-    for arr in (lo, hi, start):
-        arr.setflags(write=False)
+    lo.setflags(write=False)
+    hi.setflags(write=False)
     return TranslationalSystem(
         tuple(system.names[i] for i in parts), b, D, columns, d, out, start, fixed, scale,
         (lo, hi), system.tol, False, None,
